@@ -1,0 +1,18 @@
+# mvnplan_add_test(NAME <name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>])
+# The one helper that registers every GoogleTest binary; each test case becomes a CTest test.
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+function(mvnplan_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_NAME OR NOT ARG_SOURCES)
+    message(FATAL_ERROR "mvnplan_add_test needs NAME and SOURCES")
+  endif()
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main mvnplan_warnings)
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MVNPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    MVNPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()

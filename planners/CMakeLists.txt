@@ -1,0 +1,1 @@
+# planners: see docs/architecture.md

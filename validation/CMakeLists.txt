@@ -1,0 +1,1 @@
+# validation: see docs/architecture.md
