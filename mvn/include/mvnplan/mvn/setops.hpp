@@ -37,7 +37,7 @@ inline constexpr bool face_high(Face f) { return (static_cast<int>(f) % 2) != 0;
 /// Section 5.4 (edge detection), defined as section 6.2 uses it: for each face, the cells of
 /// the set whose neighbour across that face is not in the set. A neighbour outside the grid
 /// along a non-periodic dimension is not in the set; periodic dimensions wrap. Each face's
-/// codes are disjoint. Faces of dimensions the space lacks are empty.
+/// codes are disjoint when the set's codes are. Faces of dimensions the space lacks are empty.
 struct EdgeSets {
   std::array<std::vector<Code>, 2 * kMaxDims> faces;
   [[nodiscard]] const std::vector<Code>& operator[](Face f) const { return faces[static_cast<int>(f)]; }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "mvnplan/mvn/code.hpp"
@@ -48,6 +49,8 @@ class MvnTree {
   [[nodiscard]] std::vector<Entry> intersecting(const Code& query) const;
   /// True when some stored code meets `query` (stops at the first).
   [[nodiscard]] bool any_intersecting(const Code& query) const;
+  /// One stored entry meeting `query`, if any (stops at the first).
+  [[nodiscard]] std::optional<Entry> first_intersecting(const Code& query) const;
   /// Point location: the entries whose code contains the cell p.
   [[nodiscard]] std::vector<Entry> locate(const Point& p) const;
   /// Entries whose code touches `code` across one of its faces: they meet the one-cell strip
@@ -77,16 +80,17 @@ class MvnTree {
   uint32_t new_node();
   void release_node(uint32_t n);
   void check_shape(const Code& c, const char* operation) const;
+  // Visits stored codes meeting `query` (or, with contained_only, lying inside it); the
+  // visitor returns false to stop. Returns false when stopped.
   template <class Visit>
-  bool walk_intersecting(uint32_t node, int dim, const Code& query, std::array<uint16_t, kMaxDims>& code,
-                         std::array<uint16_t, kMaxDims>& valid, Visit& visit) const;
+  bool walk(uint32_t node, int dim, const Code& query, bool contained_only, std::array<uint16_t, kMaxDims>& code,
+            std::array<uint16_t, kMaxDims>& valid, Visit& visit) const;
   template <class Visit>
-  bool walk_subtree(uint32_t node, int dim, int depth, const Code& query, std::array<uint16_t, kMaxDims>& code,
-                    std::array<uint16_t, kMaxDims>& valid, Visit& visit) const;
+  bool walk_below(uint32_t node, int dim, int depth, uint32_t prefix, const Code& query, bool contained_only,
+                  std::array<uint16_t, kMaxDims>& code, std::array<uint16_t, kMaxDims>& valid, Visit& visit) const;
   template <class Visit>
-  bool emit_node(uint32_t node, int dim, const Code& query, std::array<uint16_t, kMaxDims>& code,
-                 std::array<uint16_t, kMaxDims>& valid, Visit& visit) const;
-  Code make_code(const std::array<uint16_t, kMaxDims>& code, const std::array<uint16_t, kMaxDims>& valid) const;
+  bool emit(uint32_t node, int dim, int depth, uint32_t prefix, const Code& query, bool contained_only,
+            std::array<uint16_t, kMaxDims>& code, std::array<uint16_t, kMaxDims>& valid, Visit& visit) const;
 
   Space space_;
   std::vector<Node> nodes_;
