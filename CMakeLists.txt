@@ -36,6 +36,7 @@ include(MvnplanTest)
 # The pipeline: geometry/ -> mvn/ -> planners/ -> validation/, bench/ and app/ on top.
 add_subdirectory(mvn)
 add_subdirectory(geometry)
+add_subdirectory(cspace)
 add_subdirectory(planners)
 add_subdirectory(validation)
 add_subdirectory(app)

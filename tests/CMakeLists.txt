@@ -1,1 +1,2 @@
 add_subdirectory(mvn)
+add_subdirectory(cspace)

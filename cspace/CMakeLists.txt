@@ -1,0 +1,8 @@
+# mvnplan::cspace — the configuration space of paper section 6, on MVN codes. No CGAL here.
+add_library(mvnplan_cspace
+  src/cspace.cpp
+)
+add_library(mvnplan::cspace ALIAS mvnplan_cspace)
+target_include_directories(mvnplan_cspace PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(mvnplan_cspace PUBLIC mvnplan::mvn PRIVATE mvnplan_warnings)
