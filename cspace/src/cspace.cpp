@@ -54,6 +54,28 @@ void validate(const BlockedGrid& grid, const std::vector<SectorMask>& masks) {
   }
 }
 
+// Every cell of the mask is reached from (0, 0) by a monotone 4-connected path inside the
+// mask: what makes the contour construction exact (docs/cspace.md).
+bool orthogonally_star_shaped(const SectorMask& m) {
+  for (int sx : {-1, 1}) {
+    for (int sy : {-1, 1}) {
+      // reach[b][a] for the quadrant (sx * a, sy * b), a, b >= 0.
+      const int span = m.reach() + 1;
+      std::vector<uint8_t> reach(static_cast<size_t>(span * span), 0);
+      for (int b = 0; b < span; ++b) {
+        for (int a = 0; a < span; ++a) {
+          if (!m.contains(sx * a, sy * b)) continue;
+          const bool from = (a == 0 && b == 0) || (a > 0 && reach[static_cast<size_t>(b * span + a - 1)]) ||
+                            (b > 0 && reach[static_cast<size_t>((b - 1) * span + a)]);
+          if (!from) return false;
+          reach[static_cast<size_t>(b * span + a)] = 1;
+        }
+      }
+    }
+  }
+  return true;
+}
+
 // A row of bits with padding on both sides; bit x of the padded row is cell x - pad.
 class PaddedRow {
  public:
@@ -218,6 +240,13 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
     config = mvn::code_bitmap(free);
     watch.lap("coding");
   } else {
+    for (size_t s = 0; s < masks.size(); ++s) {
+      if (!orthogonally_star_shaped(masks[s])) {
+        throw std::invalid_argument("cspace: the mask of sector " + std::to_string(s) +
+                                    " is not orthogonally star-shaped from (0, 0); the contour construction "
+                                    "would miss collisions (use the dilation construction)");
+      }
+    }
     // Step 1: C_SPACE, the 2D free space with the whole theta interval validated.
     const Space plane({n, n});
     Bitmap free2(plane);
@@ -296,14 +325,19 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
     watch.lap("complement");
   }
   model.stats.codes_before_fusion = config.size();
-  // Step 6: fusion.
-  if (options.fuse) {
+  // Step 6: fusion. Codes that come out of bitmap coding are already maximal (no two are
+  // buddies, none contains another), so fusion only has work after the complement on codes.
+  if (options.fuse && options.construction == Construction::Paper && options.complement_on_codes) {
     config = mvn::fuse(config, model.space).codes;
     watch.lap("fusion");
   }
+  // Inserting in trie order keeps the tree's nodes in depth-first order in memory.
+  std::sort(config.begin(), config.end(), mvn::trie_less);
+  watch.lap("sort");
   model.codes = std::move(config);
   model.stats.codes_after_fusion = model.codes.size();
   model.tree = mvn::MvnTree(model.space);
+  model.tree.reserve(model.codes.size());
   for (size_t i = 0; i < model.codes.size(); ++i) {
     model.tree.insert(model.codes[i], static_cast<mvn::MvnTree::Value>(i));
     model.stats.free_voxels += model.codes[i].cardinality();

@@ -42,8 +42,6 @@ uint64_t count_range(std::span<const uint64_t> words, uint64_t from, uint64_t to
   return n;
 }
 
-bool test_bit(std::span<const uint64_t> words, uint64_t i) { return (words[i >> 6] >> (i & 63)) & 1U; }
-
 // Calls f(row_start_index, x_lo, x_hi) for every x-row of the box.
 template <class F>
 void for_each_row(const Space& space, const Box& box, F&& f) {
@@ -123,17 +121,25 @@ class BitmapCoder {
     dst[0] = (bits[from >> 6] >> (from & 63)) & ((uint64_t{1} << n) - 1);
   }
 
+  // Runs of set bits, found a word at a time.
   void code_runs(std::span<const uint64_t> bits) {
     const uint64_t n = space_.size(0);
+    const uint64_t words = (n + 63) / 64;
     uint64_t x = 0;
     while (x < n) {
-      if (!test_bit(bits, x)) {
-        ++x;
-        continue;
-      }
-      uint64_t end = x;
-      while (end + 1 < n && test_bit(bits, end + 1)) ++end;
-      for (const DyadicInterval& iv : create_intervals(static_cast<uint32_t>(x), static_cast<uint32_t>(end), space_.width(0))) {
+      // Next set bit at or after x.
+      uint64_t w = x >> 6;
+      uint64_t word = bits[w] & (~uint64_t{0} << (x & 63));
+      while (word == 0 && ++w < words) word = bits[w];
+      if (word == 0) break;
+      const uint64_t start = (w << 6) + static_cast<uint64_t>(std::countr_zero(word));
+      if (start >= n) break;
+      // Next clear bit after start.
+      w = start >> 6;
+      word = ~bits[w] & (~uint64_t{0} << (start & 63));
+      while (word == 0 && ++w < words) word = ~bits[w];
+      const uint64_t end = std::min<uint64_t>(word == 0 ? n : (w << 6) + static_cast<uint64_t>(std::countr_zero(word)), n) - 1;
+      for (const DyadicInterval& iv : create_intervals(static_cast<uint32_t>(start), static_cast<uint32_t>(end), space_.width(0))) {
         fixed_[0] = iv;
         emit();
       }

@@ -176,7 +176,8 @@ Code Code::parse(std::string_view text) {
 }
 
 int Code::free_bits(int d) const {
-  return width_[d] - std::popcount(static_cast<unsigned>(valid_[d]));
+  // VALIDATION is ones above bit u and zeros below: u is its count of trailing zeros.
+  return valid_[d] == 0 ? width_[d] : std::countr_zero(static_cast<unsigned>(valid_[d]));
 }
 
 uint32_t Code::max(int d) const { return code_[d] | (width_mask(width_[d]) & ~uint32_t{valid_[d]}); }
@@ -212,14 +213,6 @@ bool Code::contains(const Code& inner) const {
   return true;
 }
 
-bool Code::same_shape(const Code& other) const {
-  if (dims_ != other.dims_) return false;
-  for (int d = 0; d < dims_; ++d) {
-    if (width_[d] != other.width_[d]) return false;
-  }
-  return true;
-}
-
 bool Code::fits(const Space& space) const {
   if (dims_ != space.dims()) return false;
   for (int d = 0; d < dims_; ++d) {
@@ -228,11 +221,9 @@ bool Code::fits(const Space& space) const {
   return true;
 }
 
-void Code::require_same_shape(const Code& other, std::string_view operation) const {
-  if (!same_shape(other)) {
-    throw MvnError("mvn::" + std::string(operation) + ": codes of different shape, " + to_string() + " and " +
-                   other.to_string());
-  }
+void Code::throw_shape_mismatch(const Code& other, std::string_view operation) const {
+  throw MvnError("mvn::" + std::string(operation) + ": codes of different shape, " + to_string() + " and " +
+                 other.to_string());
 }
 
 std::string Code::to_string() const {

@@ -24,6 +24,11 @@ void MvnTree::clear() {
   root_ = 0;
 }
 
+void MvnTree::reserve(size_t codes) {
+  nodes_.reserve(nodes_.size() + 6 * codes);
+  values_.reserve(values_.size() + codes);
+}
+
 uint32_t MvnTree::new_node() {
   if (!free_nodes_.empty()) {
     const uint32_t n = free_nodes_.back();

@@ -108,10 +108,14 @@ class Code {
   [[nodiscard]] bool contains(const Point& p) const;
   /// True when `inner` lies inside this code. Throws MvnError on a shape mismatch.
   [[nodiscard]] bool contains(const Code& inner) const;
-  [[nodiscard]] bool same_shape(const Code& other) const;
+  [[nodiscard]] bool same_shape(const Code& other) const {
+    return dims_ == other.dims_ && width_ == other.width_;
+  }
   [[nodiscard]] bool fits(const Space& space) const;
   /// Throws MvnError unless `other` has this code's dimensions and widths.
-  void require_same_shape(const Code& other, std::string_view operation) const;
+  void require_same_shape(const Code& other, std::string_view operation) const {
+    if (!same_shape(other)) throw_shape_mismatch(other, operation);
+  }
 
   /// "(10XXX, 01XXX)".
   [[nodiscard]] std::string to_string() const;
@@ -119,6 +123,8 @@ class Code {
   friend bool operator==(const Code&, const Code&) = default;
 
  private:
+  [[noreturn]] void throw_shape_mismatch(const Code& other, std::string_view operation) const;
+
   std::array<uint16_t, kMaxDims> code_{};
   std::array<uint16_t, kMaxDims> valid_{};
   std::array<uint8_t, kMaxDims> width_{};

@@ -42,6 +42,8 @@ class MvnTree {
   /// Trie nodes in use over all dimensions (the node count of Fig. 2 and Fig. 3).
   [[nodiscard]] size_t node_count() const { return nodes_.size() - free_nodes_.size(); }
   void clear();
+  /// Reserves room for about `codes` codes (a few trie nodes each).
+  void reserve(size_t codes);
 
   /// Calls `visit` for every stored entry whose code meets `query` (section 5.2, on the
   /// tree: follow the query's digits; below its last fixed digit every stored code meets it).
