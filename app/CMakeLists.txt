@@ -1,6 +1,15 @@
+# The mvnplan command-line program (CONTRACT.md "The command line").
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_executable(mvnplan
   main.cpp
+  commands.cpp
+  cmd_cspace.cpp
+  cmd_demo.cpp
+  model.cpp
+  output.cpp
+  svg.cpp
 )
-target_link_libraries(mvnplan PRIVATE mvnplan::mvn CLI11::CLI11 nlohmann_json::nlohmann_json mvnplan_warnings)
+target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mvnplan PRIVATE mvnplan::cspace mvnplan::geometry CLI11::CLI11 nlohmann_json::nlohmann_json
+                      mvnplan_warnings)

@@ -1,1 +1,45 @@
-int main() { return 0; }
+// mvnplan: the command line (CONTRACT.md "The command line"). Exit status: 0 done, 3 no
+// path, 2 bad input or usage with one line on stderr naming the file, the place and the problem.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "mvnplan/geometry/error.hpp"
+#include "mvnplan/mvn/code.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mvnplan;
+  CLI::App cli{"mvnplan: multivalue-number path planning for non-holonomic robots (Pruski & Rohmer 1997)"};
+  cli.require_subcommand(1);
+  app::register_commands(cli);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    for (char& c : what) c = (c == '\n') ? ' ' : c;
+    std::fprintf(stderr, "mvnplan: command line: %s\n", what.c_str());
+    return 2;
+  }
+  try {
+    return app::run_selected(cli);
+  } catch (const geometry::InputError& e) {
+    std::fprintf(stderr, "mvnplan: %s\n", e.what());
+    return 2;
+  } catch (const mvn::MvnError& e) {
+    std::fprintf(stderr, "mvnplan: internal error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "mvnplan: out of memory (see --max-memory and the grid-size cap)\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mvnplan: internal error: %s\n", e.what());
+    return 1;
+  }
+}

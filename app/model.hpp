@@ -1,0 +1,37 @@
+// From files to a configuration-space model: load, rasterise, robot masks, build (the
+// pipeline every verb of the command line shares).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "mvnplan/cspace/cspace.hpp"
+#include "mvnplan/cspace/frame.hpp"
+#include "mvnplan/geometry/geometry.hpp"
+
+namespace mvnplan::app {
+
+struct ModelOptions {
+  int sectors = 64;
+  std::optional<double> resolution;
+  cspace::Construction construction = cspace::Construction::Dilation;
+  int max_log2_side = 12;
+};
+
+struct BuiltModel {
+  geometry::GridSpec grid;
+  cspace::GridFrame frame;
+  geometry::BlockedGrid blocked;
+  cspace::Model model;
+  double rasterize_ms = 0;
+  double masks_ms = 0;
+  double build_ms = 0;
+};
+
+/// Throws geometry::InputError for bad options (sectors, resolution, a robot that cannot fit).
+[[nodiscard]] BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, const ModelOptions& options);
+
+/// Peak resident memory of this process so far, in MiB.
+[[nodiscard]] double peak_memory_mib();
+
+}  // namespace mvnplan::app

@@ -1,0 +1,22 @@
+// Statistics and pictures shared by the verbs.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "model.hpp"
+#include "svg.hpp"
+
+namespace mvnplan::app {
+
+[[nodiscard]] nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometry::Robot& robot,
+                                                       const BuiltModel& built, const std::string& construction);
+/// The free boxes in world units ("mvnplan-cspace/1").
+[[nodiscard]] std::string cspace_dump(const BuiltModel& built);
+
+/// A drawing of the map: bounds, obstacles.
+void draw_map(Svg& svg, const geometry::Map& map);
+/// The outline of a code's x-y rectangle in world units.
+void draw_code_xy(Svg& svg, const cspace::GridFrame& frame, const mvn::Code& code, const std::string& style);
+
+}  // namespace mvnplan::app
