@@ -14,8 +14,13 @@ namespace mvnplan::app {
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::random_device seed;
-  const std::filesystem::path temp =
-      dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(seed()));
+  std::string name = ".";
+  name.append(path.filename().string());
+  name.append(".tmp");
+  name.append(std::to_string(::getpid()));
+  name.push_back('-');
+  name.append(std::to_string(seed()));
+  const std::filesystem::path temp = dir / name;
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     if (!out) {

@@ -1,0 +1,92 @@
+// Exact ground truth (CGAL) for what the model and the planners claim: configuration boxes,
+// rotations in place, straight drives, whole paths (paper sections 6 and 7; CONTRACT.md
+// "Collision semantics": the footprint must stay inside the map and must not overlap an
+// obstacle; touching is allowed).
+//
+// Every test is sound: a region called free is free. Swept areas are enclosed in convex
+// polygons (each footprint vertex's arc by its end points and the intersection of its end
+// tangents, over pieces of at most `max_piece` radians, pushed outward by 1e-9 relative),
+// decided by separating axes in double precision where the gap is clear by far more than the
+// rounding, and with CGAL's exact kernel (on the exact values of those doubles) where it is
+// not. The enclosure overestimates a swept area by at most the arc bulge of a piece
+// (r (1/cos(max_piece/2) - 1), 12 micrometres at r = 1 m) plus 1e-9 relative.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mvnplan/cspace/cspace.hpp"
+#include "mvnplan/cspace/frame.hpp"
+#include "mvnplan/geometry/map.hpp"
+#include "mvnplan/geometry/robot.hpp"
+#include "mvnplan/geometry/types.hpp"
+
+namespace mvnplan::validation {
+
+struct WorldOptions {
+  double max_piece = 0.01;  ///< radians of rotation per enclosing piece
+};
+
+/// A map and a robot, ready for exact queries. Thread-compatible (const methods only).
+class ExactWorld {
+ public:
+  ExactWorld(const geometry::Map& map, const geometry::Robot& robot, WorldOptions options = {});
+  ~ExactWorld();
+  ExactWorld(const ExactWorld&) = delete;
+  ExactWorld& operator=(const ExactWorld&) = delete;
+
+  /// The footprint at one pose.
+  [[nodiscard]] bool pose_free(const geometry::Pose& pose) const;
+  /// Rotation in place at (x, y) from heading theta0 by dtheta (signed, any size).
+  [[nodiscard]] bool rotation_free(double x, double y, double theta0, double dtheta) const;
+  /// Straight drive from a to b at a's heading (the translation sweep).
+  [[nodiscard]] bool drive_free(const geometry::Pose& a, const geometry::Pose& b) const;
+  /// Every configuration with P in [x0, x1] x [y0, y1] and heading in [theta0, theta1].
+  [[nodiscard]] bool box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const;
+  /// How many region tests needed the exact kernel so far (the rest were decided in double).
+  [[nodiscard]] uint64_t exact_fallbacks() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The exact check of a path (`mvnplan validate`): the CONTRACT.md motion rules (each step
+/// a rotation in place or a straight forward drive; positions within 1e-6 m and headings
+/// within 1e-6 rad count as unchanged), then every motion swept against the map.
+struct PathReport {
+  bool valid = false;
+  int first_bad_step = -1;  ///< index i of the step from pose i to pose i+1
+  std::string problem;      ///< empty when valid
+  double length_m = 0;
+  double rotation_rad = 0;
+  int rotations = 0;
+  int drives = 0;
+};
+[[nodiscard]] PathReport check_path(const ExactWorld& world, const std::vector<geometry::Pose>& poses);
+
+/// The cell oracle: every CONFIG code's box (its x-y rectangle in world units, its closed
+/// heading interval) must be free. Also measures the over-approximation: the share of
+/// blocked voxels (sampled) whose centre configuration is free.
+struct OracleOptions {
+  uint64_t max_codes = 0;            ///< check at most this many codes, evenly spaced (0: all)
+  uint64_t blocked_samples = 20000;  ///< blocked voxels sampled for the over-approximation
+  uint64_t seed = 1;
+};
+struct OracleReport {
+  uint64_t codes = 0;
+  uint64_t codes_checked = 0;
+  uint64_t violations = 0;
+  std::vector<std::string> examples;  ///< the first few violations, described
+  uint64_t blocked_sampled = 0;
+  uint64_t blocked_centre_free = 0;  ///< sampled blocked voxels whose centre is in fact free
+  uint64_t exact_fallbacks = 0;
+  double ms = 0;
+};
+[[nodiscard]] OracleReport check_model(const ExactWorld& world, const cspace::Model& model,
+                                       const cspace::GridFrame& frame, const OracleOptions& options = {});
+
+}  // namespace mvnplan::validation

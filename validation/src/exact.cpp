@@ -1,0 +1,387 @@
+// The exact oracles (CGAL). See exact.hpp for what is decided and how.
+#include "mvnplan/validation/exact.hpp"
+
+#include <CGAL/Partition_traits_2.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/partition_2.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "map_impl.hpp"
+
+namespace mvnplan::validation {
+
+using geometry::Pose;
+using geometry::Vec2;
+namespace gd = geometry::detail;
+
+namespace {
+
+constexpr double kPushRelative = 1e-9;  // outward push of every enclosing point
+constexpr double kPushAbsolute = 1e-12;
+constexpr double kTolerance = 1e-7;  // double gaps within this are decided exactly
+
+double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
+
+// Convex hull, counter-clockwise (Andrew's monotone chain). The result keeps only input
+// points, so it contains what they enclose up to rounding far below the outward push.
+std::vector<Vec2> hull_of(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Vec2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+struct Piece {
+  std::vector<Vec2> vertices;  // convex, counter-clockwise
+  gd::ExactPolygon exact;
+  double x0, y0, x1, y1;  // bounding box
+};
+
+enum class Gap { Separated, Overlapping, Unclear };
+
+// Separating axes in double precision, with the tolerance scaled to the coordinates.
+Gap double_sat(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double scale) {
+  bool unclear = false;
+  const auto axes = [&](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Vec2 u = p[i], v = p[(i + 1) % p.size()];
+      const double len = std::hypot(v.x - u.x, v.y - u.y);
+      if (len == 0) continue;
+      // Signed distances of q's vertices to the left of edge uv (p's interior side).
+      double most_left = -1e300;
+      for (const Vec2& w : q) most_left = std::max(most_left, cross(u, v, w) / len);
+      if (most_left < -kTolerance * scale) return Gap::Separated;
+      if (most_left <= kTolerance * scale) unclear = true;
+    }
+    return Gap::Overlapping;
+  };
+  if (axes(a, b) == Gap::Separated || axes(b, a) == Gap::Separated) return Gap::Separated;
+  return unclear ? Gap::Unclear : Gap::Overlapping;
+}
+
+// Exact: two convex polygons overlap with positive area iff no edge line of either weakly
+// separates them.
+bool exact_overlap(const gd::ExactPolygon& a, const gd::ExactPolygon& b) {
+  const auto separated_by = [](const gd::ExactPolygon& p, const gd::ExactPolygon& q) {
+    for (auto e = p.edges_begin(); e != p.edges_end(); ++e) {
+      bool all_right = true;
+      for (auto v = q.vertices_begin(); v != q.vertices_end() && all_right; ++v) {
+        all_right = CGAL::orientation(e->source(), e->target(), *v) != CGAL::LEFT_TURN;
+      }
+      if (all_right) return true;
+    }
+    return false;
+  };
+  return !separated_by(a, b) && !separated_by(b, a);
+}
+
+gd::ExactPolygon exact_hull(const std::vector<Vec2>& points) {
+  std::vector<gd::ExactPoint> exact;
+  exact.reserve(points.size());
+  for (const Vec2& p : points) exact.push_back(gd::exact_binary(p));
+  std::vector<gd::ExactPoint> hull;
+  CGAL::convex_hull_2(exact.begin(), exact.end(), std::back_inserter(hull));
+  return gd::ExactPolygon(hull.begin(), hull.end());
+}
+
+}  // namespace
+
+struct ExactWorld::Impl {
+  WorldOptions options;
+  std::vector<Vec2> footprint;
+  std::vector<double> radius, phase;  // polar form of the footprint vertices
+  geometry::Bounds bounds;
+  gd::ExactBox exact_bounds;
+  std::vector<Piece> pieces;
+  // A uniform bucket grid over the bounds, each bucket listing the pieces it meets.
+  int buckets = 1;
+  double bx = 1, by = 1;
+  std::vector<std::vector<uint32_t>> bucket;
+  double scale = 1;
+  mutable std::atomic<uint64_t> fallbacks{0};
+
+  Impl(const geometry::Map& map, const geometry::Robot& robot, WorldOptions opts) : options(opts) {
+    footprint = robot.footprint();
+    for (const Vec2& v : footprint) {
+      radius.push_back(std::hypot(v.x, v.y));
+      phase.push_back(std::atan2(v.y, v.x));
+    }
+    const gd::MapImpl& m = map.impl();
+    bounds = m.bounds;
+    exact_bounds = m.exact_bounds;
+    scale = std::max({1.0, std::abs(bounds.xmin), std::abs(bounds.xmax), std::abs(bounds.ymin), std::abs(bounds.ymax)});
+    using Traits = CGAL::Partition_traits_2<gd::Kernel>;
+    for (const gd::ExactPolygon& poly : m.exact_obstacles()) {
+      std::vector<gd::ExactPolygon> convex;
+      if (poly.is_convex()) {
+        convex.push_back(poly);
+      } else {
+        std::vector<Traits::Polygon_2> parts;
+        CGAL::approx_convex_partition_2(poly.vertices_begin(), poly.vertices_end(), std::back_inserter(parts),
+                                        Traits());
+        for (const auto& part : parts) convex.emplace_back(part.vertices_begin(), part.vertices_end());
+      }
+      for (auto& c : convex) {
+        if (c.orientation() == CGAL::CLOCKWISE) c.reverse_orientation();
+        Piece piece;
+        piece.exact = c;
+        piece.x0 = piece.y0 = 1e300;
+        piece.x1 = piece.y1 = -1e300;
+        for (auto v = c.vertices_begin(); v != c.vertices_end(); ++v) {
+          const Vec2 d{CGAL::to_double(v->x()), CGAL::to_double(v->y())};
+          piece.vertices.push_back(d);
+          piece.x0 = std::min(piece.x0, d.x), piece.x1 = std::max(piece.x1, d.x);
+          piece.y0 = std::min(piece.y0, d.y), piece.y1 = std::max(piece.y1, d.y);
+        }
+        pieces.push_back(std::move(piece));
+      }
+    }
+    buckets = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(pieces.size()) / 2.0)), 1, 256);
+    bx = std::max(bounds.width(), 1e-9) / buckets;
+    by = std::max(bounds.height(), 1e-9) / buckets;
+    bucket.assign(static_cast<size_t>(buckets * buckets), {});
+    for (uint32_t i = 0; i < pieces.size(); ++i) {
+      const Piece& p = pieces[i];
+      for (int j = bucket_y(p.y0); j <= bucket_y(p.y1); ++j) {
+        for (int k = bucket_x(p.x0); k <= bucket_x(p.x1); ++k) bucket[static_cast<size_t>(j * buckets + k)].push_back(i);
+      }
+    }
+  }
+
+  int bucket_x(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - bounds.xmin) / bx)), 0, buckets - 1);
+  }
+  int bucket_y(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - bounds.ymin) / by)), 0, buckets - 1);
+  }
+
+  // The footprint turned about P through [a, b] (b - a <= max_piece), enclosed. Each vertex
+  // at radius r sweeps an arc; the convex polygon of the inner end points at r (1 - d), the
+  // outer ones at r (1 + d) and the intersection of the outer end tangents holds the whole
+  // annular sector r (1 -/+ d) over the angles widened by w: every point of the true arc is
+  // inside it with a margin of d r, far above the rounding of cos and sin.
+  void enclose_rotation(double a, double b, std::vector<Vec2>& out) const {
+    for (size_t i = 0; i < footprint.size(); ++i) {
+      if (radius[i] == 0) {
+        out.push_back({0, 0});
+        continue;
+      }
+      const double d = kPushRelative + kPushAbsolute / radius[i];
+      const double inner = radius[i] * (1 - d), outer = radius[i] * (1 + d);
+      const double lo = phase[i] + a - d, hi = phase[i] + b + d;
+      const double half = (hi - lo) / 2;
+      out.push_back({inner * std::cos(lo), inner * std::sin(lo)});
+      out.push_back({inner * std::cos(hi), inner * std::sin(hi)});
+      out.push_back({outer * std::cos(lo), outer * std::sin(lo)});
+      out.push_back({outer * std::cos(hi), outer * std::sin(hi)});
+      const double t = outer / std::cos(half);
+      out.push_back({t * std::cos(lo + half), t * std::sin(lo + half)});
+    }
+  }
+
+  // Is the convex region (hull of `points`) inside the bounds and off every obstacle?
+  bool region_free(const std::vector<Vec2>& points) const {
+    const std::vector<Vec2> k = hull_of(points);
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Vec2& v : k) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    const double tol = kTolerance * scale;
+    std::optional<gd::ExactPolygon> exact;
+    const auto exact_region = [&]() -> const gd::ExactPolygon& {
+      if (!exact) {
+        exact = exact_hull(k);
+        fallbacks.fetch_add(1, std::memory_order_relaxed);
+      }
+      return *exact;
+    };
+    // Inside the bounds: a vertex outside means positive area outside.
+    if (x0 < bounds.xmin - tol || x1 > bounds.xmax + tol || y0 < bounds.ymin - tol || y1 > bounds.ymax + tol) return false;
+    if (x0 < bounds.xmin + tol || x1 > bounds.xmax - tol || y0 < bounds.ymin + tol || y1 > bounds.ymax - tol) {
+      for (auto v = exact_region().vertices_begin(); v != exact_region().vertices_end(); ++v) {
+        if (exact_bounds.has_on_unbounded_side(*v)) return false;
+      }
+    }
+    std::vector<uint32_t> seen;
+    for (int j = bucket_y(y0); j <= bucket_y(y1); ++j) {
+      for (int i = bucket_x(x0); i <= bucket_x(x1); ++i) {
+        for (uint32_t id : bucket[static_cast<size_t>(j * buckets + i)]) {
+          const Piece& p = pieces[id];
+          if (p.x0 >= x1 + tol || p.x1 <= x0 - tol || p.y0 >= y1 + tol || p.y1 <= y0 - tol) continue;
+          if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
+          seen.push_back(id);
+          switch (double_sat(k, p.vertices, scale)) {
+            case Gap::Separated: break;
+            case Gap::Overlapping: return false;
+            case Gap::Unclear:
+              if (exact_overlap(exact_region(), p.exact)) return false;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
+  // Splits [theta0, theta0 + dtheta] into pieces and calls f(a, b) for each (a < b).
+  template <class F>
+  bool for_pieces(double theta0, double dtheta, F&& f) const {
+    const double lo = std::min(theta0, theta0 + dtheta), hi = std::max(theta0, theta0 + dtheta);
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / options.max_piece)));
+    for (int k = 0; k < n; ++k) {
+      const double a = lo + (hi - lo) * k / n, b = lo + (hi - lo) * (k + 1) / n;
+      if (!f(a, b)) return false;
+    }
+    return true;
+  }
+
+  static void translate(std::vector<Vec2>& pts, size_t from, double x, double y) {
+    for (size_t i = from; i < pts.size(); ++i) pts[i].x += x, pts[i].y += y;
+  }
+};
+
+ExactWorld::ExactWorld(const geometry::Map& map, const geometry::Robot& robot, WorldOptions options)
+    : impl_(std::make_unique<Impl>(map, robot, options)) {}
+ExactWorld::~ExactWorld() = default;
+
+uint64_t ExactWorld::exact_fallbacks() const { return impl_->fallbacks.load(); }
+
+bool ExactWorld::pose_free(const Pose& pose) const { return rotation_free(pose.x, pose.y, pose.theta, 0.0); }
+
+bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta) const {
+  return impl_->for_pieces(theta0, dtheta, [&](double a, double b) {
+    std::vector<Vec2> pts;
+    impl_->enclose_rotation(a, b, pts);
+    Impl::translate(pts, 0, x, y);
+    return impl_->region_free(pts);
+  });
+}
+
+bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
+  // The translation sweep of a convex set is the hull of its start and end copies.
+  std::vector<Vec2> pts;
+  impl_->enclose_rotation(a.theta, a.theta, pts);
+  const size_t n = pts.size();
+  pts.insert(pts.end(), pts.begin(), pts.end());
+  Impl::translate(pts, 0, a.x, a.y);
+  for (size_t i = n; i < pts.size(); ++i) pts[i].x += b.x - a.x, pts[i].y += b.y - a.y;
+  return impl_->region_free(pts);
+}
+
+bool ExactWorld::box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const {
+  return impl_->for_pieces(theta0, theta1 - theta0, [&](double a, double b) {
+    std::vector<Vec2> piece;
+    impl_->enclose_rotation(a, b, piece);
+    std::vector<Vec2> pts;
+    pts.reserve(4 * piece.size());
+    for (const Vec2& v : piece) {
+      for (Vec2 c : {Vec2{x0, y0}, Vec2{x1, y0}, Vec2{x1, y1}, Vec2{x0, y1}}) pts.push_back({v.x + c.x, v.y + c.y});
+    }
+    return impl_->region_free(pts);
+  });
+}
+
+PathReport check_path(const ExactWorld& world, const std::vector<Pose>& poses) {
+  PathReport r;
+  constexpr double kPos = 1e-6, kAng = 1e-6;
+  if (poses.empty()) {
+    r.problem = "the path has no poses";
+    return r;
+  }
+  if (!world.pose_free(poses.front())) {
+    r.first_bad_step = 0;
+    r.problem = "the start pose collides";
+    return r;
+  }
+  for (size_t i = 0; i + 1 < poses.size(); ++i) {
+    const Pose& a = poses[i];
+    const Pose& b = poses[i + 1];
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double d = std::hypot(dx, dy);
+    const double dth = cspace::GridFrame::wrap(b.theta - a.theta);
+    auto fail = [&](std::string why) {
+      r.first_bad_step = static_cast<int>(i);
+      r.problem = "step " + std::to_string(i) + ": " + std::move(why);
+      return r;
+    };
+    if (!std::isfinite(a.x + a.y + a.theta + b.x + b.y + b.theta)) return fail("a pose is not finite");
+    if (d <= kPos && std::abs(dth) <= kAng) continue;
+    if (d <= kPos) {
+      if (!world.rotation_free(a.x, a.y, a.theta, dth)) return fail("the rotation in place collides");
+      r.rotation_rad += std::abs(dth);
+      ++r.rotations;
+    } else if (std::abs(dth) <= kAng) {
+      const double along = dx * std::cos(a.theta) + dy * std::sin(a.theta);
+      const double lateral = -dx * std::sin(a.theta) + dy * std::cos(a.theta);
+      if (std::abs(lateral) > std::max(kPos, 1e-6 * d)) return fail("sideways motion of " + std::to_string(lateral) + " m");
+      if (along <= 0) return fail("backward motion");
+      if (!world.drive_free(a, b)) return fail("the straight drive collides");
+      r.length_m += along;
+      ++r.drives;
+    } else {
+      return fail("moves and turns at once");
+    }
+  }
+  r.valid = true;
+  return r;
+}
+
+OracleReport check_model(const ExactWorld& world, const cspace::Model& model, const cspace::GridFrame& frame,
+                         const OracleOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  OracleReport r;
+  r.codes = model.codes.size();
+  const uint64_t stride = options.max_codes == 0 || options.max_codes >= r.codes ? 1 : r.codes / options.max_codes;
+  for (uint64_t i = 0; i < r.codes; i += stride) {
+    const mvn::Code& c = model.codes[i];
+    ++r.codes_checked;
+    const double x0 = frame.x_of(c.min(0)), x1 = frame.x_of(c.max(0) + 1.0);
+    const double y0 = frame.y_of(c.min(1)), y1 = frame.y_of(c.max(1) + 1.0);
+    const double t0s = frame.sector_lo(static_cast<int>(c.min(2))), t1s = frame.sector_hi(static_cast<int>(c.max(2)));
+    if (!world.box_free(x0, x1, y0, y1, t0s, t1s)) {
+      ++r.violations;
+      if (r.examples.size() < 5) {
+        r.examples.push_back("code " + c.to_string() + ": x [" + std::to_string(x0) + ", " + std::to_string(x1) +
+                             "], y [" + std::to_string(y0) + ", " + std::to_string(y1) + "], theta [" +
+                             std::to_string(t0s) + ", " + std::to_string(t1s) + "] is not free");
+      }
+    }
+  }
+  // Over-approximation: blocked voxels whose centre configuration is free.
+  std::mt19937_64 rng(options.seed);
+  const mvn::Space& space = model.space;
+  std::uniform_int_distribution<uint32_t> ux(0, space.size(0) - 1), uy(0, space.size(1) - 1), us(0, space.size(2) - 1);
+  const uint64_t blocked_total = space.cell_count() - [&] {
+    uint64_t f = 0;
+    for (const auto& c : model.codes) f += c.cardinality();
+    return f;
+  }();
+  for (uint64_t tries = 0; r.blocked_sampled < options.blocked_samples && blocked_total > 0 &&
+                           tries < 50 * options.blocked_samples;
+       ++tries) {
+    const mvn::Point p{ux(rng), uy(rng), us(rng)};
+    if (model.tree.any_intersecting(mvn::Code::cell(space, p))) continue;
+    ++r.blocked_sampled;
+    const Pose centre{frame.x_of(p[0] + 0.5), frame.y_of(p[1] + 0.5), frame.sector_centre(static_cast<int>(p[2]))};
+    if (world.pose_free(centre)) ++r.blocked_centre_free;
+  }
+  r.exact_fallbacks = world.exact_fallbacks();
+  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace mvnplan::validation
