@@ -11,5 +11,5 @@ add_executable(mvnplan
   svg.cpp
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mvnplan PRIVATE mvnplan::cspace mvnplan::geometry CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(mvnplan PRIVATE mvnplan::cspace mvnplan::geometry mvnplan::validation CLI11::CLI11 nlohmann_json::nlohmann_json
                       mvnplan_warnings)

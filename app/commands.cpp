@@ -8,6 +8,8 @@ namespace {
 struct Registry {
   CommonOptions cspace;
   std::string cspace_dump;
+  bool cspace_check = false;
+  uint64_t cspace_check_codes = 0;
   std::string demo_data = "data";
   std::string demo_out = "out";
   CLI::App* cspace_cmd = nullptr;
@@ -54,6 +56,11 @@ void register_commands(CLI::App& cli) {
   r.cspace_cmd = cli.add_subcommand("cspace", "build the configuration-space model and print its statistics (JSON)");
   add_common_options(*r.cspace_cmd, r.cspace);
   r.cspace_cmd->add_option("--dump", r.cspace_dump, "write the free boxes (mvnplan-cspace/1 JSON)");
+  r.cspace_cmd->add_flag("--check", r.cspace_check,
+                         "run the exact oracle: every CONFIG box against the exact obstacles (CGAL)");
+  r.cspace_cmd->add_option("--check-codes", r.cspace_check_codes,
+                           "with --check: check at most this many codes, evenly spaced (0: all)")
+      ->capture_default_str();
 
   r.demo_cmd = cli.add_subcommand("demo", "the main job on the embedded default map and robot");
   r.demo_cmd->add_option("--data", r.demo_data, "folder holding apartment.json and wheelchair.json")
@@ -64,7 +71,7 @@ void register_commands(CLI::App& cli) {
 int run_selected(CLI::App& cli) {
   Registry& r = registry();
   (void)cli;
-  if (r.cspace_cmd->parsed()) return run_cspace(r.cspace, r.cspace_dump);
+  if (r.cspace_cmd->parsed()) return run_cspace(r.cspace, r.cspace_dump, r.cspace_check, r.cspace_check_codes);
   if (r.demo_cmd->parsed()) return run_demo(r.demo_data, r.demo_out);
   return 2;
 }
