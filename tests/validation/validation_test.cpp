@@ -1,0 +1,146 @@
+// The exact oracles: they find nothing wrong with correct models and paths, and they do find
+// what is wrong with corrupted ones.
+#include "mvnplan/validation/exact.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "mvnplan/geometry/geometry.hpp"
+
+namespace mvnplan::validation {
+namespace {
+
+using geometry::Pose;
+constexpr double kPi = std::numbers::pi;
+
+geometry::Map room_map() {
+  // A 6 x 4 m room with a wall (and a 1.2 m door) at x = 3 and a box.
+  return geometry::Map::from_polygons(
+      "room", {0, 0, 6, 4},
+      {{{3.0, 0.0}, {3.1, 0.0}, {3.1, 1.4}, {3.0, 1.4}},
+       {{3.0, 2.6}, {3.1, 2.6}, {3.1, 4.0}, {3.0, 4.0}},
+       {{4.5, 3.0}, {5.5, 3.0}, {5.5, 3.5}, {4.5, 3.5}}});
+}
+
+geometry::Robot small_robot() {
+  return geometry::Robot::from_footprint("small", {{-0.2, -0.2}, {0.5, -0.2}, {0.5, 0.2}, {-0.2, 0.2}});
+}
+
+cspace::Model build(const geometry::Map& map, const geometry::Robot& robot, int sectors, double resolution,
+                    cspace::GridFrame& frame) {
+  const auto spec = geometry::choose_grid(map, resolution);
+  const auto blocked = geometry::rasterize(map, spec);
+  std::vector<cspace::SectorMask> masks;
+  for (const auto& m : geometry::robot_sector_masks(robot, sectors, spec.resolution)) {
+    cspace::SectorMask mask;
+    mask.b_min = m.b_min;
+    for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
+    masks.push_back(mask);
+  }
+  cspace::BlockedGrid grid;
+  grid.log2_side = spec.log2_side;
+  grid.blocked = blocked.cells;
+  frame = {.x0 = spec.x0, .y0 = spec.y0, .resolution = spec.resolution, .log2_side = spec.log2_side, .sectors = sectors};
+  return cspace::build(grid, masks);
+}
+
+TEST(Oracle, FindsNoViolationInTheModel) {
+  const auto map = room_map();
+  const auto robot = small_robot();
+  for (int sectors : {4, 16}) {
+    cspace::GridFrame frame;
+    const auto model = build(map, robot, sectors, 0.1, frame);
+    const ExactWorld world(map, robot);
+    const auto report = check_model(world, model, frame, {.blocked_samples = 2000});
+    EXPECT_GT(report.codes, 0U);
+    EXPECT_EQ(report.codes_checked, report.codes);
+    EXPECT_EQ(report.violations, 0U) << (report.examples.empty() ? "" : report.examples[0]);
+    EXPECT_GT(report.blocked_sampled, 0U);
+  }
+}
+
+TEST(Oracle, CatchesACorruptedModel) {
+  const auto map = room_map();
+  const auto robot = small_robot();
+  cspace::GridFrame frame;
+  auto model = build(map, robot, 8, 0.1, frame);
+  const ExactWorld world(map, robot);
+  // Add voxels whose centre configuration collides: the oracle must flag each of them.
+  std::mt19937 rng(5);
+  int added = 0;
+  for (int tries = 0; tries < 100000 && added < 10; ++tries) {
+    const mvn::Point p{static_cast<uint32_t>(rng() % model.space.size(0)), static_cast<uint32_t>(rng() % model.space.size(1)),
+                       static_cast<uint32_t>(rng() % model.space.size(2))};
+    const Pose centre{frame.x_of(p[0] + 0.5), frame.y_of(p[1] + 0.5), frame.sector_centre(static_cast<int>(p[2]))};
+    if (centre.x > 6 || centre.y > 4 || world.pose_free(centre)) continue;
+    model.codes.push_back(mvn::Code::cell(model.space, p));
+    ++added;
+  }
+  ASSERT_EQ(added, 10);
+  const auto report = check_model(world, model, frame, {.blocked_samples = 0});
+  EXPECT_EQ(report.violations, 10U);
+}
+
+TEST(ExactWorld, PosesRotationsAndDrives) {
+  const auto map = room_map();
+  const auto robot = small_robot();
+  const ExactWorld world(map, robot);
+  EXPECT_TRUE(world.pose_free({1.0, 1.0, 0.0}));
+  EXPECT_FALSE(world.pose_free({2.7, 0.5, 0.0}));   // nose in the wall
+  EXPECT_FALSE(world.pose_free({0.1, 2.0, 0.0}));   // tail out of the map
+  EXPECT_TRUE(world.pose_free({2.45, 2.0, 0.0}));   // nose 5 cm from the door frame's line, in the door
+  EXPECT_TRUE(world.drive_free({1.0, 2.0, 0.0}, {4.0, 2.0, 0.0}));   // through the door
+  EXPECT_FALSE(world.drive_free({1.0, 1.0, 0.0}, {4.0, 1.0, 0.0}));  // through the wall
+  EXPECT_TRUE(world.rotation_free(1.0, 2.0, 0.0, 2 * kPi));
+  EXPECT_FALSE(world.rotation_free(2.6, 2.0, 0.0, kPi / 2));  // the nose sweeps into the frame
+  // A micrometre from the wall's face is free, a micrometre into it is not (exact touching
+  // is within the enclosure's 1e-9 relative margin and is reported as a collision).
+  EXPECT_TRUE(world.pose_free({2.5 - 1e-6, 0.5, 0.0}));
+  EXPECT_FALSE(world.pose_free({2.5 + 1e-6, 0.5, 0.0}));
+}
+
+TEST(ExactWorld, BoxFreeIsMonotone) {
+  const auto map = room_map();
+  const auto robot = small_robot();
+  const ExactWorld world(map, robot);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ux(0.0, 6.0), uy(0.0, 4.0), ut(-kPi, kPi), us(0.0, 0.3);
+  int free_boxes = 0;
+  for (int i = 0; i < 300; ++i) {
+    const double x = ux(rng), y = uy(rng), t = ut(rng), w = us(rng), h = us(rng), dt = us(rng);
+    if (!world.box_free(x, x + w, y, y + h, t, t + dt)) continue;
+    ++free_boxes;
+    // Every configuration inside a free box is free.
+    for (double fx : {0.0, 0.5, 1.0}) {
+      for (double ft : {0.0, 0.5, 1.0}) EXPECT_TRUE(world.pose_free({x + fx * w, y + fx * h, t + ft * dt}));
+    }
+  }
+  EXPECT_GT(free_boxes, 20);
+}
+
+TEST(CheckPath, FollowsTheMotionRules) {
+  const auto map = room_map();
+  const auto robot = small_robot();
+  const ExactWorld world(map, robot);
+  const auto good = check_path(world, {{1.0, 2.0, 0.0}, {4.0, 2.0, 0.0}, {4.0, 2.0, kPi / 2}, {4.0, 2.5, kPi / 2}});
+  EXPECT_TRUE(good.valid) << good.problem;
+  EXPECT_NEAR(good.length_m, 3.5, 1e-12);
+  EXPECT_EQ(good.rotations, 1);
+  EXPECT_NEAR(good.rotation_rad, kPi / 2, 1e-12);
+  const auto sideways = check_path(world, {{1.0, 2.0, 0.0}, {1.0, 2.5, 0.0}});
+  EXPECT_FALSE(sideways.valid);
+  EXPECT_EQ(sideways.first_bad_step, 0);
+  const auto backward = check_path(world, {{2.0, 2.0, 0.0}, {1.0, 2.0, 0.0}});
+  EXPECT_FALSE(backward.valid);
+  const auto turning_drive = check_path(world, {{1.0, 2.0, 0.0}, {2.0, 2.2, 0.2}});
+  EXPECT_FALSE(turning_drive.valid);
+  const auto through_wall = check_path(world, {{1.0, 1.0, 0.0}, {4.0, 1.0, 0.0}});
+  EXPECT_FALSE(through_wall.valid);
+  EXPECT_EQ(through_wall.first_bad_step, 0);
+}
+
+}  // namespace
+}  // namespace mvnplan::validation
