@@ -95,7 +95,9 @@ TEST(ExactWorld, PosesRotationsAndDrives) {
   EXPECT_TRUE(world.drive_free({1.0, 2.0, 0.0}, {4.0, 2.0, 0.0}));   // through the door
   EXPECT_FALSE(world.drive_free({1.0, 1.0, 0.0}, {4.0, 1.0, 0.0}));  // through the wall
   EXPECT_TRUE(world.rotation_free(1.0, 2.0, 0.0, 2 * kPi));
-  EXPECT_FALSE(world.rotation_free(2.6, 2.0, 0.0, kPi / 2));  // the nose sweeps into the frame
+  EXPECT_TRUE(world.pose_free({4.6, 2.5, 0.0}));
+  EXPECT_FALSE(world.rotation_free(4.6, 2.5, 0.0, kPi / 2));  // a front corner sweeps into the box
+  EXPECT_TRUE(world.rotation_free(4.6, 2.5, 0.0, -kPi / 2));  // the other way is clear
   // A micrometre from the wall's face is free, a micrometre into it is not (exact touching
   // is within the enclosure's 1e-9 relative margin and is reported as a collision).
   EXPECT_TRUE(world.pose_free({2.5 - 1e-6, 0.5, 0.0}));
