@@ -1,0 +1,205 @@
+// The mvnplan program as a user runs it: outputs, formats, and bad input (exit 2, one line on
+// stderr naming the file and the problem, no output file).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
+const std::string kData = MVNPLAN_SOURCE_DIR "/data";
+const std::string kShared = MVNPLAN_SHARED_DIR;
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("mvnplan-cli-test-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+Outcome run(const std::string& args) {
+  const fs::path out = temp_dir() / "stdout.txt", err = temp_dir() / "stderr.txt";
+  const std::string cmd = kBinary + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  Outcome r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(Cli, CspaceStatisticsAndDump) {
+  const fs::path dump = temp_dir() / "free.json";
+  const Outcome r = run("cspace --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --angles 16 --dump " +
+                    dump.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto stats = nlohmann::json::parse(r.out);
+  EXPECT_EQ(stats["format"], "mvnplan-cspace-stats/1");
+  EXPECT_EQ(stats["sectors"], 16);
+  EXPECT_GT(stats["codes"]["after_fusion"].get<int>(), 0);
+  EXPECT_GT(stats["tree_nodes"].get<int>(), stats["codes"]["after_fusion"].get<int>());
+  const double fraction = stats["voxels"]["free_fraction"];
+  EXPECT_GT(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  const auto doc = nlohmann::json::parse(slurp(dump));
+  EXPECT_EQ(doc["format"], "mvnplan-cspace/1");
+  ASSERT_GE(doc["boxes"].size(), stats["codes"]["after_fusion"].get<size_t>());
+  double volume = 0;
+  for (const auto& b : doc["boxes"]) {
+    ASSERT_EQ(b.size(), 6U);
+    EXPECT_LT(b[0].get<double>(), b[1].get<double>());
+    EXPECT_LT(b[2].get<double>(), b[3].get<double>());
+    EXPECT_LT(b[4].get<double>(), b[5].get<double>());
+    EXPECT_GE(b[4].get<double>(), -std::numbers::pi);
+    EXPECT_LE(b[5].get<double>(), std::numbers::pi);
+    EXPECT_GE(b[0].get<double>(), 0.0);
+    EXPECT_LE(b[1].get<double>(), 12.0);
+    volume += (b[1].get<double>() - b[0].get<double>()) * (b[3].get<double>() - b[2].get<double>()) *
+              (b[5].get<double>() - b[4].get<double>());
+  }
+  const double total = std::pow(stats["grid"]["side"].get<double>() * stats["grid"]["resolution"].get<double>(), 2) *
+                       2 * std::numbers::pi;
+  EXPECT_NEAR(volume / total, fraction, 1e-9);
+}
+
+// Configurations sampled from the dump's boxes, each checked by the independent Shapely
+// checker as a tiny rotation in place (it checks the footprint along the rotation).
+TEST(Cli, DumpedBoxesAreFreeForTheIndependentChecker) {
+  const fs::path dump = temp_dir() / "free16.json";
+  ASSERT_EQ(run("cspace --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --angles 16 --dump " +
+                dump.string()).status, 0);
+  const auto doc = nlohmann::json::parse(slurp(dump));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 25; ++k) {
+    const auto& b = doc["boxes"][rng() % doc["boxes"].size()];
+    const double x = b[0].get<double>() + u(rng) * (b[1].get<double>() - b[0].get<double>());
+    const double y = b[2].get<double>() + u(rng) * (b[3].get<double>() - b[2].get<double>());
+    const double t0 = b[4].get<double>(), t1 = b[5].get<double>();
+    const double t = t0 + u(rng) * (t1 - t0);
+    const double dt = std::min(1e-3, t1 - t);
+    nlohmann::json path = {{"format", "mvnplan-path/1"}, {"status", "solved"}, {"poses", {{x, y, t}, {x, y, t + dt}}}};
+    const fs::path p = temp_dir() / "probe.json";
+    write(p, path.dump());
+    const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+                            "/wheelchair.json --path " + p.string() + " > " + (temp_dir() / "verify.txt").string();
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw));
+    EXPECT_EQ(WEXITSTATUS(raw), 0) << "configuration " << x << ", " << y << ", " << t << ": "
+                                   << slurp(temp_dir() / "verify.txt");
+  }
+}
+
+TEST(Cli, PaperConstructionAgreesWithDilation) {
+  const std::string common = "cspace --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --angles 16";
+  const Outcome a = run(common + " --construction dilation");
+  const Outcome b = run(common + " --construction paper");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["voxels"]["free"], jb["voxels"]["free"]);
+  EXPECT_GT(jb["paper"]["track_boxes"].get<int>(), 0);
+}
+
+TEST(Cli, OracleFindsNoViolation) {
+  const Outcome r = run("cspace --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --angles 8 --resolution 0.1 --check");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["oracle"]["violations"], 0);
+  EXPECT_EQ(j["oracle"]["codes_checked"], j["oracle"]["codes"]);
+}
+
+TEST(Cli, DemoWritesItsOutputs) {
+  const fs::path out = temp_dir() / "demo";
+  const Outcome r = run("demo --data " + kData + " --out-dir " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("MVN codes"), std::string::npos);
+  for (const char* f : {"demo_free_codes.svg", "demo_cspace.json", "demo_cspace_sector0.svg"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+    EXPECT_GT(fs::file_size(out / f), 100U) << f;
+  }
+}
+
+struct BadCase {
+  std::string name;
+  std::string args;
+  std::string must_mention;
+};
+
+TEST(Cli, BadInputGivesOneLineAndExitTwoAndNoOutput) {
+  const fs::path dir = temp_dir();
+  write(dir / "broken.json", "{\"format\": \"mvnplan-map/1\", \"bounds\": [0, 0, 1");
+  write(dir / "empty.json", "");
+  write(dir / "wrongformat.json", "{\"format\": \"something/1\", \"bounds\": [0, 0, 1, 1], \"obstacles\": []}");
+  write(dir / "bowtie.json",
+        "{\"format\": \"mvnplan-map/1\", \"bounds\": [0, 0, 10, 10], \"obstacles\": [[[1,1],[3,3],[3,1],[1,3]]]}");
+  write(dir / "concave_robot.json",
+        "{\"format\": \"mvnplan-robot/1\", \"footprint\": [[0,0],[1,0],[0.2,0.2],[0,1]]}");
+  write(dir / "huge_robot.json",
+        "{\"format\": \"mvnplan-robot/1\", \"footprint\": [[-50,-50],[50,-50],[50,50],[-50,50]]}");
+  const std::string map = kData + "/apartment.json", robot = kData + "/wheelchair.json";
+  const std::vector<BadCase> cases = {
+      {"missing map", "cspace --map " + (dir / "nope.json").string() + " --robot " + robot, "nope.json"},
+      {"truncated json", "cspace --map " + (dir / "broken.json").string() + " --robot " + robot, "broken.json"},
+      {"empty file", "cspace --map " + (dir / "empty.json").string() + " --robot " + robot, "empty.json"},
+      {"wrong format tag", "cspace --map " + (dir / "wrongformat.json").string() + " --robot " + robot, "format"},
+      {"self-intersecting obstacle", "cspace --map " + (dir / "bowtie.json").string() + " --robot " + robot, "bowtie.json"},
+      {"non-convex robot", "cspace --map " + map + " --robot " + (dir / "concave_robot.json").string(), "concave_robot.json"},
+      {"robot larger than the map", "cspace --map " + map + " --robot " + (dir / "huge_robot.json").string(), "huge_robot.json"},
+      {"three sectors", "cspace --map " + map + " --robot " + robot + " --angles 3", "--angles"},
+      {"zero sectors", "cspace --map " + map + " --robot " + robot + " --angles 0", "--angles"},
+      {"too many sectors", "cspace --map " + map + " --robot " + robot + " --angles 512", "--angles"},
+      {"negative resolution", "cspace --map " + map + " --robot " + robot + " --resolution -0.1", "resolution"},
+      {"grid over the cap", "cspace --map " + map + " --robot " + robot + " --resolution 0.0001", "resolution"},
+      {"not a number", "cspace --map " + map + " --robot " + robot + " --angles many", "--angles"},
+      {"unknown option", "cspace --map " + map + " --robot " + robot + " --frobnicate", "frobnicate"},
+      {"unknown construction", "cspace --map " + map + " --robot " + robot + " --construction magic", "construction"},
+      {"missing robot option", "cspace --map " + map, "robot"},
+  };
+  for (const auto& c : cases) {
+    const fs::path dump = dir / "should_not_exist.json";
+    fs::remove(dump);
+    const Outcome r = run(c.args + " --dump " + dump.string());
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.name;
+    EXPECT_FALSE(fs::exists(dump)) << c.name;
+  }
+}
+
+}  // namespace
