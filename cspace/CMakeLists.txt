@@ -5,4 +5,5 @@ add_library(mvnplan_cspace
 add_library(mvnplan::cspace ALIAS mvnplan_cspace)
 target_include_directories(mvnplan_cspace PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mvnplan_cspace PUBLIC mvnplan::mvn PRIVATE mvnplan_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(mvnplan_cspace PUBLIC mvnplan::mvn PRIVATE Threads::Threads mvnplan_warnings)

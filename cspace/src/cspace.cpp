@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <atomic>
 #include <stdexcept>
+#include <thread>
 
 #include "mvnplan/mvn/create.hpp"
 
@@ -89,6 +91,20 @@ class PaddedRow {
   }
   void clear(int x) { words_[x >> 6] &= ~(uint64_t{1} << (x & 63)); }
   [[nodiscard]] bool test(int x) const { return (words_[x >> 6] >> (x & 63)) & 1U; }
+  void set(int x) { words_[x >> 6] |= uint64_t{1} << (x & 63); }
+  [[nodiscard]] uint64_t word(int w) const { return words_[static_cast<size_t>(w)]; }
+  // this[x] |= this[x + t] for t >= 1, in place: ascending words read only words not yet
+  // written (bits beyond the end read as 1).
+  void or_shifted_self(int t) {
+    const int ws = t >> 6, bs = t & 63;
+    const size_t n = words_.size();
+    for (size_t w = 0; w < n; ++w) {
+      const size_t a = w + ws, b = a + 1;
+      const uint64_t lo = a < n ? words_[a] : ~uint64_t{0};
+      const uint64_t hi = b < n ? words_[b] : ~uint64_t{0};
+      words_[w] |= bs == 0 ? lo : (lo >> bs) | (hi << (64 - bs));
+    }
+  }
   // this[x] |= other[x + t] for t >= 0 (bits beyond the end read as 1: outside is blocked).
   void or_shifted(const PaddedRow& other, int t) {
     const int ws = t >> 6, bs = t & 63;
@@ -131,55 +147,80 @@ Bitmap free_voxels_by_dilation(const BlockedGrid& grid, const std::vector<Sector
   int reach = 0;
   for (const auto& m : masks) reach = std::max(reach, m.reach());
   const int pad = reach + 1;
-  PaddedRow window(side, pad), acc(side, pad);
-  // The padded source rows, once: rows outside the grid are all blocked.
+  // The padded source rows, once (rows outside the grid are all blocked), and their kind:
+  // all free inside the grid, all blocked, or mixed.
+  enum class Kind : uint8_t { Free, Blocked, Mixed };
   std::vector<PaddedRow> source;
+  std::vector<Kind> kind;
   source.reserve(static_cast<size_t>(side + 2 * pad));
   for (int j = -pad; j < side + pad; ++j) {
     source.emplace_back(side, pad);
     source.back().assign_blocked_row(grid, j);
+    int blocked = 0;
+    for (int i = 0; i < side; ++i) blocked += grid.at(i, j);
+    kind.push_back(blocked == 0 ? Kind::Free : blocked == side ? Kind::Blocked : Kind::Mixed);
   }
-  std::vector<PaddedRow> blocked_rows(static_cast<size_t>(side), PaddedRow(side, pad));
+  const uint64_t plane = static_cast<uint64_t>(side) * static_cast<uint64_t>(side);
   auto out = free.words();
-  for (size_t s = 0; s < masks.size(); ++s) {
+  const auto dilate_sector = [&](size_t s) {
     const SectorMask& mask = masks[s];
-    for (auto& row : blocked_rows) std::fill(row.words().begin(), row.words().end(), 0);
+    std::vector<PaddedRow> blocked_rows(static_cast<size_t>(side), PaddedRow(side, pad));
+    std::vector<uint8_t> full(static_cast<size_t>(side), 0);
+    PaddedRow window(side, pad);
     for (int b = mask.b_min; b <= mask.b_max(); ++b) {
       const auto [lo, hi] = mask.rows[static_cast<size_t>(b - mask.b_min)];
       const int length = hi - lo + 1;
       for (int j = 0; j < side; ++j) {
+        if (full[static_cast<size_t>(j)]) continue;
+        PaddedRow& row = blocked_rows[static_cast<size_t>(j)];
+        const size_t src = static_cast<size_t>(j + b + pad);
+        if (kind[src] == Kind::Blocked) {
+          full[static_cast<size_t>(j)] = 1;
+          continue;
+        }
+        if (kind[src] == Kind::Free) {
+          // Only the cells whose window reaches outside the grid are blocked.
+          for (int i = 0; i < std::min(side, -lo); ++i) row.set(i);
+          for (int i = std::max(0, side - hi); i < side; ++i) row.set(i);
+          continue;
+        }
         // Row j of the blocked voxels gets source row j + b dilated by the interval [lo, hi]:
         // out[i] = OR_{a = lo..hi} src[i + a], by doubling the window (log(length) shifts).
-        window = source[static_cast<size_t>(j + b + pad)];
+        window = source[src];
         int have = 1;
         while (2 * have <= length) {
-          acc = window;
-          acc.or_shifted(window, have);
-          window.swap(acc);
+          window.or_shifted_self(have);
           have *= 2;
         }
-        if (have < length) {
-          acc = window;
-          acc.or_shifted(window, length - have);
-          window.swap(acc);
-        }
+        if (have < length) window.or_shifted_self(length - have);
         // Cell i reads the window at padded position i + pad + lo.
-        blocked_rows[static_cast<size_t>(j)].or_shifted(window, pad + lo);
+        row.or_shifted(window, pad + lo);
       }
     }
-    const uint64_t plane = static_cast<uint64_t>(side) * static_cast<uint64_t>(side);
     for (int j = 0; j < side; ++j) {
-      PaddedRow& row = blocked_rows[static_cast<size_t>(j)];
+      const PaddedRow& row = blocked_rows[static_cast<size_t>(j)];
       const uint64_t start = s * plane + static_cast<uint64_t>(j) * static_cast<uint64_t>(side);
+      if (full[static_cast<size_t>(j)]) continue;  // the bitmap starts all blocked (zero)
       if (side >= 64) {
-        for (int w = 0; w < side / 64; ++w) out[start / 64 + static_cast<uint64_t>(w)] = ~row.words()[static_cast<size_t>(w)];
+        for (int w = 0; w < side / 64; ++w) out[start / 64 + static_cast<uint64_t>(w)] = ~row.word(w);
         continue;
       }
       for (int i = 0; i < side; ++i) {
         if (!row.test(i)) free.set({static_cast<uint32_t>(i), static_cast<uint32_t>(j), static_cast<uint32_t>(s)});
       }
     }
-  }
+  };
+  // Sectors are independent and write disjoint words (a plane is a multiple of 64 bits once
+  // the side is 64 or more): spread them over the cores.
+  const unsigned workers = side >= 64 ? std::clamp(std::thread::hardware_concurrency(), 1U, 8U) : 1U;
+  std::vector<std::thread> pool;
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t s = next++; s < masks.size(); s = next++) dilate_sector(s);
+  };
+  for (unsigned t = 1; t < std::min<size_t>(workers, masks.size()); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
   return free;
 }
 
