@@ -6,10 +6,12 @@ add_executable(mvnplan
   commands.cpp
   cmd_cspace.cpp
   cmd_demo.cpp
+  cmd_reproduce.cpp
   model.cpp
   output.cpp
   svg.cpp
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mvnplan PRIVATE MVNPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_link_libraries(mvnplan PRIVATE mvnplan::cspace mvnplan::geometry mvnplan::validation CLI11::CLI11 nlohmann_json::nlohmann_json
                       mvnplan_warnings)

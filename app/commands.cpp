@@ -14,6 +14,7 @@ struct Registry {
   std::string demo_out = "out";
   CLI::App* cspace_cmd = nullptr;
   CLI::App* demo_cmd = nullptr;
+  CLI::App* reproduce_cmd = nullptr;
 };
 
 Registry& registry() {
@@ -66,6 +67,8 @@ void register_commands(CLI::App& cli) {
   r.demo_cmd->add_option("--data", r.demo_data, "folder holding apartment.json and wheelchair.json")
       ->capture_default_str();
   r.demo_cmd->add_option("--out-dir", r.demo_out, "folder for the outputs")->capture_default_str();
+
+  r.reproduce_cmd = cli.add_subcommand("reproduce", "print the paper's figures rebuilt (Markdown)");
 }
 
 int run_selected(CLI::App& cli) {
@@ -73,6 +76,7 @@ int run_selected(CLI::App& cli) {
   (void)cli;
   if (r.cspace_cmd->parsed()) return run_cspace(r.cspace, r.cspace_dump, r.cspace_check, r.cspace_check_codes);
   if (r.demo_cmd->parsed()) return run_demo(r.demo_data, r.demo_out);
+  if (r.reproduce_cmd->parsed()) return run_reproduce();
   return 2;
 }
 

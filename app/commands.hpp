@@ -30,6 +30,7 @@ void add_common_options(CLI::App& sub, CommonOptions& o);
 [[nodiscard]] geometry::Map load_map(const CommonOptions& o);
 
 int run_cspace(const CommonOptions& o, const std::string& dump, bool check, uint64_t check_codes);
+int run_reproduce();
 int run_demo(const std::filesystem::path& data, const std::filesystem::path& out_dir);
 
 }  // namespace mvnplan::app

@@ -247,7 +247,7 @@ RobotModel robot_model(const std::vector<SectorMask>& masks) {
     }
   }
   // Coding the 3D bitmap directly (the alternative of section 6.1), then fusion along theta.
-  model.codes = mvn::fuse(mvn::code_bitmap(bits), model.space).codes;
+  model.codes = mvn::fuse(mvn::code_bitmap_fewest(bits), model.space).codes;
   // Step 3: the parts. Dyadic codes never straddle the centre unless they span the whole
   // axis, so each part is the code intersected with one half.
   const auto half = [&](int dim, bool upper) {

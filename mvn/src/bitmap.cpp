@@ -1,5 +1,6 @@
 #include "mvnplan/mvn/bitmap.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <string>
 
@@ -215,6 +216,67 @@ std::vector<Code> code_bitmap(const Bitmap& bitmap) {
   BitmapCoder coder(bitmap.space(), out);
   coder.code(bitmap.words(), bitmap.space().dims() - 1);
   return out;
+}
+
+std::vector<Code> code_bitmap(const Bitmap& bitmap, std::span<const int> order) {
+  const Space& space = bitmap.space();
+  const int dims = space.dims();
+  if (static_cast<int>(order.size()) != dims) throw MvnError("mvn::code_bitmap: the order must name every axis once");
+  std::array<bool, kMaxDims> seen{};
+  for (int a : order) {
+    if (a < 0 || a >= dims || seen[a]) throw MvnError("mvn::code_bitmap: the order must name every axis once");
+    seen[a] = true;
+  }
+  // The transposed bitmap stores axis order[0] slowest: its axis d is the original axis
+  // order[dims - 1 - d].
+  std::array<int, kMaxDims> from{};  // transposed axis d <- original axis from[d]
+  std::array<int, kMaxDims> widths{};
+  std::array<bool, kMaxDims> periodic{};
+  for (int d = 0; d < dims; ++d) {
+    from[d] = order[dims - 1 - d];
+    widths[d] = space.width(from[d]);
+    periodic[d] = space.periodic(from[d]);
+  }
+  const Space tspace(std::span<const int>(widths.data(), dims), std::span<const bool>(periodic.data(), dims));
+  Bitmap transposed(tspace);
+  Point p{}, q{};
+  const Box all = Code::whole(space).box();
+  for (p[2] = all.lo[2]; p[2] <= all.hi[2]; ++p[2]) {
+    for (p[1] = all.lo[1]; p[1] <= all.hi[1]; ++p[1]) {
+      for (p[0] = all.lo[0]; p[0] <= all.hi[0]; ++p[0]) {
+        if (!bitmap.test(p)) continue;
+        for (int d = 0; d < dims; ++d) q[d] = p[from[d]];
+        transposed.set(q);
+      }
+    }
+  }
+  std::vector<Code> out;
+  for (const Code& c : code_bitmap(transposed)) {
+    std::array<uint16_t, kMaxDims> code{}, valid{};
+    std::array<uint8_t, kMaxDims> w{};
+    for (int d = 0; d < dims; ++d) {
+      code[from[d]] = c.code(d);
+      valid[from[d]] = c.validation(d);
+      w[from[d]] = static_cast<uint8_t>(c.width(d));
+    }
+    const auto n = static_cast<size_t>(dims);
+    out.emplace_back(std::span<const uint16_t>(code.data(), n), std::span<const uint16_t>(valid.data(), n),
+                     std::span<const uint8_t>(w.data(), n));
+  }
+  return out;
+}
+
+std::vector<Code> code_bitmap_fewest(const Bitmap& bitmap) {
+  const int dims = bitmap.space().dims();
+  std::array<int, kMaxDims> order{};
+  for (int d = 0; d < dims; ++d) order[d] = dims - 1 - d;  // the default: slowest first
+  std::vector<Code> best = code_bitmap(bitmap);
+  std::sort(order.begin(), order.begin() + dims);
+  do {
+    auto codes = code_bitmap(bitmap, std::span<const int>(order.data(), static_cast<size_t>(dims)));
+    if (codes.size() < best.size()) best = std::move(codes);
+  } while (std::next_permutation(order.begin(), order.begin() + dims));
+  return best;
 }
 
 Bitmap rasterize(std::span<const Code> set, const Space& space) {

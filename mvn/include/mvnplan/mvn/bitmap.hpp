@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <span>
 #include <vector>
 
@@ -40,6 +41,14 @@ class Bitmap {
 /// dimensions of each I are coded recursively. O(cells/64 * width) word operations plus the
 /// output.
 [[nodiscard]] std::vector<Code> code_bitmap(const Bitmap& bitmap);
+
+/// The same with the axes decomposed in another order: `order[0]` is decomposed first (the
+/// bitmap is transposed, coded, and the codes mapped back). The default order is the bitmap's
+/// slowest axis first (theta, y, x in 3D; y, x in 2D).
+[[nodiscard]] std::vector<Code> code_bitmap(const Bitmap& bitmap, std::span<const int> order);
+
+/// Codes the bitmap in every axis order and keeps the fewest codes (6 orders in 3D).
+[[nodiscard]] std::vector<Code> code_bitmap_fewest(const Bitmap& bitmap);
 
 /// The bitmap of a code set.
 [[nodiscard]] Bitmap rasterize(std::span<const Code> set, const Space& space);
