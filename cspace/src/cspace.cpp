@@ -373,16 +373,13 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
     watch.lap("fusion");
   }
   // Inserting in trie order keeps the tree's nodes in depth-first order in memory.
-  std::sort(config.begin(), config.end(), mvn::trie_less);
+  mvn::sort_in_trie_order(config);
   watch.lap("sort");
   model.codes = std::move(config);
   model.stats.codes_after_fusion = model.codes.size();
   model.tree = mvn::MvnTree(model.space);
-  model.tree.reserve(model.codes.size());
-  for (size_t i = 0; i < model.codes.size(); ++i) {
-    model.tree.insert(model.codes[i], static_cast<mvn::MvnTree::Value>(i));
-    model.stats.free_voxels += model.codes[i].cardinality();
-  }
+  model.tree.insert_all(model.codes);
+  for (const auto& c : model.codes) model.stats.free_voxels += c.cardinality();
   model.stats.tree_nodes = model.tree.node_count();
   watch.lap("tree");
   return model;

@@ -140,10 +140,10 @@ class BitmapCoder {
       word = ~bits[w] & (~uint64_t{0} << (start & 63));
       while (word == 0 && ++w < words) word = ~bits[w];
       const uint64_t end = std::min<uint64_t>(word == 0 ? n : (w << 6) + static_cast<uint64_t>(std::countr_zero(word)), n) - 1;
-      for (const DyadicInterval& iv : create_intervals(static_cast<uint32_t>(start), static_cast<uint32_t>(end), space_.width(0))) {
+      for_each_dyadic_interval(static_cast<uint32_t>(start), static_cast<uint32_t>(end), [&](DyadicInterval iv) {
         fixed_[0] = iv;
         emit();
-      }
+      });
       x = end + 1;
     }
   }

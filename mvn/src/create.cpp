@@ -13,18 +13,9 @@ struct IntervalList {
   int count = 0;
 };
 
-// Section 5.1, steps 1-6: from Q = Xmin take the largest 2^v dividing Q whose block stays
-// inside [Q, Xmax]; emit it and continue from its end.
 void intervals_into(uint32_t lo, uint32_t hi, IntervalList& out) {
   out.count = 0;
-  uint64_t q = lo;
-  while (q <= hi) {
-    // u = position of the lowest set bit of Q (step 2); Q = 0 allows any level.
-    int level = q == 0 ? 31 : std::countr_zero(static_cast<uint32_t>(q));
-    while (level > 0 && q + (uint64_t{1} << level) - 1 > hi) --level;
-    out.items[out.count++] = DyadicInterval{static_cast<uint32_t>(q), level};
-    q += uint64_t{1} << level;
-  }
+  for_each_dyadic_interval(lo, hi, [&](DyadicInterval iv) { out.items[out.count++] = iv; });
 }
 
 }  // namespace

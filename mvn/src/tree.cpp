@@ -1,5 +1,6 @@
 #include "mvnplan/mvn/tree.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace mvnplan::mvn {
@@ -82,6 +83,77 @@ void MvnTree::insert(const Code& code, Value value) {
   values_[cell] = ValueCell{value, nodes_[n].values};
   nodes_[n].values = cell;
   ++size_;
+}
+
+void MvnTree::insert_all(std::span<const Code> codes, Value first_value) {
+  reserve(codes.size());
+  // The previous code's path: token t (a digit 0/1, or 2 for "next dimension") leads from
+  // path[t] to path[t + 1].
+  constexpr int kMaxTokens = kMaxDims * (kMaxWidth + 1);
+  std::array<uint8_t, kMaxTokens> prev_tokens{}, tokens{};
+  std::array<uint32_t, kMaxTokens + 1> path{};
+  int prev_length = 0;
+  path[0] = root_;
+  const int last = space_.dims() - 1;
+  for (size_t i = 0; i < codes.size(); ++i) {
+    const Code& code = codes[i];
+    check_shape(code, "insert_all");
+    int length = 0;
+    for (int d = 0; d <= last; ++d) {
+      const int w = space_.width(d);
+      for (int depth = 0; depth < code.fixed_bits(d); ++depth) {
+        tokens[length++] = static_cast<uint8_t>((code.code(d) >> (w - 1 - depth)) & 1U);
+      }
+      if (d < last) tokens[length++] = 2;
+    }
+    int common = 0;
+    while (common < length && common < prev_length && tokens[common] == prev_tokens[common]) ++common;
+    uint32_t n = path[common];
+    for (int t = common; t < length; ++t) {
+      uint32_t& link = tokens[t] == 2 ? nodes_[n].next : nodes_[n].child[tokens[t]];
+      if (link == kNone) {
+        const uint32_t c = new_node();
+        (tokens[t] == 2 ? nodes_[n].next : nodes_[n].child[tokens[t]]) = c;
+      }
+      n = tokens[t] == 2 ? nodes_[n].next : nodes_[n].child[tokens[t]];
+      path[t + 1] = n;
+    }
+    uint32_t cell;
+    if (!free_values_.empty()) {
+      cell = free_values_.back();
+      free_values_.pop_back();
+    } else {
+      values_.emplace_back();
+      cell = static_cast<uint32_t>(values_.size() - 1);
+    }
+    values_[cell] = ValueCell{first_value + static_cast<Value>(i), nodes_[n].values};
+    nodes_[n].values = cell;
+    ++size_;
+    prev_tokens = tokens;
+    prev_length = length;
+  }
+}
+
+void sort_in_trie_order(std::vector<Code>& codes) {
+  if (codes.empty()) return;
+  struct Key {
+    uint64_t high;
+    uint32_t low;
+    uint32_t index;
+  };
+  std::vector<Key> keys(codes.size());
+  for (size_t i = 0; i < codes.size(); ++i) {
+    const Code& c = codes[i];
+    uint64_t k[kMaxDims] = {};
+    for (int d = 0; d < c.dims(); ++d) k[d] = (uint64_t{c.code(d)} << 16) | c.validation(d);
+    keys[i] = Key{(k[0] << 32) | k[1], static_cast<uint32_t>(k[2]), static_cast<uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end(),
+            [](const Key& a, const Key& b) { return a.high != b.high ? a.high < b.high : a.low < b.low; });
+  std::vector<Code> sorted;
+  sorted.reserve(codes.size());
+  for (const Key& k : keys) sorted.push_back(codes[k.index]);
+  codes.swap(sorted);
 }
 
 bool MvnTree::remove(const Code& code, Value value) {

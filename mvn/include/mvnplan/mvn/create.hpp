@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -16,6 +17,21 @@ struct DyadicInterval {
   [[nodiscard]] uint32_t hi() const { return lo + (uint32_t{1} << level) - 1; }
   friend bool operator==(const DyadicInterval&, const DyadicInterval&) = default;
 };
+
+/// Section 5.1, steps 1-6, calling f(DyadicInterval) for each interval of [lo, hi] in order:
+/// from Q = Xmin take the largest 2^u dividing Q whose block stays inside [Q, Xmax], emit it
+/// and continue from its end. No allocation; the caller checks lo <= hi.
+template <class F>
+void for_each_dyadic_interval(uint32_t lo, uint32_t hi, F&& f) {
+  uint64_t q = lo;
+  while (q <= hi) {
+    // u = position of the lowest set bit of Q (step 2); Q = 0 allows any level.
+    int level = q == 0 ? 31 : std::countr_zero(static_cast<uint32_t>(q));
+    while (level > 0 && q + (uint64_t{1} << level) - 1 > hi) --level;
+    f(DyadicInterval{static_cast<uint32_t>(q), level});
+    q += uint64_t{1} << level;
+  }
+}
 
 /// Section 5.1 in one dimension: the fewest dyadic intervals whose union is exactly
 /// [lo, hi], in increasing order. Greedy from lo: the largest 2^u with lo a multiple of

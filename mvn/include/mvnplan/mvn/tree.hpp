@@ -8,12 +8,16 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "mvnplan/mvn/code.hpp"
 #include "mvnplan/mvn/setops.hpp"
 
 namespace mvnplan::mvn {
+
+/// Sorts codes in the tree's depth-first order (trie_less), quickly.
+void sort_in_trie_order(std::vector<Code>& codes);
 
 class MvnTree {
  public:
@@ -34,6 +38,10 @@ class MvnTree {
   [[nodiscard]] const Space& space() const { return space_; }
   /// Stores (code, value). The same code may be stored with several values.
   void insert(const Code& code, Value value);
+  /// Stores codes[i] with value first_value + i. Equivalent to inserting them one by one;
+  /// fast when the codes are in trie order (sort_in_trie_order), since each insertion then
+  /// resumes from the path it shares with the previous code.
+  void insert_all(std::span<const Code> codes, Value first_value = 0);
   /// Removes one (code, value) pair and prunes nodes left empty; false when absent.
   bool remove(const Code& code, Value value);
   /// Number of stored (code, value) pairs.
