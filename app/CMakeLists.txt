@@ -4,11 +4,13 @@ find_package(nlohmann_json REQUIRED)
 add_executable(mvnplan
   main.cpp
   commands.cpp
+  cmd_check.cpp
   cmd_cspace.cpp
   cmd_demo.cpp
   cmd_reproduce.cpp
   model.cpp
   output.cpp
+  path_io.cpp
   svg.cpp
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

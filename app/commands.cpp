@@ -1,6 +1,8 @@
 #include "commands.hpp"
 
+#include <cmath>
 #include <memory>
+#include <numbers>
 
 namespace mvnplan::app {
 namespace {
@@ -15,6 +17,15 @@ struct Registry {
   CLI::App* cspace_cmd = nullptr;
   CLI::App* demo_cmd = nullptr;
   CLI::App* reproduce_cmd = nullptr;
+  CommonOptions validate;
+  std::string validate_path;
+  CLI::App* validate_cmd = nullptr;
+  CommonOptions simulate;
+  std::string simulate_path;
+  NoiseFlags simulate_noise;
+  uint64_t simulate_runs = 1000;
+  uint64_t simulate_seed = 1;
+  CLI::App* simulate_cmd = nullptr;
 };
 
 Registry& registry() {
@@ -23,6 +34,56 @@ Registry& registry() {
 }
 
 }  // namespace
+
+void add_map_robot_options(CLI::App& sub, CommonOptions& o) {
+  sub.add_option("--map", o.map, "map file: *.json polygon map, *.yaml ROS map_server, *.map MovingAI")->required();
+  sub.add_option("--robot", o.robot, "robot file (mvnplan-robot/1 JSON)")->required();
+  sub.add_option("--cell-size", o.cell_size, "metres per cell of a MovingAI map")->capture_default_str();
+}
+
+void add_noise_flags(CLI::App& sub, NoiseFlags& f) {
+  sub.add_option("--sigma-d", f.sigma_d, "distance noise, m per sqrt(m) (default: the robot's odometry)");
+  sub.add_option("--sigma-drift", f.sigma_drift, "heading drift while driving, rad per sqrt(m)");
+  sub.add_option("--sigma-rot", f.sigma_rot, "heading noise of a rotation, rad per sqrt(rad)");
+  sub.add_option("--initial-sigma", f.initial_sigma, "initial pose sigmas sx,sy,stheta (m, m, rad)");
+}
+
+std::vector<double> split_numbers(const std::string& text, const std::string& option, size_t count) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    std::string rest = part.substr(used);
+    if (out.size() == 2 && count == 3 && rest == "deg") {
+      v = v * std::numbers::pi / 180.0;
+      rest.clear();
+    }
+    if (used == 0 || !rest.empty() || !std::isfinite(v)) {
+      throw geometry::InputError("command line", option, "'" + part + "' is not a finite number");
+    }
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() != count) {
+    throw geometry::InputError("command line", option, "expected " + std::to_string(count) +
+                                                           " comma-separated numbers, got '" + text + "'");
+  }
+  return out;
+}
+
+geometry::Pose parse_pose(const std::string& text, const std::string& option) {
+  const auto v = split_numbers(text, option, 3);
+  return {v[0], v[1], geometry::wrap_angle(v[2])};
+}
 
 void add_common_options(CLI::App& sub, CommonOptions& o) {
   sub.add_option("--map", o.map, "map file: *.json polygon map, *.yaml ROS map_server, *.map MovingAI")->required();
@@ -69,6 +130,17 @@ void register_commands(CLI::App& cli) {
   r.demo_cmd->add_option("--out-dir", r.demo_out, "folder for the outputs")->capture_default_str();
 
   r.reproduce_cmd = cli.add_subcommand("reproduce", "print the paper's figures rebuilt (Markdown)");
+
+  r.validate_cmd = cli.add_subcommand("validate", "exact check of a path: every rotation and drive against the map");
+  add_map_robot_options(*r.validate_cmd, r.validate);
+  r.validate_cmd->add_option("--path", r.validate_path, "path file (mvnplan-path/1)")->required();
+
+  r.simulate_cmd = cli.add_subcommand("simulate", "Monte Carlo execution of a path under the odometry noise model");
+  add_map_robot_options(*r.simulate_cmd, r.simulate);
+  r.simulate_cmd->add_option("--path", r.simulate_path, "path file (mvnplan-path/1)")->required();
+  r.simulate_cmd->add_option("--runs", r.simulate_runs, "executions")->capture_default_str();
+  r.simulate_cmd->add_option("--seed", r.simulate_seed, "random seed")->capture_default_str();
+  add_noise_flags(*r.simulate_cmd, r.simulate_noise);
 }
 
 int run_selected(CLI::App& cli) {
@@ -77,6 +149,10 @@ int run_selected(CLI::App& cli) {
   if (r.cspace_cmd->parsed()) return run_cspace(r.cspace, r.cspace_dump, r.cspace_check, r.cspace_check_codes);
   if (r.demo_cmd->parsed()) return run_demo(r.demo_data, r.demo_out);
   if (r.reproduce_cmd->parsed()) return run_reproduce();
+  if (r.validate_cmd->parsed()) return run_validate(r.validate, r.validate_path);
+  if (r.simulate_cmd->parsed()) {
+    return run_simulate(r.simulate, r.simulate_path, r.simulate_noise, r.simulate_runs, r.simulate_seed);
+  }
   return 2;
 }
 

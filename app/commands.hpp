@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "model.hpp"
 
@@ -26,9 +27,26 @@ struct CommonOptions {
   std::string construction = "dilation";
 };
 void add_common_options(CLI::App& sub, CommonOptions& o);
+/// --map, --robot and --cell-size only (verbs that build no model).
+void add_map_robot_options(CLI::App& sub, CommonOptions& o);
 [[nodiscard]] ModelOptions model_options(const CommonOptions& o);
 [[nodiscard]] geometry::Map load_map(const CommonOptions& o);
 
+/// Noise-model overrides from the command line (CONTRACT.md flags).
+struct NoiseFlags {
+  std::optional<double> sigma_d, sigma_drift, sigma_rot;
+  std::optional<std::string> initial_sigma;
+};
+void add_noise_flags(CLI::App& sub, NoiseFlags& f);
+void apply_noise_flags(const NoiseFlags& f, geometry::Odometry& odo);
+/// "a,b,c" into `count` finite numbers; throws InputError("command line", option, ...).
+[[nodiscard]] std::vector<double> split_numbers(const std::string& text, const std::string& option, size_t count);
+/// "x,y,theta" with theta in radians or with a "deg" suffix, wrapped to (-pi, pi].
+[[nodiscard]] geometry::Pose parse_pose(const std::string& text, const std::string& option);
+
+int run_validate(const CommonOptions& o, const std::string& path_file);
+int run_simulate(const CommonOptions& o, const std::string& path_file, const NoiseFlags& flags, uint64_t runs,
+                 uint64_t seed);
 int run_cspace(const CommonOptions& o, const std::string& dump, bool check, uint64_t check_codes);
 int run_reproduce();
 int run_demo(const std::filesystem::path& data, const std::filesystem::path& out_dir);

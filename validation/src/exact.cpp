@@ -282,6 +282,21 @@ bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
   return impl_->region_free(pts);
 }
 
+bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
+  const double turn = cspace::GridFrame::wrap(b.theta - a.theta);
+  return impl_->for_pieces(a.theta, turn, [&](double lo, double hi) {
+    std::vector<Vec2> pts;
+    impl_->enclose_rotation(lo, hi, pts);
+    const size_t n = pts.size();
+    pts.insert(pts.end(), pts.begin(), pts.end());
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Pose& at = i < n ? a : b;
+      pts[i].x += at.x, pts[i].y += at.y;
+    }
+    return impl_->region_free(pts);
+  });
+}
+
 bool ExactWorld::box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const {
   return impl_->for_pieces(theta0, theta1 - theta0, [&](double a, double b) {
     std::vector<Vec2> piece;

@@ -43,6 +43,10 @@ class ExactWorld {
   [[nodiscard]] bool rotation_free(double x, double y, double theta0, double dtheta) const;
   /// Straight drive from a to b at a's heading (the translation sweep).
   [[nodiscard]] bool drive_free(const geometry::Pose& a, const geometry::Pose& b) const;
+  /// A small general motion from a to b (position and heading both change, as one odometry
+  /// step of the noise model does): the hull of the footprint turned through the headings
+  /// between, at a and at b. Conservative: contains the hull of the two footprints.
+  [[nodiscard]] bool step_free(const geometry::Pose& a, const geometry::Pose& b) const;
   /// Every configuration with P in [x0, x1] x [y0, y1] and heading in [theta0, theta1].
   [[nodiscard]] bool box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const;
   /// How many region tests needed the exact kernel so far (the rest were decided in double).

@@ -1,0 +1,42 @@
+// Monte Carlo execution of a path under the odometry noise model of CONTRACT.md (paper
+// section 8.1): the commanded rotations and straight drives are executed open loop from a
+// noisy start, every motion checked exactly against the map.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "mvnplan/geometry/types.hpp"
+#include "mvnplan/validation/exact.hpp"
+
+namespace mvnplan::validation {
+
+struct NoiseModel {
+  double sigma_d = 0;      ///< m per sqrt(m): distance noise of a drive
+  double sigma_drift = 0;  ///< rad per sqrt(m): heading drift of a drive
+  double sigma_rot = 0;    ///< rad per sqrt(rad): heading noise of a rotation
+  std::array<double, 3> initial_sigma{};  ///< x, y (m), theta (rad) at the start and at relocalisations
+  double step = 0.05;  ///< m, the length of one odometry step of a drive (at most 5 cm)
+};
+
+struct MonteCarloReport {
+  uint64_t runs = 0;
+  uint64_t successes = 0;
+  double success_rate = 0;
+  std::array<double, 2> wilson95{};  ///< 95 % Wilson score interval of the success rate
+  /// For each commanded primitive, how many runs first collided there.
+  std::vector<uint64_t> first_collision_at;
+};
+
+/// Runs `runs` executions; run r draws from its own generator seeded by (seed, r), so the
+/// result does not depend on the number of threads. At a pose index listed in `relocalize`
+/// the pose error is drawn afresh from initial_sigma around the nominal pose.
+[[nodiscard]] MonteCarloReport simulate(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
+                                        const std::vector<int>& relocalize, const NoiseModel& noise, uint64_t runs,
+                                        uint64_t seed, unsigned threads = 0);
+
+/// The 95 % Wilson score interval for k successes in n runs.
+[[nodiscard]] std::array<double, 2> wilson_interval(uint64_t successes, uint64_t runs);
+
+}  // namespace mvnplan::validation
