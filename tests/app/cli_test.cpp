@@ -203,3 +203,66 @@ TEST(Cli, BadInputGivesOneLineAndExitTwoAndNoOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+// Random rotate/drive paths in the apartment, valid and not: `mvnplan validate` and the
+// independent Shapely checker must agree on every one.
+TEST(Cli, ValidateAgreesWithTheIndependentChecker) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> ux(1.0, 11.0), uy(1.0, 8.0), ut(-std::numbers::pi, std::numbers::pi),
+      ud(0.1, 2.5);
+  int valid = 0, invalid = 0;
+  for (int k = 0; k < 24; ++k) {
+    double x = ux(rng), y = uy(rng), t = ut(rng);
+    nlohmann::json poses = nlohmann::json::array();
+    poses.push_back({x, y, t});
+    for (int step = 0; step < 4; ++step) {
+      if (step % 2 == 0) {
+        t += ut(rng) / 2;
+        t = std::remainder(t, 2 * std::numbers::pi);
+      } else {
+        const double d = ud(rng) * (k % 2 == 0 ? 0.2 : 1.0);
+        x += d * std::cos(t);
+        y += d * std::sin(t);
+      }
+      poses.push_back({x, y, t});
+    }
+    const nlohmann::json path = {{"format", "mvnplan-path/1"}, {"status", "solved"}, {"poses", poses}};
+    const fs::path p = temp_dir() / ("random" + std::to_string(k) + ".json");
+    write(p, path.dump());
+    const Outcome ours = run("validate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
+                             p.string());
+    ASSERT_TRUE(ours.status == 0 || ours.status == 1) << ours.err;
+    const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+                            "/wheelchair.json --path " + p.string() + " > " + (temp_dir() / "verify.txt").string();
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw));
+    EXPECT_EQ(ours.status, WEXITSTATUS(raw)) << "path " << k << ": ours " << ours.out << " checker "
+                                             << slurp(temp_dir() / "verify.txt");
+    (ours.status == 0 ? valid : invalid)++;
+  }
+  EXPECT_GE(valid, 3);
+  EXPECT_GE(invalid, 3);
+}
+
+TEST(Cli, SimulateIsDeterministicAndBounded) {
+  const fs::path p = temp_dir() / "straight.json";
+  write(p, R"({"format": "mvnplan-path/1", "status": "solved",
+               "poses": [[6.0, 4.0, 0.0], [9.7, 4.0, 0.0], [9.7, 4.0, 1.5707963267948966]]})");
+  const std::string args = "simulate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
+                           p.string() + " --runs 300 --seed 7";
+  const Outcome a = run(args), b = run(args);
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j["runs"], 300);
+  EXPECT_LE(j["wilson95"][0].get<double>(), j["success_rate"].get<double>());
+  EXPECT_GE(j["wilson95"][1].get<double>(), j["success_rate"].get<double>());
+  // Without noise the nominal (valid) path always succeeds.
+  const Outcome quiet = run(args + " --sigma-d 0 --sigma-drift 0 --sigma-rot 0 --initial-sigma 0,0,0");
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(nlohmann::json::parse(quiet.out)["successes"], 300);
+}
+
+}  // namespace

@@ -49,7 +49,8 @@ std::array<double, 2> wilson_interval(uint64_t successes, uint64_t runs) {
   const double denom = 1 + z * z / n;
   const double centre = (p + z * z / (2 * n)) / denom;
   const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 or k = n the interval ends exactly at 0 or 1 (rounding would leave it short).
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == runs ? 1.0 : std::min(1.0, centre + half)};
 }
 
 MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
