@@ -1,1 +1,12 @@
-# bench: see docs/architecture.md
+# mvn_bench: Google Benchmark micro-benchmarks of the MVN core. Inputs are generated with fixed
+# seeds (scenes.hpp); results and the command that reproduces them: docs/performance.md.
+find_package(benchmark REQUIRED)
+add_executable(mvn_bench
+  main.cpp
+  scenes.cpp
+  create_bench.cpp
+  tree_bench.cpp
+  bitmap_bench.cpp
+  fuse_bench.cpp
+)
+target_link_libraries(mvn_bench PRIVATE mvnplan::mvn benchmark::benchmark mvnplan_warnings)

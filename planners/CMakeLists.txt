@@ -1,1 +1,18 @@
-# planners: see docs/architecture.md
+# mvnplan::planners — the planners of paper section 7 on the coded configuration space.
+# No CGAL, OMPL or CLI here: mvn/, cspace/, the standard library and Boost headers only.
+find_package(Boost REQUIRED)
+add_library(mvnplan_planners
+  src/check.cpp
+  src/common.cpp
+  src/engine.cpp
+  src/holonomic.cpp
+  src/model_index.cpp
+  src/mvn.cpp
+  src/region.cpp
+  src/shortcut.cpp
+  src/types.cpp
+)
+add_library(mvnplan::planners ALIAS mvnplan_planners)
+target_include_directories(mvnplan_planners PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(mvnplan_planners PUBLIC mvnplan::cspace PRIVATE mvnplan_warnings Boost::headers)

@@ -1,0 +1,101 @@
+// The planners of paper section 7 on the coded configuration space (cspace::Model).
+//
+// Both search the same structure: a node is a CONFIG code together with a window, the set of
+// points of the code the robot can stand on having come from the start (an exact convex
+// polygon in cell units: the start point, a segment of a face, or a region where the robot
+// rotates into a code of adjacent sectors). Crossing a code, the robot can reach the window
+// projected along the headings the code allows: the image window of section 7.3. Every node
+// therefore stands for motions that can be executed, and both planners return only paths that
+// pass check_path_on_model (checked before returning; a failure would be reported as NoPath
+// with a message, never as a path).
+//
+// - plan_holonomic ("mvn-holonomic", section 7.1): A* over CONFIG codes (Boost.Graph
+//   astar_search_no_init_tree on an implicit graph), neighbours = face-adjacent codes through
+//   MvnTree::neighbours (theta wraps), cost = distance between crossing points. The path turns
+//   toward the next crossing point at every face it crosses.
+// - plan_mvn ("mvn", sections 7.2-7.4): PLANNING(S, G) over image codes stored in a multivalue
+//   tree inside the cell codes, labelled by face; cost evaluated at crossing points (window
+//   middles) with a rotation term; the path is drawn as straight lines through as many
+//   consecutive windows as one heading can cross, so it turns only where it must.
+//
+// docs/planners.md gives the algorithms, the voxel graph both are complete for, and numbers.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mvnplan/cspace/cspace.hpp"
+#include "mvnplan/cspace/frame.hpp"
+#include "mvnplan/planners/check.hpp"
+#include "mvnplan/planners/types.hpp"
+
+namespace mvnplan::planners {
+
+/// Limits shared by both searches.
+struct SearchLimits {
+  /// Stop (NoPath) after this many expansions.
+  std::size_t max_expansions = 5'000'000;
+  /// At most this many windows kept per code (a window contained in a stored one is dropped
+  /// anyway). Bounds the search on pathological models; see PlanStats::capped.
+  std::size_t max_windows_per_code = 64;
+  /// A* ranks nodes by g + heuristic_weight * h. 1 is plain A*; above 1 (weighted A*) the
+  /// search goes straighter to the goal and expands far fewer nodes, paths may be longer.
+  /// Completeness does not depend on it (the search still exhausts the nodes before NoPath).
+  double heuristic_weight = 1.0;
+};
+
+struct HolonomicOptions {
+  SearchLimits limits{};
+  CheckOptions check{};
+};
+
+struct MvnOptions {
+  /// Cost of turning, in cells of path length per radian, added at every crossing point where
+  /// the line through the crossing points bends (section 7.4's cost evaluated at crossing points).
+  double rotation_weight = 2.0;
+  SearchLimits limits{};
+  CheckOptions check{};
+};
+
+/// A parameter of a planner's options, by name (for the command line and the benchmarks).
+struct ParamInfo {
+  std::string name;
+  std::string range;  ///< "lo:hi"
+  std::string help;
+};
+[[nodiscard]] std::vector<ParamInfo> parameters(PlannerKind kind);
+/// Sets a named parameter; false when the name is unknown. Throws std::invalid_argument when
+/// the value is out of range.
+bool set_parameter(MvnOptions& options, std::string_view name, double value);
+bool set_parameter(HolonomicOptions& options, std::string_view name, double value);
+
+/// Paper 7.1. Throws std::invalid_argument on non-finite poses or a frame that does not
+/// match the model.
+[[nodiscard]] PlanResult plan_holonomic(const cspace::Model& model, const cspace::GridFrame& frame,
+                                        const Pose& start, const Pose& goal, const HolonomicOptions& options = {});
+
+/// Paper 7.2-7.4, PLANNING(S, G). Throws like plan_holonomic.
+[[nodiscard]] PlanResult plan_mvn(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
+                                  const Pose& goal, const MvnOptions& options = {});
+
+/// Dispatch by kind with default options.
+[[nodiscard]] PlanResult plan(PlannerKind kind, const cspace::Model& model, const cspace::GridFrame& frame,
+                              const Pose& start, const Pose& goal);
+
+struct ShortcutOptions {
+  CheckOptions check{};
+  /// Longest sub-sequence (in poses) tried at once; 0: the whole path.
+  std::size_t max_span = 0;
+};
+
+/// Optional post-processing (off unless called): replaces sub-sequences poses[i..j] by
+/// "rotate at poses[i] toward poses[j], drive there, rotate to poses[j].theta" whenever
+/// check_path_on_model accepts the replacement and it has fewer poses, then merges
+/// consecutive rotations where the merged rotation passes. Keeps the first and last pose
+/// exactly. Returns the input unchanged when it does not pass the check itself.
+[[nodiscard]] std::vector<Pose> shortcut_path(const cspace::Model& model, const cspace::GridFrame& frame,
+                                              const std::vector<Pose>& poses, const ShortcutOptions& options = {});
+
+}  // namespace mvnplan::planners

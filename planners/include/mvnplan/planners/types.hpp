@@ -1,0 +1,78 @@
+// Poses, statuses and results shared by the planners of paper section 7 (Pruski & Rohmer 1997).
+//
+// Frames and units follow CONTRACT.md: world frame, metres, radians counter-clockwise from +x,
+// headings wrapped to (-pi, pi]. A path is a list of poses; between two consecutive poses the
+// robot does exactly one of: rotate in place (same x, y; by the wrapped difference of the
+// headings) or drive straight forward along its heading (same heading, positive distance).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mvnplan::planners {
+
+/// A robot pose: the reference point P at (x, y) in metres, heading theta in radians.
+struct Pose {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+  friend bool operator==(const Pose&, const Pose&) = default;
+};
+
+/// The outcome of a planning query (a planning outcome, not an error: see STYLE.md habit 6).
+enum class PlanStatus {
+  Solved,        ///< `poses` is a path from the start to the goal that passes check_path_on_model
+  NoPath,        ///< no path was found (or, never expected, the final model check failed: see message)
+  StartInvalid,  ///< the start configuration is not inside CONFIG
+  GoalInvalid,   ///< the goal configuration is not inside CONFIG
+};
+[[nodiscard]] const char* to_string(PlanStatus status);
+
+struct StageTime {
+  std::string stage;
+  double ms = 0.0;
+};
+
+/// What a query did and what the path it returned looks like.
+struct PlanStats {
+  std::string planner;            ///< "mvn" or "mvn-holonomic"
+  double time_ms = 0.0;           ///< the whole query
+  std::vector<StageTime> stages;  ///< "locate", "search", "realise" (drawing and the model check)
+  std::size_t expanded = 0;       ///< search nodes (window states) taken from the open list
+  std::size_t generated = 0;      ///< search nodes created
+  std::size_t pruned = 0;         ///< candidate nodes dropped because a stored one contains them
+  std::size_t capped = 0;         ///< candidate nodes dropped by max_windows_per_code
+  std::size_t reopened = 0;       ///< closed nodes put back in the open list (mvn)
+  std::size_t codes_visited = 0;  ///< distinct CONFIG codes that held a node
+  std::size_t image_codes = 0;    ///< image codes stored in the image tree (mvn, paper 7.3)
+  std::size_t corridor_codes = 0; ///< codes on the path found by the search
+  std::size_t rotations = 0;      ///< turns: maximal runs of consecutive rotation steps
+  double rotation_rad = 0.0;      ///< sum of |rotation| over all rotation steps
+  double length_m = 0.0;          ///< total driven distance
+  std::size_t drives = 0;         ///< straight drive steps
+  bool drawing_fallback = false;  ///< mvn: the straight drawing failed, the waypoint drawing was used
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::NoPath;
+  std::vector<Pose> poses;  ///< CONTRACT path; empty unless Solved
+  PlanStats stats;
+  std::string message;
+  [[nodiscard]] bool solved() const { return status == PlanStatus::Solved; }
+};
+
+/// The planners by their command-line names (CONTRACT.md `--planner`).
+enum class PlannerKind {
+  Mvn,           ///< "mvn": paper 7.2-7.4, image windows, few rotations
+  MvnHolonomic,  ///< "mvn-holonomic": paper 7.1, A* over CONFIG codes, a turn at every crossing
+};
+[[nodiscard]] const char* planner_name(PlannerKind kind);
+[[nodiscard]] std::optional<PlannerKind> planner_from_name(std::string_view name);
+
+/// Statistics of a path: turns, total rotation, driven length, drives (fills those fields).
+void measure_path(const std::vector<Pose>& poses, PlanStats& stats);
+
+}  // namespace mvnplan::planners

@@ -1,0 +1,44 @@
+// Internal: what both planners do before and after their search.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine.hpp"
+#include "model_index.hpp"
+#include "mvnplan/planners/planners.hpp"
+
+namespace mvnplan::planners::detail {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(PlanStats& stats) : stats_(stats), begin_(Clock::now()), last_(begin_) {}
+  void lap(const char* stage) {
+    const auto now = Clock::now();
+    stats_.stages.push_back({stage, std::chrono::duration<double, std::milli>(now - last_).count()});
+    last_ = now;
+  }
+  void total() { stats_.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - begin_).count(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  PlanStats& stats_;
+  Clock::time_point begin_, last_;
+};
+
+/// Throws std::invalid_argument on non-finite poses.
+void require_finite(const Pose& start, const Pose& goal);
+
+/// Start / goal validity and the codes holding them. Returns a finished result when the start or
+/// the goal is not in CONFIG.
+std::optional<PlanResult> locate(const ModelIndex& idx, Engine& engine, const Pose& start, const Pose& goal,
+                                 const CheckOptions& check, PlanResult& result, std::vector<uint32_t>& start_codes);
+
+/// Draws the chain, checks it on the model and fills the result (Solved, or NoPath with the
+/// reason when drawing or the check fails: a bug, never an invalid path).
+void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawing, const cspace::Model& model,
+            const cspace::GridFrame& frame, const CheckOptions& check, PlanResult& result, Stopwatch& clock);
+
+}  // namespace mvnplan::planners::detail

@@ -1,0 +1,275 @@
+// Paper section 7.1: "The multivalue tree (MCT) is used as a research tree. The A* algorithm
+// allows to determine the sequence of MVN from a MVN including the source configuration to the
+// MVN including the goal configuration."
+//
+// Boost.Graph's A* (astar_search_no_init_tree) runs on an implicit graph whose vertices are the
+// search nodes (code, window) of engine.hpp, created when A* first asks for a vertex's out-edges:
+// one per face-adjacent code (MvnTree::neighbours, theta wrapping) that the window's image
+// reaches. A virtual root joins the codes holding the start configuration. Edge weight: the
+// distance between crossing points (window middles); heuristic: straight-line distance from the
+// crossing point to the goal. The corridor is then drawn as in 7.1's holonomic reading: at every
+// window the robot stops, turns toward the next crossing point (the reachable point of the next
+// window nearest to it), and drives.
+#include <boost/graph/astar_search.hpp>
+#include <boost/graph/graph_traits.hpp>
+#include <boost/property_map/property_map.hpp>
+#include <functional>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "common.hpp"
+#include "mvnplan/planners/planners.hpp"
+
+namespace mvnplan::planners::detail {
+
+/// The implicit graph of search nodes.
+class WindowGraph {
+ public:
+  using Edge = std::pair<uint32_t, uint32_t>;
+
+  WindowGraph(Engine& engine, const SearchLimits& limits, PlanStats& stats)
+      : engine_(engine), limits_(limits), stats_(stats) {
+    nodes_.emplace_back();  // vertex 0: the virtual root (the start point)
+    nodes_[0].window = {engine.start_point()};
+    nodes_[0].crossing = engine.start_point();
+    edges_.emplace_back();
+    ready_.push_back(true);
+  }
+
+  void add_start(uint32_t code) {
+    const uint32_t id = make(code, engine_.start_window(code), Entry::Start, 0);
+    edges_[0].push_back({0, id});
+  }
+
+  const std::vector<Edge>& out(uint32_t v) {
+    if (!ready_[v]) expand(v);
+    return edges_[v];
+  }
+  [[nodiscard]] const Node& node(uint32_t v) const { return nodes_[v]; }
+  Node& node(uint32_t v) { return nodes_[v]; }
+  [[nodiscard]] double step(uint32_t v) const { return steps_[v]; }
+  [[nodiscard]] size_t size() const { return nodes_.size(); }
+  [[nodiscard]] double h(uint32_t v) const { return norm(nodes_[v].crossing - engine_.goal_point()); }
+
+ private:
+  uint32_t make(uint32_t code, Region window, Entry entry, uint32_t parent) {
+    Node n;
+    n.code = code;
+    n.window = std::move(window);
+    n.crossing = n.window.size() == 2 ? 0.5 * (n.window[0] + n.window[1]) : centroid(n.window);
+    n.entry = entry;
+    n.parent = parent;
+    n.g = std::numeric_limits<double>::infinity();
+    n.f = n.g;
+    const auto id = static_cast<uint32_t>(nodes_.size());
+    steps_.resize(id + 1, 0.0);
+    steps_[id] = parent == 0 ? 0.0 : norm(n.crossing - nodes_[parent].crossing);
+    auto& list = by_code_[code];
+    if (list.empty()) ++stats_.codes_visited;
+    list.push_back(id);
+    nodes_.push_back(std::move(n));
+    edges_.emplace_back();
+    ready_.push_back(false);
+    ++stats_.generated;
+    return id;
+  }
+
+  void expand(uint32_t v) {
+    ready_[v] = true;
+    engine_.children(nodes_[v].code, nodes_[v].window, scratch_);
+    for (Candidate& c : scratch_) {
+      auto& list = by_code_[c.code];
+      bool dominated = false;
+      for (uint32_t other : list) {
+        if (contains(nodes_[other].window, c.window, 1e-9)) {
+          dominated = true;
+          break;
+        }
+      }
+      if (dominated) {
+        ++stats_.pruned;
+        continue;
+      }
+      if (list.size() >= limits_.max_windows_per_code) {
+        ++stats_.capped;
+        continue;
+      }
+      const uint32_t id = make(c.code, std::move(c.window), c.entry, v);
+      edges_[v].push_back({v, id});
+    }
+  }
+
+  Engine& engine_;
+  SearchLimits limits_;
+  PlanStats& stats_;
+  std::vector<Node> nodes_;
+  std::vector<double> steps_{0.0};
+  std::vector<std::vector<Edge>> edges_;
+  std::vector<bool> ready_;
+  std::unordered_map<uint32_t, std::vector<uint32_t>> by_code_;
+  std::vector<Candidate> scratch_;
+};
+
+// Boost.Graph free functions (found by argument-dependent lookup).
+inline std::pair<std::vector<WindowGraph::Edge>::const_iterator, std::vector<WindowGraph::Edge>::const_iterator>
+out_edges(uint32_t v, const WindowGraph& g) {
+  const auto& e = const_cast<WindowGraph&>(g).out(v);
+  return {e.begin(), e.end()};
+}
+inline uint32_t source(const WindowGraph::Edge& e, const WindowGraph&) { return e.first; }
+inline uint32_t target(const WindowGraph::Edge& e, const WindowGraph&) { return e.second; }
+inline size_t out_degree(uint32_t v, const WindowGraph& g) { return const_cast<WindowGraph&>(g).out(v).size(); }
+
+// Property maps over the node table (which grows while A* runs, hence no iterator maps).
+struct DistanceMap {
+  WindowGraph* g;
+};
+struct RankMap {
+  WindowGraph* g;
+};
+struct ParentMap {
+  WindowGraph* g;
+};
+struct WeightMap {
+  const WindowGraph* g;
+};
+inline double get(const DistanceMap& m, uint32_t v) { return m.g->node(v).g; }
+inline void put(const DistanceMap& m, uint32_t v, double d) { m.g->node(v).g = d; }
+inline double get(const RankMap& m, uint32_t v) { return m.g->node(v).f; }
+inline void put(const RankMap& m, uint32_t v, double d) { m.g->node(v).f = d; }
+inline uint32_t get(const ParentMap& m, uint32_t v) { return m.g->node(v).parent; }
+inline void put(const ParentMap& m, uint32_t v, uint32_t p) { m.g->node(v).parent = p; }
+inline double get(const WeightMap& m, const WindowGraph::Edge& e) { return m.g->step(e.second); }
+
+}  // namespace mvnplan::planners::detail
+
+namespace boost {
+template <>
+struct graph_traits<mvnplan::planners::detail::WindowGraph> {
+  using vertex_descriptor = uint32_t;
+  using edge_descriptor = mvnplan::planners::detail::WindowGraph::Edge;
+  using out_edge_iterator = std::vector<edge_descriptor>::const_iterator;
+  using directed_category = directed_tag;
+  using edge_parallel_category = allow_parallel_edge_tag;
+  struct traversal_category : incidence_graph_tag {};
+  using degree_size_type = size_t;
+  using vertices_size_type = size_t;
+  using edges_size_type = size_t;
+  static vertex_descriptor null_vertex() { return 0xFFFFFFFFu; }
+};
+template <>
+struct property_traits<mvnplan::planners::detail::DistanceMap> {
+  using key_type = uint32_t;
+  using value_type = double;
+  using reference = double;
+  using category = read_write_property_map_tag;
+};
+template <>
+struct property_traits<mvnplan::planners::detail::RankMap> : property_traits<mvnplan::planners::detail::DistanceMap> {
+};
+template <>
+struct property_traits<mvnplan::planners::detail::ParentMap> {
+  using key_type = uint32_t;
+  using value_type = uint32_t;
+  using reference = uint32_t;
+  using category = read_write_property_map_tag;
+};
+template <>
+struct property_traits<mvnplan::planners::detail::WeightMap> {
+  using key_type = mvnplan::planners::detail::WindowGraph::Edge;
+  using value_type = double;
+  using reference = double;
+  using category = readable_property_map_tag;
+};
+}  // namespace boost
+
+namespace mvnplan::planners {
+namespace {
+
+using namespace detail;
+
+struct Found {
+  uint32_t vertex;
+};
+struct OutOfBudget {};
+
+class Heuristic : public boost::astar_heuristic<WindowGraph, double> {
+ public:
+  Heuristic(const WindowGraph& g, double weight) : g_(&g), weight_(weight) {}
+  double operator()(uint32_t v) const { return v == 0 ? 0.0 : weight_ * g_->h(v); }
+
+ private:
+  const WindowGraph* g_;
+  double weight_;
+};
+
+class GoalVisitor : public boost::default_astar_visitor {
+ public:
+  GoalVisitor(Engine& engine, WindowGraph& graph, const SearchLimits& limits, PlanStats& stats)
+      : engine_(&engine), graph_(&graph), limits_(limits), stats_(&stats) {}
+  void examine_vertex(uint32_t v, const WindowGraph&) {
+    if (v == 0) return;
+    ++stats_->expanded;
+    const Node& n = graph_->node(v);
+    if (engine_->meets_goal(n.code, n.window)) throw Found{v};
+    if (stats_->expanded >= limits_.max_expansions) throw OutOfBudget{};
+  }
+
+ private:
+  Engine* engine_;
+  WindowGraph* graph_;
+  SearchLimits limits_;
+  PlanStats* stats_;
+};
+
+}  // namespace
+
+PlanResult plan_holonomic(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
+                          const Pose& goal, const HolonomicOptions& options) {
+  require_finite(start, goal);
+  const ModelIndex idx(model, frame);
+  PlanResult result;
+  result.stats.planner = planner_name(PlannerKind::MvnHolonomic);
+  Stopwatch clock(result.stats);
+  Engine engine(idx, start, goal, options.check);
+  std::vector<uint32_t> start_codes;
+  if (auto early = locate(idx, engine, start, goal, options.check, result, start_codes)) {
+    clock.lap("locate");
+    clock.total();
+    return *early;
+  }
+  clock.lap("locate");
+
+  WindowGraph graph(engine, options.limits, result.stats);
+  for (uint32_t c : start_codes) graph.add_start(c);
+  graph.node(0).g = 0;
+  graph.node(0).f = 0;
+  std::optional<uint32_t> found;
+  bool budget = false;
+  try {
+    boost::astar_search_no_init_tree(graph, uint32_t{0}, Heuristic(graph, options.limits.heuristic_weight),
+                                     GoalVisitor(engine, graph, options.limits, result.stats), ParentMap{&graph},
+                                     RankMap{&graph}, DistanceMap{&graph}, WeightMap{&graph}, std::less<double>(),
+                                     std::plus<double>(), std::numeric_limits<double>::infinity(), 0.0);
+  } catch (const Found& f) {
+    found = f.vertex;
+  } catch (const OutOfBudget&) {
+    budget = true;
+  }
+  clock.lap("search");
+  if (!found) {
+    result.status = PlanStatus::NoPath;
+    result.message = budget ? "no path found within max_expansions" : "no path: the search space is exhausted";
+    clock.total();
+    return result;
+  }
+  std::vector<const Node*> chain;
+  for (uint32_t v = *found; v != 0; v = graph.node(v).parent) chain.push_back(&graph.node(v));
+  std::reverse(chain.begin(), chain.end());
+  finish(engine, chain, Drawing::Waypoints, model, frame, options.check, result, clock);
+  clock.total();
+  return result;
+}
+
+}  // namespace mvnplan::planners

@@ -1,0 +1,97 @@
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "mvnplan/cspace/frame.hpp"
+#include "mvnplan/planners/planners.hpp"
+
+namespace mvnplan::planners {
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Solved: return "solved";
+    case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::StartInvalid: return "start_invalid";
+    case PlanStatus::GoalInvalid: return "goal_invalid";
+  }
+  return "?";
+}
+
+const char* planner_name(PlannerKind kind) { return kind == PlannerKind::Mvn ? "mvn" : "mvn-holonomic"; }
+
+std::optional<PlannerKind> planner_from_name(std::string_view name) {
+  if (name == "mvn") return PlannerKind::Mvn;
+  if (name == "mvn-holonomic") return PlannerKind::MvnHolonomic;
+  return std::nullopt;
+}
+
+void measure_path(const std::vector<Pose>& poses, PlanStats& stats) {
+  stats.rotations = 0;
+  stats.rotation_rad = 0;
+  stats.length_m = 0;
+  stats.drives = 0;
+  bool turning = false;
+  for (size_t k = 0; k + 1 < poses.size(); ++k) {
+    const Pose& a = poses[k];
+    const Pose& b = poses[k + 1];
+    if (classify_motion(a, b) == MotionKind::Rotation) {
+      const double d = std::abs(cspace::GridFrame::wrap(b.theta - a.theta));
+      stats.rotation_rad += d;
+      if (d > 0 && !turning) ++stats.rotations;
+      turning = turning || d > 0;
+    } else {
+      stats.length_m += std::hypot(b.x - a.x, b.y - a.y);
+      ++stats.drives;
+      turning = false;
+    }
+  }
+}
+
+std::vector<ParamInfo> parameters(PlannerKind kind) {
+  std::vector<ParamInfo> out;
+  if (kind == PlannerKind::Mvn) {
+    out.push_back({"rotation_weight", "0:1e6", "cost of turning at a crossing point, cells of length per radian"});
+  }
+  out.push_back({"max_expansions", "1:1e12", "search nodes expanded before giving up (NoPath)"});
+  out.push_back({"max_windows_per_code", "1:1e9", "windows kept per CONFIG code"});
+  out.push_back({"heuristic_weight", "1:100", "A* ranks nodes by g + heuristic_weight * h (weighted A* above 1)"});
+  return out;
+}
+
+namespace {
+bool set_limit(SearchLimits& limits, std::string_view name, double value) {
+  if (name == "heuristic_weight") {
+    if (!(value >= 1) || !(value <= 100)) throw std::invalid_argument("planners: heuristic_weight must be in [1, 100]");
+    limits.heuristic_weight = value;
+    return true;
+  }
+  if (name != "max_expansions" && name != "max_windows_per_code") return false;
+  if (!(value >= 1) || !std::isfinite(value) || value > 1e12) {
+    throw std::invalid_argument("planners: " + std::string(name) + " must be at least 1");
+  }
+  (name == "max_expansions" ? limits.max_expansions : limits.max_windows_per_code) = static_cast<size_t>(value);
+  return true;
+}
+}  // namespace
+
+bool set_parameter(MvnOptions& options, std::string_view name, double value) {
+  if (name == "rotation_weight") {
+    if (!(value >= 0) || !std::isfinite(value)) {
+      throw std::invalid_argument("planners: rotation_weight must be a finite number >= 0");
+    }
+    options.rotation_weight = value;
+    return true;
+  }
+  return set_limit(options.limits, name, value);
+}
+
+bool set_parameter(HolonomicOptions& options, std::string_view name, double value) {
+  return set_limit(options.limits, name, value);
+}
+
+PlanResult plan(PlannerKind kind, const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
+                const Pose& goal) {
+  return kind == PlannerKind::Mvn ? plan_mvn(model, frame, start, goal) : plan_holonomic(model, frame, start, goal);
+}
+
+}  // namespace mvnplan::planners
