@@ -298,13 +298,19 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
 }
 
 bool ExactWorld::box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const {
+  return region_free({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, theta0, theta1);
+}
+
+bool ExactWorld::region_free(const std::vector<Vec2>& positions, double theta0, double theta1) const {
+  // The region is positions (+) the footprint turned through each piece: the hull of the
+  // pairwise sums of the vertices.
   return impl_->for_pieces(theta0, theta1 - theta0, [&](double a, double b) {
     std::vector<Vec2> piece;
     impl_->enclose_rotation(a, b, piece);
     std::vector<Vec2> pts;
-    pts.reserve(4 * piece.size());
+    pts.reserve(positions.size() * piece.size());
     for (const Vec2& v : piece) {
-      for (Vec2 c : {Vec2{x0, y0}, Vec2{x1, y0}, Vec2{x1, y1}, Vec2{x0, y1}}) pts.push_back({v.x + c.x, v.y + c.y});
+      for (const Vec2& c : positions) pts.push_back({v.x + c.x, v.y + c.y});
     }
     return impl_->region_free(pts);
   });

@@ -49,6 +49,9 @@ class ExactWorld {
   [[nodiscard]] bool step_free(const geometry::Pose& a, const geometry::Pose& b) const;
   /// Every configuration with P in [x0, x1] x [y0, y1] and heading in [theta0, theta1].
   [[nodiscard]] bool box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const;
+  /// Every configuration with P anywhere in the convex polygon `positions` and heading in
+  /// [theta0, theta1] (a track of section 8.2 with its heading spread).
+  [[nodiscard]] bool region_free(const std::vector<geometry::Vec2>& positions, double theta0, double theta1) const;
   /// How many region tests needed the exact kernel so far (the rest were decided in double).
   [[nodiscard]] uint64_t exact_fallbacks() const;
 
