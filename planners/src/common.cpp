@@ -1,8 +1,6 @@
 #include "common.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 
 namespace mvnplan::planners::detail {
@@ -51,18 +49,6 @@ void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawi
       continue;
     }
     const PathCheck verdict = check_path_on_model(model, frame, *poses, check);
-    if (!verdict && std::getenv("MVNPLAN_DEBUG")) {
-      for (size_t j = 0; j < chain.size(); ++j) {
-        const CodeInfo& ci = engine.info(chain[j]->code);
-        std::fprintf(stderr, "chain %zu code %u rect [%g %g %g %g] arc [%g %g] entry %d window", j, chain[j]->code,
-                     ci.rect.x0, ci.rect.y0, ci.rect.x1, ci.rect.y1, ci.arc.lo, ci.arc.hi(),
-                     static_cast<int>(chain[j]->entry));
-        for (V2 p : chain[j]->window) std::fprintf(stderr, " (%g %g)", p.x, p.y);
-        std::fprintf(stderr, "\n");
-      }
-      const ModelIndex& idx = engine.index();
-      for (const Pose& p : *poses) std::fprintf(stderr, "pose %.12g %.12g %.12g\n", idx.u_of(p.x), idx.v_of(p.y), p.theta);
-    }
     if (!verdict) {
       problems += (problems.empty() ? "" : "; ") + std::string("model check failed: ") + verdict.reason;
       continue;

@@ -1,8 +1,6 @@
 #include "engine.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 
 namespace mvnplan::planners::detail {
@@ -273,17 +271,6 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
     }
   }
   if (!failed) rotate(info(code[k]).arc, wrap(goal_.theta));
-  if ((failed && std::getenv("MVNPLAN_DEBUG")) || std::getenv("MVNPLAN_DEBUG2")) {
-    for (size_t j = 0; j <= k; ++j) {
-      const CodeInfo& ci = info(code[j]);
-      std::fprintf(stderr, "chain %zu code %u rect [%g %g %g %g] arc [%g %g] entry %d window", j, code[j], ci.rect.x0,
-                   ci.rect.y0, ci.rect.x1, ci.rect.y1, ci.arc.lo, ci.arc.hi(), static_cast<int>(chain[j]->entry));
-      for (V2 p : w[j]) std::fprintf(stderr, " (%g %g)", p.x, p.y);
-      std::fprintf(stderr, "\n");
-    }
-    std::fprintf(stderr, "start %g %g %g goal %g %g %g acts %zu\n", ps_.x, ps_.y, start_.theta, pg_.x, pg_.y, goal_.theta, acts.size());
-    for (const auto& a : acts) std::fprintf(stderr, "  act drive %d delta %.12g to %.12g %.12g\n", a.drive, a.delta, a.to.x, a.to.y);
-  }
   if (failed) return std::nullopt;
 
   // Actions -> CONTRACT poses in world units; consecutive rotations merged, split below pi.

@@ -20,6 +20,7 @@ struct Tally {
   double ms[2] = {0, 0};
   int both = 0;
   int fallbacks = 0;
+  size_t capped = 0;
 };
 
 struct Scene {
@@ -46,6 +47,7 @@ void run_queries(const Scene& scene, const cspace::GridFrame& frame, std::mt1993
       const PlanResult r = p == 0 ? plan_mvn(model, frame, start, goal) : plan_holonomic(model, frame, start, goal);
       const std::string who = what + (p == 0 ? " mvn" : " mvn-holonomic") + ": " + r.message;
       tally.ms[p] += r.stats.time_ms;
+      tally.capped += r.stats.capped;
       if (!start_ok) {
         EXPECT_EQ(r.status, PlanStatus::StartInvalid) << who;
         continue;
@@ -96,10 +98,10 @@ void run_queries(const Scene& scene, const cspace::GridFrame& frame, std::mt1993
 void report(const char* name, const Tally& t) {
   std::printf("[ %s ] %d queries, %d solved by mvn; %d in S but not R (%d of them solved); "
               "turns per path where both solved (%d): mvn %.2f, mvn-holonomic %.2f; mean ms: mvn %.3f, holonomic %.3f; "
-              "drawing fallbacks %d\n",
+              "drawing fallbacks %d; windows capped %zu\n",
               name, t.queries, t.solved, t.gap, t.gap_solved, t.both, t.both ? double(t.turns[0]) / t.both : 0.0,
               t.both ? double(t.turns[1]) / t.both : 0.0, t.queries ? t.ms[0] / t.queries : 0.0,
-              t.queries ? t.ms[1] / t.queries : 0.0, t.fallbacks);
+              t.queries ? t.ms[1] / t.queries : 0.0, t.fallbacks, t.capped);
 }
 
 TEST(planners_plan, RandomModelsCompleteForRAndWithinS) {
