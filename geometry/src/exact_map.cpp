@@ -158,7 +158,8 @@ Map build_polygon_map(std::string source, std::string name, const Bounds& bounds
     Polygon& poly = obstacles[k];
     const std::string place = "obstacles[" + std::to_string(k) + "]";
     const std::size_t n = poly.size();
-    if (n < 3) throw InputError(source, place, "a polygon needs at least 3 vertices, got " + std::to_string(n));
+    if (n < 3)
+      throw InputError(source, place, "a polygon needs at least 3 vertices, got " + std::to_string(n));
     for (std::size_t v = 0; v < n; ++v) {
       if (!std::isfinite(poly[v].x) || !std::isfinite(poly[v].y)) {
         throw InputError(source, place + "[" + std::to_string(v) + "]", "coordinates must be finite");
@@ -453,7 +454,7 @@ void rasterize_polygon(const std::vector<Uv>& pts, I64 jlo, I64 jhi, Marker& mar
       x = j == jb ? b->u : x_at(j + 1);  // top of row j's piece
       const I64 f2 = floor_clamped(x, lo, hi);
       const I64 c2 = ceil_clamped(x, lo, hi);
-      mark.row(j, std::min(f, f2), std::max(c, c2));
+      mark.row(j, std::min(f, f2), std::max(c, c2) - 1);
       f = f2;
       c = c2;
     }

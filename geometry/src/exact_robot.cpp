@@ -202,7 +202,7 @@ SectorMask robot_sector_mask(const Robot& robot, int s, int n, double resolution
     }
     if (best_lo == nullptr) throw std::logic_error("robot_sector_mask: empty strip");
     const I64 a_lo = floor_clamped(*best_lo - FT(1), kLo, kHi) + 1;
-    const I64 a_hi = floor_clamped(*best_hi + FT(1), kLo, kHi);
+    const I64 a_hi = ceil_clamped(*best_hi + FT(1), kLo, kHi) - 1;
     mask.rows.push_back({static_cast<int>(a_lo), static_cast<int>(a_hi)});
   }
   return mask;
