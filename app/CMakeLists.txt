@@ -7,6 +7,7 @@ add_executable(mvnplan
   cmd_check.cpp
   cmd_cspace.cpp
   cmd_demo.cpp
+  cmd_plan.cpp
   cmd_reproduce.cpp
   model.cpp
   output.cpp
@@ -15,5 +16,5 @@ add_executable(mvnplan
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mvnplan PRIVATE MVNPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_link_libraries(mvnplan PRIVATE mvnplan::cspace mvnplan::geometry mvnplan::validation CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(mvnplan PRIVATE mvnplan::planners mvnplan::cspace mvnplan::geometry mvnplan::validation CLI11::CLI11 nlohmann_json::nlohmann_json
                       mvnplan_warnings)

@@ -26,6 +26,8 @@ struct Registry {
   uint64_t simulate_runs = 1000;
   uint64_t simulate_seed = 1;
   CLI::App* simulate_cmd = nullptr;
+  PlanOptions plan;
+  CLI::App* plan_cmd = nullptr;
 };
 
 Registry& registry() {
@@ -131,6 +133,20 @@ void register_commands(CLI::App& cli) {
 
   r.reproduce_cmd = cli.add_subcommand("reproduce", "print the paper's figures rebuilt (Markdown)");
 
+  r.plan_cmd = cli.add_subcommand("plan", "plan a path from start to goal (mvnplan-path/1)");
+  add_common_options(*r.plan_cmd, r.plan.common);
+  r.plan_cmd->add_option("--start", r.plan.start, "start pose x,y,theta (theta in rad, or with a deg suffix)")->required();
+  r.plan_cmd->add_option("--goal", r.plan.goal, "goal pose x,y,theta")->required();
+  r.plan_cmd->add_option("--out", r.plan.out, "path file to write (mvnplan-path/1)")->required();
+  r.plan_cmd->add_option("--planner", r.plan.planner, "mvn (section 7.2-7.4), mvn-holonomic (7.1), mvn-robust (8)")
+      ->capture_default_str();
+  r.plan_cmd->add_option("--svg", r.plan.svg, "write a picture of the map, the cells used and the path");
+  r.plan_cmd->add_flag("--shortcut", r.plan.shortcut, "post-process: shortcut the path (keeps it exactly collision-free)");
+  r.plan_cmd->add_option("--param", r.plan.raw_params, "planner parameter name=value (repeatable)");
+  r.plan_cmd->add_option("--probability", r.plan.probability, "mvn-robust: whole-path success probability")
+      ->capture_default_str();
+  add_noise_flags(*r.plan_cmd, r.plan.noise);
+
   r.validate_cmd = cli.add_subcommand("validate", "exact check of a path: every rotation and drive against the map");
   add_map_robot_options(*r.validate_cmd, r.validate);
   r.validate_cmd->add_option("--path", r.validate_path, "path file (mvnplan-path/1)")->required();
@@ -150,6 +166,17 @@ int run_selected(CLI::App& cli) {
   if (r.demo_cmd->parsed()) return run_demo(r.demo_data, r.demo_out);
   if (r.reproduce_cmd->parsed()) return run_reproduce();
   if (r.validate_cmd->parsed()) return run_validate(r.validate, r.validate_path);
+  if (r.plan_cmd->parsed()) {
+    for (const auto& raw : r.plan.raw_params) {
+      const auto eq = raw.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw geometry::InputError("command line", "--param", "expected name=value, got '" + raw + "'");
+      }
+      const auto v = split_numbers(raw.substr(eq + 1), "--param " + raw.substr(0, eq), 1);
+      r.plan.params.emplace_back(raw.substr(0, eq), v[0]);
+    }
+    return run_plan(r.plan);
+  }
   if (r.simulate_cmd->parsed()) {
     return run_simulate(r.simulate, r.simulate_path, r.simulate_noise, r.simulate_runs, r.simulate_seed);
   }

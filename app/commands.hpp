@@ -44,6 +44,17 @@ void apply_noise_flags(const NoiseFlags& f, geometry::Odometry& odo);
 /// "x,y,theta" with theta in radians or with a "deg" suffix, wrapped to (-pi, pi].
 [[nodiscard]] geometry::Pose parse_pose(const std::string& text, const std::string& option);
 
+struct PlanOptions {
+  CommonOptions common;
+  std::string start, goal, out, svg, planner = "mvn";
+  bool shortcut = false;
+  std::vector<std::pair<std::string, double>> params;
+  std::vector<std::string> raw_params;
+  NoiseFlags noise;
+  double probability = 0.9;
+};
+int run_plan(const PlanOptions& o);
+
 int run_validate(const CommonOptions& o, const std::string& path_file);
 int run_simulate(const CommonOptions& o, const std::string& path_file, const NoiseFlags& flags, uint64_t runs,
                  uint64_t seed);
