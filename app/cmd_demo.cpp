@@ -3,9 +3,13 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <numbers>
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "mvnplan/planners/planners.hpp"
+#include "mvnplan/validation/exact.hpp"
+#include "path_io.hpp"
 #include "report.hpp"
 
 namespace mvnplan::app {
@@ -122,9 +126,37 @@ int run_demo(const std::filesystem::path& data, const std::filesystem::path& out
     const auto name = out_dir / ("demo_cspace_sector" + std::to_string(s) + ".svg");
     write_file_atomically(name, slice.str());
   }
+
+  // 3. A path (section 7): from the kitchen, through the 0.95 m door, into the bedroom.
+  const geometry::Pose start{1.5, 3.5, 0.0}, goal{3.5, 7.0, std::numbers::pi};
+  const auto result = planners::plan_mvn(built.model, built.frame, {start.x, start.y, start.theta},
+                                         {goal.x, goal.y, goal.theta});
+  PathDoc doc;
+  doc.status = result.solved() ? "solved" : "no_path";
+  for (const auto& p : result.poses) doc.poses.push_back({p.x, p.y, p.theta});
+  doc.stats["planner"] = result.stats.planner;
+  doc.stats["time_ms"] = result.stats.time_ms;
+  doc.stats["expanded"] = result.stats.expanded;
+  doc.stats["rotations"] = result.stats.rotations;
+  doc.stats["length_m"] = result.stats.length_m;
+  write_file_atomically(out_dir / "demo_path.json", path_json(doc));
+  Svg plan_svg(map.bounds());
+  draw_plan(plan_svg, map, robot, built, doc.poses, start, goal);
+  plan_svg.caption("planner mvn (section 7): " + doc.status + ", " + std::to_string(result.stats.rotations) +
+                   " rotations, " + fixed(result.stats.length_m, 2) + " m, " + fixed(result.stats.time_ms, 1) + " ms");
+  write_file_atomically(out_dir / "demo_path.svg", plan_svg.str());
+  std::cout << "  path kitchen -> bedroom (mvn): " << doc.status << ", " << result.poses.size() << " poses, "
+            << result.stats.rotations << " rotations, " << fixed(result.stats.length_m, 2) << " m, planned in "
+            << fixed(result.stats.time_ms, 1) << " ms\n";
+  if (result.solved()) {
+    const validation::ExactWorld world(map, robot);
+    const auto check = validation::check_path(world, doc.poses);
+    std::cout << "  exact check (CGAL): " << (check.valid ? "collision-free" : "COLLIDES: " + check.problem) << "\n";
+  }
   std::cout << "  wrote " << codes_path.string() << ", " << (out_dir / "demo_cspace.json").string() << ", "
-            << (out_dir / "demo_cspace_sector0.svg").string() << "\n";
-  return 0;
+            << (out_dir / "demo_cspace_sector0.svg").string() << ", " << (out_dir / "demo_path.json").string() << ", "
+            << (out_dir / "demo_path.svg").string() << "\n";
+  return result.solved() ? 0 : 3;
 }
 
 }  // namespace mvnplan::app

@@ -19,4 +19,9 @@ void draw_map(Svg& svg, const geometry::Map& map);
 /// The outline of a code's x-y rectangle in world units.
 void draw_code_xy(Svg& svg, const cspace::GridFrame& frame, const mvn::Code& code, const std::string& style);
 
+/// The free cells of the slices the path's headings lie in, the map, start and goal
+/// footprints, the path and its headings.
+void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const BuiltModel& built,
+               const std::vector<geometry::Pose>& poses, const geometry::Pose& start, const geometry::Pose& goal);
+
 }  // namespace mvnplan::app
