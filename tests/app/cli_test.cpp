@@ -266,3 +266,68 @@ TEST(Cli, SimulateIsDeterministicAndBounded) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, PlanWritesAPathBothCheckersAccept) {
+  for (const char* planner : {"mvn", "mvn-holonomic"}) {
+    const fs::path out = temp_dir() / (std::string("plan_") + planner + ".json");
+    const fs::path svg = temp_dir() / (std::string("plan_") + planner + ".svg");
+    const Outcome r = run("plan --map " + kData + "/apartment.json --robot " + kData +
+                          "/wheelchair.json --start 1.5,3.5,0 --goal 3.5,7.0,180deg --planner " + planner + " --out " +
+                          out.string() + " --svg " + svg.string() + " --angles 32");
+    ASSERT_EQ(r.status, 0) << planner << ": " << r.err;
+    const auto path = nlohmann::json::parse(slurp(out));
+    EXPECT_EQ(path["format"], "mvnplan-path/1");
+    EXPECT_EQ(path["status"], "solved");
+    EXPECT_EQ(path["stats"]["planner"], planner);
+    EXPECT_GT(fs::file_size(svg), 1000U);
+    const auto& poses = path["poses"];
+    EXPECT_NEAR(poses.front()[0].get<double>(), 1.5, 1e-9);
+    EXPECT_NEAR(poses.back()[1].get<double>(), 7.0, 1e-9);
+    const Outcome ours = run("validate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
+                             out.string());
+    EXPECT_EQ(ours.status, 0) << ours.out;
+    const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+                            "/wheelchair.json --path " + out.string() +
+                            " --start 1.5,3.5,0 --goal 3.5,7.0,3.141592653589793 --goal-tol 1e-6 > " +
+                            (temp_dir() / "verify.txt").string();
+    const int raw = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << slurp(temp_dir() / "verify.txt");
+  }
+}
+
+TEST(Cli, PlanSaysNoPathWithExitThreeOnADisconnectedMap) {
+  const fs::path map = temp_dir() / "split.json";
+  write(map, R"({"format": "mvnplan-map/1", "name": "split", "bounds": [0, 0, 8, 4],
+                 "obstacles": [[[3.9, 0], [4.1, 0], [4.1, 4], [3.9, 4]]]})");
+  const fs::path out = temp_dir() / "nopath.json";
+  fs::remove(out);
+  const Outcome r = run("plan --map " + map.string() + " --robot " + kData +
+                        "/wheelchair.json --start 1.5,2,0 --goal 6.5,2,0 --angles 16 --out " + out.string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_EQ(nlohmann::json::parse(slurp(out))["status"], "no_path");
+}
+
+TEST(Cli, PlanRefusesAStartInCollision) {
+  const fs::path out = temp_dir() / "refused.json";
+  fs::remove(out);
+  const Outcome r = run("plan --map " + kData + "/apartment.json --robot " + kData +
+                        "/wheelchair.json --start 7.5,5.0,0 --goal 3.5,7.0,180deg --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--start"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  const Outcome bad = run("plan --map " + kData + "/apartment.json --robot " + kData +
+                          "/wheelchair.json --start 1,2 --goal 3.5,7.0,180deg --out " + out.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--start"), std::string::npos) << bad.err;
+  const Outcome unknown = run("plan --map " + kData + "/apartment.json --robot " + kData +
+                              "/wheelchair.json --start 1.5,3.5,0 --goal 3.5,7.0,180deg --planner rrt --out " + out.string());
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("--planner"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
