@@ -78,7 +78,8 @@ void BM_CreateCodes(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["codes"] = codes / kInputs;
   double sample_codes = 0;
-  for (size_t k = 0; k < kLeafSample; ++k) sample_codes += static_cast<double>(mvn::create_codes(space, boxes[k]).size());
+  for (size_t k = 0; k < kLeafSample; ++k)
+    sample_codes += static_cast<double>(mvn::create_codes(space, boxes[k]).size());
   state.counters["sample_codes"] = sample_codes / kLeafSample;
   state.counters["sample_ntree_leaves"] = leaves / kLeafSample;
 }

@@ -21,7 +21,8 @@ void paint(Grid& g, Rect r, uint8_t v) {
   r.x1 = std::min(r.x1, g.n - 1);
   r.y1 = std::min(r.y1, g.n - 1);
   for (int y = r.y0; y <= r.y1; ++y) {
-    for (int x = r.x0; x <= r.x1; ++x) g.cells[static_cast<size_t>(y) * static_cast<size_t>(g.n) + static_cast<size_t>(x)] = v;
+    for (int x = r.x0; x <= r.x1; ++x)
+      g.cells[static_cast<size_t>(y) * static_cast<size_t>(g.n) + static_cast<size_t>(x)] = v;
   }
 }
 
@@ -117,7 +118,9 @@ const mvn::Bitmap& cspace(int width_bits, int sector_bits) {
   const int n = g.n;
   // Summed-area table of the obstacles for O(1) box tests.
   std::vector<uint32_t> sum(static_cast<size_t>(n + 1) * static_cast<size_t>(n + 1), 0);
-  auto s = [&](int x, int y) -> uint32_t& { return sum[static_cast<size_t>(y) * static_cast<size_t>(n + 1) + static_cast<size_t>(x)]; };
+  auto s = [&](int x, int y) -> uint32_t& {
+    return sum[static_cast<size_t>(y) * static_cast<size_t>(n + 1) + static_cast<size_t>(x)];
+  };
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) s(x + 1, y + 1) = g.at(x, y) + s(x, y + 1) + s(x + 1, y) - s(x, y);
   }
@@ -128,8 +131,10 @@ const mvn::Bitmap& cspace(int width_bits, int sector_bits) {
   const double half_length = 12.0 * n / 1024.0, half_width = 6.0 * n / 1024.0;
   for (int k = 0; k < sectors; ++k) {
     const double theta = (k + 0.5) * 2.0 * std::numbers::pi / sectors;
-    const int hx = static_cast<int>(std::ceil(half_length * std::abs(std::cos(theta)) + half_width * std::abs(std::sin(theta))));
-    const int hy = static_cast<int>(std::ceil(half_length * std::abs(std::sin(theta)) + half_width * std::abs(std::cos(theta))));
+    const int hx = static_cast<int>(
+        std::ceil(half_length * std::abs(std::cos(theta)) + half_width * std::abs(std::sin(theta))));
+    const int hy = static_cast<int>(
+        std::ceil(half_length * std::abs(std::sin(theta)) + half_width * std::abs(std::cos(theta))));
     for (int y = 0; y < n; ++y) {
       for (int x = 0; x < n; ++x) {
         const int x0 = x - hx, x1 = x + hx, y0 = y - hy, y1 = y + hy;
@@ -178,7 +183,8 @@ const mvn::Bitmap& cluttered(int width_bits, int sector_bits) {
     const int w = pick(rng, 1, 48), h = pick(rng, 1, 48), d = pick(rng, 1, std::min(16, t));
     const int x = pick(rng, 0, n - w), y = pick(rng, 0, n - h), z = pick(rng, 0, t - d);
     b.fill(mvn::Box{{static_cast<uint32_t>(x), static_cast<uint32_t>(y), static_cast<uint32_t>(z)},
-                    {static_cast<uint32_t>(x + w - 1), static_cast<uint32_t>(y + h - 1), static_cast<uint32_t>(z + d - 1)}},
+                    {static_cast<uint32_t>(x + w - 1), static_cast<uint32_t>(y + h - 1),
+                     static_cast<uint32_t>(z + d - 1)}},
            false);
   }
   std::bernoulli_distribution noise(0.02);

@@ -26,7 +26,9 @@ namespace mvnplan::bench {
 struct Grid {
   int n = 0;
   std::vector<uint8_t> cells;
-  [[nodiscard]] uint8_t at(int x, int y) const { return cells[static_cast<size_t>(y) * static_cast<size_t>(n) + static_cast<size_t>(x)]; }
+  [[nodiscard]] uint8_t at(int x, int y) const {
+    return cells[static_cast<size_t>(y) * static_cast<size_t>(n) + static_cast<size_t>(x)];
+  }
 };
 
 /// The generated floor plan (n a power of two, at least 64).

@@ -14,5 +14,6 @@ function(mvnplan_add_test)
     MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MVNPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     MVNPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  # A test that loops forever fails after 10 minutes instead of hanging the suite.
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600)
 endfunction()

@@ -1,5 +1,7 @@
 // Bitmap, code_bitmap, rasterize and ntree_leaves against cell enumeration and a plain
 // recursive region quadtree/octree.
+#include "mvnplan/mvn/bitmap.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 #include <vector>
 
-#include "mvnplan/mvn/bitmap.hpp"
 #include "mvnplan/mvn/create.hpp"
 #include "reference.hpp"
 
@@ -193,7 +194,8 @@ TEST(NtreeLeaves, MatchesRecursiveNtree) {
     std::mt19937 rng(65000 + seed);
     const Space space = bitmap_space(rng, seed);  // widths differ per dimension
     const ref::CellSet cells = random_cells(rng, space);
-    ASSERT_EQ(ntree_leaves(to_bitmap(cells, space)), ref::ntree_leaves_brute(cells, space)) << "seed " << seed;
+    ASSERT_EQ(ntree_leaves(to_bitmap(cells, space)), ref::ntree_leaves_brute(cells, space))
+        << "seed " << seed;
   }
 }
 

@@ -1,5 +1,7 @@
 // Code: invariants at construction, min/max/cardinality/contains, intersects, intersection,
 // enclosing and the trie order, against generated intervals and explicit cell enumeration.
+#include "mvnplan/mvn/code.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "mvnplan/mvn/code.hpp"
 #include "reference.hpp"
 
 namespace mvnplan::mvn {
@@ -133,7 +134,8 @@ TEST(CodeInvariants, BitsUnderXAreIgnoredAndStoredAsZero) {
     ref::RefCode r = ref::random_ref(rng, space);
     const Code clean = ref::to_code(r);
     for (int d = 0; d < r.dims; ++d) {
-      r.code_words[d] = static_cast<uint16_t>(r.code_words[d] | (ref::uniform_u32(rng, 0, 0xFFFF) & ref::mask(r.free[d])));
+      r.code_words[d] =
+          static_cast<uint16_t>(r.code_words[d] | (ref::uniform_u32(rng, 0, 0xFFFF) & ref::mask(r.free[d])));
     }
     const Code dirty = ref::to_code(r);
     EXPECT_EQ(dirty, clean) << "seed " << seed;
@@ -210,8 +212,9 @@ TEST(CodeInvariants, MismatchedOrBadShapesAreRejected) {
   EXPECT_THROW((void)Code(three, three, w2), MvnError);
   EXPECT_THROW((void)Code(three, two, w2), MvnError);
   EXPECT_THROW((void)Code(four, four, w4), MvnError);
-  EXPECT_THROW((void)Code(std::span<const uint16_t>{}, std::span<const uint16_t>{}, std::span<const uint8_t>{}),
-               MvnError);
+  EXPECT_THROW(
+      (void)Code(std::span<const uint16_t>{}, std::span<const uint16_t>{}, std::span<const uint8_t>{}),
+      MvnError);
   EXPECT_THROW((void)Code(one, one, w17), MvnError);
   EXPECT_NO_THROW((void)Code(three, three, w3));
 }

@@ -1,5 +1,7 @@
 // Create Code (section 5.1), boxes, translation and clipped boxes, against exhaustive minimal
 // decompositions, cell enumeration and interval arithmetic.
+#include "mvnplan/mvn/create.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <random>
 #include <vector>
 
-#include "mvnplan/mvn/create.hpp"
 #include "reference.hpp"
 
 namespace mvnplan::mvn {
@@ -17,19 +18,21 @@ namespace {
 using ref::kCases;
 
 /// Exact cover of [lo, hi], increasing, aligned, and within the O(log) bound.
-::testing::AssertionResult valid_decomposition(const std::vector<DyadicInterval>& parts, uint32_t lo, uint32_t hi,
-                                               int width) {
+::testing::AssertionResult valid_decomposition(const std::vector<DyadicInterval>& parts, uint32_t lo,
+                                               uint32_t hi, int width) {
   uint64_t next = lo;
   for (const DyadicInterval& p : parts) {
     if (p.level < 0 || p.level > width) return ::testing::AssertionFailure() << "level " << p.level;
     if ((p.lo & ref::mask(p.level)) != 0) {
-      return ::testing::AssertionFailure() << "interval at " << p.lo << " of level " << p.level << " not aligned";
+      return ::testing::AssertionFailure()
+             << "interval at " << p.lo << " of level " << p.level << " not aligned";
     }
     if (p.lo != next) return ::testing::AssertionFailure() << "gap or overlap at " << next;
     if (p.hi() != p.lo + (uint32_t{1} << p.level) - 1) return ::testing::AssertionFailure() << "hi()";
     next = uint64_t{p.hi()} + 1;
   }
-  if (next != uint64_t{hi} + 1) return ::testing::AssertionFailure() << "cover ends at " << next << " not " << hi + 1;
+  if (next != uint64_t{hi} + 1)
+    return ::testing::AssertionFailure() << "cover ends at " << next << " not " << hi + 1;
   const uint64_t length = uint64_t{hi} - lo + 1;
   const size_t bound = static_cast<size_t>(std::max(1, 2 * ref::floor_log2(length)));
   if (parts.size() > bound || parts.size() > static_cast<size_t>(std::max(1, 2 * width))) {
@@ -50,7 +53,8 @@ using ref::kCases;
 ::testing::AssertionResult greedy(const std::vector<DyadicInterval>& parts, uint32_t hi, int width) {
   for (const DyadicInterval& p : parts) {
     const int bigger = p.level + 1;
-    if (bigger <= width && (p.lo & ref::mask(bigger)) == 0 && uint64_t{p.lo} + (uint64_t{1} << bigger) - 1 <= hi) {
+    if (bigger <= width && (p.lo & ref::mask(bigger)) == 0 &&
+        uint64_t{p.lo} + (uint64_t{1} << bigger) - 1 <= hi) {
       return ::testing::AssertionFailure() << "a level-" << bigger << " interval fits at " << p.lo;
     }
   }
@@ -156,7 +160,8 @@ TEST(CreateCodes, WideAndMixedWidths) {
     ++done;
     const std::vector<Code> codes = create_codes(space, box);
     std::array<ref::IntervalUnion, kMaxDims> expected;
-    for (int d = 0; d < space.dims(); ++d) expected[d] = ref::place_interval(box.lo[d], box.hi[d], space.size(d), false);
+    for (int d = 0; d < space.dims(); ++d)
+      expected[d] = ref::place_interval(box.lo[d], box.hi[d], space.size(d), false);
     SCOPED_TRACE(testing::Message() << "seed " << seed);
     ASSERT_TRUE(ref::all_fit(codes, space));
     ASSERT_TRUE(ref::exact_product_cover(codes, expected, space.dims()));
@@ -175,7 +180,8 @@ TEST(CreateCodes, AppendKeepsWhatIsThere) {
     const std::vector<Code> fresh = create_codes(space, box);
     ASSERT_EQ(out.size(), before.size() + fresh.size());
     ASSERT_TRUE(std::equal(before.begin(), before.end(), out.begin()));
-    ASSERT_TRUE(std::equal(fresh.begin(), fresh.end(), out.begin() + static_cast<std::ptrdiff_t>(before.size())));
+    ASSERT_TRUE(
+        std::equal(fresh.begin(), fresh.end(), out.begin() + static_cast<std::ptrdiff_t>(before.size())));
   }
 }
 
@@ -223,8 +229,8 @@ TEST(Translate, ClipsAndWrapsLikeEnumeration) {
       }
       expected[ref::cell_index(space, q)] = 1;
     });
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " " << code.to_string() << " by (" << offset[0] << ", "
-                                    << offset[1] << ", " << offset[2] << ")");
+    SCOPED_TRACE(testing::Message() << "seed " << seed << " " << code.to_string() << " by (" << offset[0]
+                                    << ", " << offset[1] << ", " << offset[2] << ")");
     ASSERT_TRUE(ref::all_fit(moved, space));
     ASSERT_TRUE(ref::same_cells(ref::cells_of(moved, space), expected, space));
     ASSERT_TRUE(ref::disjoint_by_count(moved, space));
@@ -253,8 +259,9 @@ TEST(Translate, WideAndMixedWidths) {
     std::array<ref::IntervalUnion, kMaxDims> expected;
     bool empty = false;
     for (int d = 0; d < dims; ++d) {
-      expected[d] = ref::place_interval(int64_t{ref::word_lo(code, d)} + offset[d],
-                                        int64_t{ref::word_hi(code, d)} + offset[d], space.size(d), space.periodic(d));
+      expected[d] =
+          ref::place_interval(int64_t{ref::word_lo(code, d)} + offset[d],
+                              int64_t{ref::word_hi(code, d)} + offset[d], space.size(d), space.periodic(d));
       empty = empty || expected[d].parts.empty();
     }
     SCOPED_TRACE(testing::Message() << "seed " << seed << " " << code.to_string());
@@ -314,7 +321,8 @@ TEST(AppendCodesClipped, ClipsAndWrapsLikeEnumeration) {
       const Point p = ref::cell_point(space, i);
       bool in = true;
       for (int d = 0; d < space.dims(); ++d) {
-        const ref::IntervalUnion u = ref::place_interval(box.lo[d], box.hi[d], space.size(d), space.periodic(d));
+        const ref::IntervalUnion u =
+            ref::place_interval(box.lo[d], box.hi[d], space.size(d), space.periodic(d));
         in = in && u.covers(p[d], p[d]);
       }
       expected[i] = in ? 1 : 0;

@@ -69,7 +69,8 @@ TEST(DetectEdges, ThetaAxisWraps) {
   for (int seed = 0; seed < kCases; ++seed) {
     std::mt19937 rng(41000 + seed);
     static const std::array<bool, 3> theta{false, false, true};
-    const std::array<int, 3> widths{ref::uniform_int(rng, 1, 4), ref::uniform_int(rng, 1, 4), ref::uniform_int(rng, 1, 4)};
+    const std::array<int, 3> widths{ref::uniform_int(rng, 1, 4), ref::uniform_int(rng, 1, 4),
+                                    ref::uniform_int(rng, 1, 4)};
     const Space space = ref::make_space(widths, theta);
     std::vector<Code> set;
     for (int i = ref::uniform_int(rng, 1, 4); i-- > 0;) append_codes(space, ref::random_box(rng, space), set);

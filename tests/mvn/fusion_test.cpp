@@ -25,7 +25,8 @@ std::vector<Code> fusion_input(std::mt19937& rng, const Space& space) {
       set = ref::random_set(rng, space, ref::uniform_int(rng, 0, 12));
       break;
     case 1:
-      for (int i = ref::uniform_int(rng, 1, 4); i-- > 0;) append_codes(space, ref::random_box(rng, space), set);
+      for (int i = ref::uniform_int(rng, 1, 4); i-- > 0;)
+        append_codes(space, ref::random_box(rng, space), set);
       break;
     case 2: {
       const Code c = ref::random_code(rng, space, true);
@@ -36,7 +37,8 @@ std::vector<Code> fusion_input(std::mt19937& rng, const Space& space) {
     }
     default:
       set = ref::random_set(rng, space, ref::uniform_int(rng, 0, 6));
-      for (int i = ref::uniform_int(rng, 0, 2); i-- > 0;) append_codes(space, ref::random_box(rng, space), set);
+      for (int i = ref::uniform_int(rng, 0, 2); i-- > 0;)
+        append_codes(space, ref::random_box(rng, space), set);
       if (!set.empty()) set.push_back(set.front());  // a duplicate
       break;
   }

@@ -143,8 +143,8 @@ inline CellSet set_minus(const CellSet& a, const CellSet& b) {
 /// Reports the first differing cell instead of dumping both vectors.
 inline ::testing::AssertionResult same_cells(const CellSet& actual, const CellSet& expected, const Space& s) {
   if (actual.size() != expected.size()) {
-    return ::testing::AssertionFailure() << "cell sets of different size " << actual.size() << " vs "
-                                         << expected.size();
+    return ::testing::AssertionFailure()
+           << "cell sets of different size " << actual.size() << " vs " << expected.size();
   }
   for (size_t i = 0; i < actual.size(); ++i) {
     if (actual[i] != expected[i]) {
@@ -177,8 +177,8 @@ inline ::testing::AssertionResult disjoint_by_count(std::span<const Code> codes,
   for (const Code& c : codes) sum += word_card(c);
   const uint64_t covered = count(cells_of(codes, s));
   if (sum != covered) {
-    return ::testing::AssertionFailure() << "codes overlap: cardinalities sum to " << sum << " but cover "
-                                         << covered << " cells";
+    return ::testing::AssertionFailure()
+           << "codes overlap: cardinalities sum to " << sum << " but cover " << covered << " cells";
   }
   return ::testing::AssertionSuccess();
 }
@@ -187,7 +187,8 @@ inline ::testing::AssertionResult all_fit(std::span<const Code> codes, const Spa
   for (const Code& c : codes) {
     if (c.dims() != s.dims()) return ::testing::AssertionFailure() << c.to_string() << " has wrong dims";
     for (int d = 0; d < s.dims(); ++d) {
-      if (c.width(d) != s.width(d)) return ::testing::AssertionFailure() << c.to_string() << " has wrong width";
+      if (c.width(d) != s.width(d))
+        return ::testing::AssertionFailure() << c.to_string() << " has wrong width";
     }
   }
   return ::testing::AssertionSuccess();
@@ -196,7 +197,9 @@ inline ::testing::AssertionResult all_fit(std::span<const Code> codes, const Spa
 // ---------------------------------------------------------------------------------------------
 // Random inputs.
 
-inline int uniform_int(std::mt19937& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+inline int uniform_int(std::mt19937& rng, int lo, int hi) {
+  return std::uniform_int_distribution<int>(lo, hi)(rng);
+}
 inline uint32_t uniform_u32(std::mt19937& rng, uint32_t lo, uint32_t hi) {
   return std::uniform_int_distribution<uint32_t>(lo, hi)(rng);
 }
@@ -204,7 +207,8 @@ inline bool coin(std::mt19937& rng, double p = 0.5) { return std::bernoulli_dist
 
 /// A random space: `dims` dimensions of widths in [min_width, max_width]; each dimension is
 /// periodic with probability p_periodic.
-inline Space random_space(std::mt19937& rng, int dims, int min_width, int max_width, double p_periodic = 0.0) {
+inline Space random_space(std::mt19937& rng, int dims, int min_width, int max_width,
+                          double p_periodic = 0.0) {
   std::array<int, kMaxDims> widths{};
   std::array<bool, kMaxDims> periodic{};
   for (int d = 0; d < dims; ++d) {
@@ -299,7 +303,8 @@ inline std::vector<Code> random_set(std::mt19937& rng, const Space& s, int n) {
   std::vector<Code> set;
   for (int i = 0; i < n; ++i) {
     if (!set.empty() && coin(rng, 0.3)) {
-      set.push_back(related_code(rng, set[static_cast<size_t>(uniform_int(rng, 0, static_cast<int>(set.size()) - 1))]));
+      set.push_back(
+          related_code(rng, set[static_cast<size_t>(uniform_int(rng, 0, static_cast<int>(set.size()) - 1))]));
     } else {
       set.push_back(random_code(rng, s, true));
     }
@@ -418,7 +423,8 @@ inline ::testing::AssertionResult exact_product_cover(std::span<const Code> code
   for (const Code& c : codes) {
     for (int d = 0; d < dims; ++d) {
       if (!dims_union[d].covers(word_lo(c, d), word_hi(c, d))) {
-        return ::testing::AssertionFailure() << c.to_string() << " leaves the expected set along dimension " << d;
+        return ::testing::AssertionFailure()
+               << c.to_string() << " leaves the expected set along dimension " << d;
       }
     }
     sum += word_card(c);

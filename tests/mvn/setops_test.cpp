@@ -1,5 +1,7 @@
 // Complement (section 5.3), set difference, set intersection and covered cells, against cell
 // enumeration; and the set laws (complement involution, De Morgan) as properties.
+#include "mvnplan/mvn/setops.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <random>
 #include <vector>
 
-#include "mvnplan/mvn/setops.hpp"
 #include "reference.hpp"
 
 namespace mvnplan::mvn {
@@ -40,10 +41,12 @@ TEST(Complement, MatchesEnumeration) {
     const Code outer = ref::random_code(rng, space);
     const Code removed = ref::related_code(rng, outer);
     const std::vector<Code> rest = complement(removed, outer);
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " " << removed.to_string() << " in " << outer.to_string());
+    SCOPED_TRACE(testing::Message() << "seed " << seed << " " << removed.to_string() << " in "
+                                    << outer.to_string());
     ASSERT_TRUE(ref::all_fit(rest, space));
     ASSERT_TRUE(ref::same_cells(ref::cells_of(rest, space),
-                                ref::set_minus(ref::cells_of(outer, space), ref::cells_of(removed, space)), space));
+                                ref::set_minus(ref::cells_of(outer, space), ref::cells_of(removed, space)),
+                                space));
     ASSERT_TRUE(ref::pairwise_disjoint(rest));
     if (!ref::word_overlap(removed, outer)) {
       ASSERT_EQ(rest, std::vector<Code>{outer});
@@ -70,7 +73,8 @@ TEST(Complement, WideAndMixedWidths) {
     const std::vector<Code> rest = complement(removed, outer);
     if (rest.size() > 400) continue;  // keeps the O(n^2) check cheap
     ++done;
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " " << removed.to_string() << " in " << outer.to_string());
+    SCOPED_TRACE(testing::Message() << "seed " << seed << " " << removed.to_string() << " in "
+                                    << outer.to_string());
     uint64_t sum = 0;
     for (const Code& c : rest) {
       ASSERT_TRUE(ref::word_inside(c, outer)) << c.to_string();
@@ -103,8 +107,9 @@ TEST(Complement, InvolutionLaw) {
     ASSERT_TRUE(ref::pairwise_disjoint(both));
     // And the complement of the complement: c2 minus the rest is the intersection.
     const std::vector<Code> back = difference(std::span<const Code>(&c2, 1), rest, space);
-    ASSERT_TRUE(ref::same_cells(ref::cells_of(back, space),
-                                common ? ref::cells_of(*common, space) : ref::CellSet(ref::cell_total(space), 0), space));
+    ASSERT_TRUE(ref::same_cells(
+        ref::cells_of(back, space),
+        common ? ref::cells_of(*common, space) : ref::CellSet(ref::cell_total(space), 0), space));
   }
 }
 
@@ -122,7 +127,8 @@ TEST(Difference, MatchesEnumeration) {
     const auto a = ref::random_set(rng, space, ref::uniform_int(rng, 0, 8));
     const auto b = ref::random_set(rng, space, ref::uniform_int(rng, 0, 8));
     const std::vector<Code> diff = difference(a, b, space);
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " A " << ref::describe(a) << " B " << ref::describe(b));
+    SCOPED_TRACE(testing::Message() << "seed " << seed << " A " << ref::describe(a) << " B "
+                                    << ref::describe(b));
     ASSERT_TRUE(ref::all_fit(diff, space));
     ASSERT_TRUE(ref::same_cells(ref::cells_of(diff, space),
                                 ref::set_minus(ref::cells_of(a, space), ref::cells_of(b, space)), space));
@@ -137,12 +143,14 @@ TEST(IntersectSets, MatchesEnumeration) {
     const auto a = ref::random_set(rng, space, ref::uniform_int(rng, 0, 8));
     const auto b = ref::random_set(rng, space, ref::uniform_int(rng, 0, 8));
     const std::vector<Code> both = intersect_sets(a, b, space);
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " A " << ref::describe(a) << " B " << ref::describe(b));
+    SCOPED_TRACE(testing::Message() << "seed " << seed << " A " << ref::describe(a) << " B "
+                                    << ref::describe(b));
     ASSERT_TRUE(ref::all_fit(both, space));
     ASSERT_TRUE(ref::same_cells(ref::cells_of(both, space),
                                 ref::set_and(ref::cells_of(a, space), ref::cells_of(b, space)), space));
     // Commutative as a set.
-    ASSERT_TRUE(ref::same_cells(ref::cells_of(intersect_sets(b, a, space), space), ref::cells_of(both, space), space));
+    ASSERT_TRUE(ref::same_cells(ref::cells_of(intersect_sets(b, a, space), space), ref::cells_of(both, space),
+                                space));
   }
 }
 
@@ -153,7 +161,8 @@ TEST(IntersectSets, DisjointInputsGiveDisjointOutput) {
     const auto a = random_disjoint_set(rng, space, ref::uniform_int(rng, 0, 10));
     const auto b = random_disjoint_set(rng, space, ref::uniform_int(rng, 0, 10));
     const std::vector<Code> both = intersect_sets(a, b, space);
-    SCOPED_TRACE(testing::Message() << "seed " << seed << " A " << ref::describe(a) << " B " << ref::describe(b));
+    SCOPED_TRACE(testing::Message() << "seed " << seed << " A " << ref::describe(a) << " B "
+                                    << ref::describe(b));
     ASSERT_TRUE(ref::same_cells(ref::cells_of(both, space),
                                 ref::set_and(ref::cells_of(a, space), ref::cells_of(b, space)), space));
     ASSERT_TRUE(ref::pairwise_disjoint(both));
@@ -210,9 +219,11 @@ TEST(SetLaws, DeMorgan) {
     right2.insert(right2.end(), a_minus_c.begin(), a_minus_c.end());
     ASSERT_TRUE(ref::same_cells(ref::cells_of(left2, space), ref::cells_of(right2, space), space));
     // And against the brute-force sets.
-    const ref::CellSet ca = ref::cells_of(a, space), cb = ref::cells_of(b, space), cc = ref::cells_of(c, space);
+    const ref::CellSet ca = ref::cells_of(a, space), cb = ref::cells_of(b, space),
+                       cc = ref::cells_of(c, space);
     ASSERT_TRUE(ref::same_cells(ref::cells_of(left, space), ref::set_minus(ca, ref::set_or(cb, cc)), space));
-    ASSERT_TRUE(ref::same_cells(ref::cells_of(left2, space), ref::set_minus(ca, ref::set_and(cb, cc)), space));
+    ASSERT_TRUE(
+        ref::same_cells(ref::cells_of(left2, space), ref::set_minus(ca, ref::set_and(cb, cc)), space));
   }
 }
 

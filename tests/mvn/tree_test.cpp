@@ -1,4 +1,6 @@
 // MvnTree (section 4.3, Fig. 3) against a linear scan of a std::vector of entries.
+#include "mvnplan/mvn/tree.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 #include <tuple>
 #include <vector>
 
-#include "mvnplan/mvn/tree.hpp"
 #include "reference.hpp"
 
 namespace mvnplan::mvn {
@@ -182,13 +183,15 @@ Space tree_space(std::mt19937& rng, int seed) {
     case 2:
       return ref::random_space(rng, dims, 16, 16, 0.3);
     default:
-      return ref::make_space(std::span<const int>(mixed.data(), dims), std::span<const bool>(theta.data(), dims));
+      return ref::make_space(std::span<const int>(mixed.data(), dims),
+                             std::span<const bool>(theta.data(), dims));
   }
 }
 
 Code query_code(std::mt19937& rng, const Space& space, const Scan& scan) {
   if (!scan.entries.empty() && ref::coin(rng, 0.6)) {
-    const Entry& e = scan.entries[static_cast<size_t>(ref::uniform_int(rng, 0, static_cast<int>(scan.entries.size()) - 1))];
+    const Entry& e = scan.entries[static_cast<size_t>(
+        ref::uniform_int(rng, 0, static_cast<int>(scan.entries.size()) - 1))];
     return ref::coin(rng, 0.3) ? e.code : ref::related_code(rng, e.code);
   }
   return ref::random_code(rng, space, ref::coin(rng));
@@ -197,8 +200,11 @@ Code query_code(std::mt19937& rng, const Space& space, const Scan& scan) {
 Point random_point(std::mt19937& rng, const Space& space, const Scan& scan) {
   Point p{};
   if (!scan.entries.empty() && ref::coin(rng, 0.5)) {
-    const Code& c = scan.entries[static_cast<size_t>(ref::uniform_int(rng, 0, static_cast<int>(scan.entries.size()) - 1))].code;
-    for (int d = 0; d < space.dims(); ++d) p[d] = ref::uniform_u32(rng, ref::word_lo(c, d), ref::word_hi(c, d));
+    const Code& c =
+        scan.entries[static_cast<size_t>(ref::uniform_int(rng, 0, static_cast<int>(scan.entries.size()) - 1))]
+            .code;
+    for (int d = 0; d < space.dims(); ++d)
+      p[d] = ref::uniform_u32(rng, ref::word_lo(c, d), ref::word_hi(c, d));
     return p;
   }
   for (int d = 0; d < space.dims(); ++d) p[d] = ref::uniform_u32(rng, 0, space.size(d) - 1);
@@ -229,25 +235,29 @@ Point random_point(std::mt19937& rng, const Space& space, const Scan& scan) {
     }
     std::vector<Entry> visits;
     tree.for_each_intersecting(q, [&](const Code& c, MvnTree::Value v) { visits.push_back({c, v}); });
-    if (keys(visits) != expected) return ::testing::AssertionFailure() << "for_each_intersecting(" << q.to_string() << ")";
+    if (keys(visits) != expected)
+      return ::testing::AssertionFailure() << "for_each_intersecting(" << q.to_string() << ")";
     if (tree.any_intersecting(q) != !expected.empty()) {
       return ::testing::AssertionFailure() << "any_intersecting(" << q.to_string() << ")";
     }
     const std::optional<Entry> first = tree.first_intersecting(q);
     if (first.has_value() != !expected.empty() ||
-        (first && !std::binary_search(expected.begin(), expected.end(), EntryKey{ref::key(first->code), first->value}))) {
+        (first && !std::binary_search(expected.begin(), expected.end(),
+                                      EntryKey{ref::key(first->code), first->value}))) {
       return ::testing::AssertionFailure() << "first_intersecting(" << q.to_string() << ")";
     }
     if (keys(tree.neighbours(q)) != keys(scan.neighbours(q))) {
-      return ::testing::AssertionFailure() << "neighbours(" << q.to_string() << "): " << tree.neighbours(q).size()
-                                           << " vs " << scan.neighbours(q).size();
+      return ::testing::AssertionFailure()
+             << "neighbours(" << q.to_string() << "): " << tree.neighbours(q).size() << " vs "
+             << scan.neighbours(q).size();
     }
     if (keys(tree.stored_inside(q)) != keys(scan.stored_inside(q))) {
       return ::testing::AssertionFailure() << "stored_inside(" << q.to_string() << ")";
     }
     auto values = tree.values_at(q);
     std::sort(values.begin(), values.end());
-    if (values != scan.values_at(q)) return ::testing::AssertionFailure() << "values_at(" << q.to_string() << ")";
+    if (values != scan.values_at(q))
+      return ::testing::AssertionFailure() << "values_at(" << q.to_string() << ")";
     const Point p = random_point(rng, scan.space, scan);
     if (keys(tree.locate(p)) != keys(scan.locate(p))) {
       return ::testing::AssertionFailure() << "locate(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
@@ -258,14 +268,15 @@ Point random_point(std::mt19937& rng, const Space& space, const Scan& scan) {
   MvnTree fresh(scan.space);
   for (const Entry& e : scan.entries) fresh.insert(e.code, e.value);
   if (tree.node_count() != fresh.node_count()) {
-    return ::testing::AssertionFailure() << "node_count " << tree.node_count() << " but a fresh tree of the same entries has "
-                                         << fresh.node_count();
+    return ::testing::AssertionFailure()
+           << "node_count " << tree.node_count() << " but a fresh tree of the same entries has "
+           << fresh.node_count();
   }
   const NodeBounds bounds = node_bounds(scan.entries);
   // An empty tree may keep its root node.
   if (tree.node_count() < bounds.merged || tree.node_count() > std::max<size_t>(bounds.separate, 1)) {
-    return ::testing::AssertionFailure() << "node_count " << tree.node_count() << " outside [" << bounds.merged << ", "
-                                         << bounds.separate << "]";
+    return ::testing::AssertionFailure() << "node_count " << tree.node_count() << " outside ["
+                                         << bounds.merged << ", " << bounds.separate << "]";
   }
   return ::testing::AssertionSuccess();
 }
@@ -292,7 +303,8 @@ TEST(MvnTree, AgreesWithLinearScan) {
       for (int i = 0; i < removals; ++i) {
         Entry e;
         if (!scan.entries.empty() && ref::coin(rng, 0.8)) {
-          e = scan.entries[static_cast<size_t>(ref::uniform_int(rng, 0, static_cast<int>(scan.entries.size()) - 1))];
+          e = scan.entries[static_cast<size_t>(
+              ref::uniform_int(rng, 0, static_cast<int>(scan.entries.size()) - 1))];
           if (ref::coin(rng, 0.1)) e.value += 7;  // same code, absent value
         } else {
           e = {query_code(rng, space, scan), static_cast<MvnTree::Value>(ref::uniform_int(rng, 0, 3))};

@@ -55,7 +55,9 @@ struct FusionResult {
   [[nodiscard]] size_t saved() const { return input_count - codes.size(); }
 };
 struct FusionOptions {
-  /// Recode through a bitmap when the space has at most this many cells (0: never).
+  /// Recode through a bitmap when the space has at most this many cells (0: never), and only
+  /// when the bitmap's words (cells / 64) are at most 64 x the input's codes + 4096, so a few
+  /// codes in a huge space are not rasterised.
   uint64_t max_bitmap_cells = uint64_t{1} << 28;
 };
 [[nodiscard]] FusionResult fuse(std::span<const Code> set, const Space& space, FusionOptions options = {});
