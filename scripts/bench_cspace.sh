@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Configuration-space benchmarks (docs/performance.md, "Configuration space"): build time,
+# memory, codes against octree leaves on the shared maps, scaling with the grid side and the
+# sector count, and the exact oracle on every map the loaders read. Prints Markdown.
+#   bash scripts/bench_cspace.sh [--quick]   (after scripts/setup.sh has built build/)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${MVNPLAN_BUILD:-$root/build}/app/mvnplan"
+maps="$root/../shared/maps"
+robot="$root/data/wheelchair.json"
+quick="${1:-}"
+
+row() {  # label, then mvnplan cspace arguments
+  local label="$1"; shift
+  "$bin" cspace --robot "$robot" "$@" | python3 -c '
+import json, sys
+d = json.load(sys.stdin)
+t = d["time_ms"]
+o = d.get("oracle")
+oracle = "" if o is None else f" | {o[\"codes_checked\"]}/{o[\"codes\"]} | {o[\"violations\"]} | {100*o[\"over_approximation\"]:.1f} % | {o[\"time_ms\"]/1000:.1f}"
+print(f"| {sys.argv[1]} | {d[\"grid\"][\"side\"]} | {d[\"grid\"][\"resolution\"]:g} | {d[\"sectors\"]} | {d[\"codes\"][\"after_fusion\"]} | {d[\"tree_nodes\"]} | {d[\"octree_leaves\"]} | {d[\"octree_leaves\"]/max(1,d[\"codes\"][\"after_fusion\"]):.1f} | {100*d[\"voxels\"][\"free_fraction\"]:.1f} | {t[\"build_total\"]:.0f} | {d[\"peak_memory_mib\"]:.0f}{oracle} |")
+' "$label"
+}
+
+header="| map | side | m/cell | sectors | codes | tree nodes | octree leaves | leaves/codes | free % | build ms | peak MiB |"
+rule="| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+
+echo "### Shared maps (64 sectors, wheelchair)"
+echo
+echo "$header"; echo "$rule"
+row "apartment (shipped)" --map "$root/data/apartment.json"
+row "nav2 tb3_sandbox" --map "$maps/nav2/tb3_sandbox.yaml"
+row "nav2 depot" --map "$maps/nav2/depot.yaml"
+row "movingai 8room_000 (1.2 m cells)" --map "$maps/movingai/8room_000.map" --cell-size 1.2 --resolution 0.3
+row "bench-mr Berlin_0_256 (0.5 m cells)" --map "$maps/bench-mr/moving_ai_scenarios/Berlin_0_256.map" --cell-size 0.5 --resolution 0.125
+echo
+echo "### Scaling with the grid side (Berlin_0_256 at 0.5 m cells, 64 sectors)"
+echo
+echo "$header"; echo "$rule"
+for res in 0.5 0.25 0.125 0.0625; do
+  row "Berlin_0_256" --map "$maps/bench-mr/moving_ai_scenarios/Berlin_0_256.map" --cell-size 0.5 --resolution "$res"
+done
+echo
+echo "### Scaling with the sector count (nav2 depot, 1024 x 1024 at 0.05 m)"
+echo
+echo "$header"; echo "$rule"
+for n in 16 32 64 128 256; do row "depot" --map "$maps/nav2/depot.yaml" --angles "$n"; done
+echo
+echo "### The exact oracle on every map the loaders read (16 sectors; codes evenly sampled where many)"
+echo
+echo "${header% |} | codes checked | violations | blocked voxels with a free centre | oracle s |"
+echo "$rule --- | --- | --- | --- |"
+limit=2000
+[ "$quick" = "--quick" ] && limit=300
+for m in nav2/tb3_sandbox.yaml nav2/depot.yaml nav2/map_circular.yaml nav2/smoothers_world.yaml; do
+  row "$m" --map "$maps/$m" --angles 16 --check --check-codes "$limit"
+done
+for m in movingai/arena2.map movingai/8room_000.map bench-mr/moving_ai_scenarios/Berlin_0_256.map bench-mr/moving_ai_scenarios/Denver_1_256.map; do
+  row "$m (1.2 m cells)" --map "$maps/$m" --cell-size 1.2 --resolution 0.3 --angles 16 --check --check-codes "$limit"
+done
+row "apartment (shipped)" --map "$root/data/apartment.json" --angles 16 --check
