@@ -12,14 +12,7 @@ quick="${1:-}"
 
 row() {  # label, then mvnplan cspace arguments
   local label="$1"; shift
-  "$bin" cspace --robot "$robot" "$@" | python3 -c '
-import json, sys
-d = json.load(sys.stdin)
-t = d["time_ms"]
-o = d.get("oracle")
-oracle = "" if o is None else f" | {o[\"codes_checked\"]}/{o[\"codes\"]} | {o[\"violations\"]} | {100*o[\"over_approximation\"]:.1f} % | {o[\"time_ms\"]/1000:.1f}"
-print(f"| {sys.argv[1]} | {d[\"grid\"][\"side\"]} | {d[\"grid\"][\"resolution\"]:g} | {d[\"sectors\"]} | {d[\"codes\"][\"after_fusion\"]} | {d[\"tree_nodes\"]} | {d[\"octree_leaves\"]} | {d[\"octree_leaves\"]/max(1,d[\"codes\"][\"after_fusion\"]):.1f} | {100*d[\"voxels\"][\"free_fraction\"]:.1f} | {t[\"build_total\"]:.0f} | {d[\"peak_memory_mib\"]:.0f}{oracle} |")
-' "$label"
+  "$bin" cspace --robot "$robot" "$@" | python3 "$root/scripts/cspace_row.py" "$label"
 }
 
 header="| map | side | m/cell | sectors | codes | tree nodes | octree leaves | leaves/codes | free % | build ms | peak MiB |"
