@@ -331,3 +331,86 @@ TEST(Cli, PlanRefusesAStartInCollision) {
 }
 
 }  // namespace
+
+namespace {
+
+// A generated flat: a grid of rooms (3 x 2 rooms of 3-4 m), walls 0.1 m thick, every wall
+// between neighbouring rooms with one door of 1.0-1.2 m at a random place, so every room is
+// reachable by construction (the defaults pass doors of 0.90 m: docs/narrow_passages.md).
+struct Flat {
+  std::string json;
+  std::vector<std::array<double, 2>> room_centres;
+};
+
+Flat generate_flat(std::mt19937& rng) {
+  std::uniform_real_distribution<double> room(3.0, 4.0), door(1.0, 1.2), where(0.0, 1.0);
+  const int nx = 3, ny = 2;
+  std::vector<double> xs{0}, ys{0};
+  for (int i = 0; i < nx; ++i) xs.push_back(xs.back() + room(rng));
+  for (int j = 0; j < ny; ++j) ys.push_back(ys.back() + room(rng));
+  nlohmann::json obstacles = nlohmann::json::array();
+  const double t = 0.05;  // half wall thickness
+  auto rect = [&](double x0, double y0, double x1, double y1) {
+    obstacles.push_back({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
+  };
+  // Vertical walls between rooms (i-1, j) and (i, j), each with a door.
+  for (int i = 1; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const double y0 = ys[j] + (j > 0 ? t : 0), y1 = ys[j + 1] - (j + 1 < ny ? t : 0);
+      const double w = door(rng), d0 = y0 + 0.3 + where(rng) * (y1 - y0 - 0.6 - w);
+      rect(xs[i] - t, y0, xs[i] + t, d0);
+      rect(xs[i] - t, d0 + w, xs[i] + t, y1);
+    }
+  }
+  for (int j = 1; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const double x0 = xs[i] + (i > 0 ? t : 0), x1 = xs[i + 1] - (i + 1 < nx ? t : 0);
+      const double w = door(rng), d0 = x0 + 0.3 + where(rng) * (x1 - x0 - 0.6 - w);
+      rect(x0, ys[j] - t, d0, ys[j] + t);
+      rect(d0 + w, ys[j] - t, x1, ys[j] + t);
+    }
+  }
+  // Wall crossings.
+  for (int i = 1; i < nx; ++i) {
+    for (int j = 1; j < ny; ++j) rect(xs[i] - t, ys[j] - t, xs[i] + t, ys[j] + t);
+  }
+  Flat f;
+  f.json = nlohmann::json{{"format", "mvnplan-map/1"}, {"name", "generated-flat"}, {"bounds", {0, 0, xs.back(), ys.back()}},
+                          {"obstacles", obstacles}}.dump();
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) f.room_centres.push_back({(xs[i] + xs[i + 1]) / 2, (ys[j] + ys[j + 1]) / 2});
+  }
+  return f;
+}
+
+TEST(Cli, GeneratedFlatsArePlannedAndBothCheckersAccept) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Flat flat = generate_flat(rng);
+    const fs::path map = temp_dir() / ("flat" + std::to_string(trial) + ".json");
+    write(map, flat.json);
+    // From a room to the farthest room.
+    const auto a = flat.room_centres.front(), b = flat.room_centres.back();
+    const double ta = heading(rng), tb = heading(rng);
+    char start[96], goal[96];
+    std::snprintf(start, sizeof start, "%.6f,%.6f,%.6f", a[0], a[1], ta);
+    std::snprintf(goal, sizeof goal, "%.6f,%.6f,%.6f", b[0], b[1], tb);
+    for (const char* planner : {"mvn", "mvn-holonomic"}) {
+      const fs::path out = temp_dir() / ("flat_path_" + std::to_string(trial) + planner + ".json");
+      const Outcome r = run("plan --map " + map.string() + " --robot " + kData + "/wheelchair.json --start " + start +
+                            " --goal " + goal + " --planner " + planner + " --angles 32 --out " + out.string());
+      ASSERT_EQ(r.status, 0) << "flat " << trial << " " << planner << ": " << r.err << r.out;
+      const Outcome ours = run("validate --map " + map.string() + " --robot " + kData + "/wheelchair.json --path " +
+                               out.string());
+      EXPECT_EQ(ours.status, 0) << ours.out;
+      const std::string cmd = kShared + "/tools/verify_path.py --map " + map.string() + " --robot " + kData +
+                              "/wheelchair.json --path " + out.string() + " --start " + start + " --goal " + goal +
+                              " --goal-tol 1e-5 > " + (temp_dir() / "verify.txt").string();
+      const int raw = std::system(cmd.c_str());
+      EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << slurp(temp_dir() / "verify.txt");
+    }
+  }
+}
+
+}  // namespace
