@@ -13,6 +13,7 @@ find_package(PNG REQUIRED)
 
 add_library(mvnplan_geometry
   # CGAL-free: parsing, sectors, robot checks on doubles.
+  src/convex.cpp
   src/error.cpp
   src/io.cpp
   src/json_util.cpp

@@ -16,8 +16,8 @@ MvnTree tree_of(std::span<const Code> set, const Space& space) {
   return tree;
 }
 
-// The code equal to `c` except that dimension d is the single cell `cell`.
-Code with_cell(const Code& c, int d, uint32_t cell) {
+// The code equal to `c` but in dimension d, where it has the words (code, valid).
+Code with_dimension(const Code& c, int d, uint32_t code_word, uint32_t valid_word) {
   std::array<uint16_t, kMaxDims> code{}, valid{};
   std::array<uint8_t, kMaxDims> width{};
   for (int e = 0; e < c.dims(); ++e) {
@@ -25,39 +25,25 @@ Code with_cell(const Code& c, int d, uint32_t cell) {
     valid[e] = c.validation(e);
     width[e] = static_cast<uint8_t>(c.width(e));
   }
-  code[d] = static_cast<uint16_t>(cell);
-  valid[d] = static_cast<uint16_t>((uint32_t{1} << c.width(d)) - 1);
+  code[d] = static_cast<uint16_t>(code_word);
+  valid[d] = static_cast<uint16_t>(valid_word);
   const auto n = static_cast<size_t>(c.dims());
   return Code({code.data(), n}, {valid.data(), n}, {width.data(), n});
+}
+
+// The code equal to `c` except that dimension d is the single cell `cell`.
+Code with_cell(const Code& c, int d, uint32_t cell) {
+  return with_dimension(c, d, cell, (uint32_t{1} << c.width(d)) - 1);
 }
 
 // The two halves of a dyadic interval are buddies: equal but in the last fixed digit.
 Code buddy_of(const Code& c, int d) {
-  std::array<uint16_t, kMaxDims> code{}, valid{};
-  std::array<uint8_t, kMaxDims> width{};
-  for (int e = 0; e < c.dims(); ++e) {
-    code[e] = c.code(e);
-    valid[e] = c.validation(e);
-    width[e] = static_cast<uint8_t>(c.width(e));
-  }
-  code[d] = static_cast<uint16_t>(code[d] ^ (1U << c.free_bits(d)));
-  const auto n = static_cast<size_t>(c.dims());
-  return Code({code.data(), n}, {valid.data(), n}, {width.data(), n});
+  return with_dimension(c, d, c.code(d) ^ (1U << c.free_bits(d)), c.validation(d));
 }
 
 Code parent_of(const Code& c, int d) {
-  std::array<uint16_t, kMaxDims> code{}, valid{};
-  std::array<uint8_t, kMaxDims> width{};
-  for (int e = 0; e < c.dims(); ++e) {
-    code[e] = c.code(e);
-    valid[e] = c.validation(e);
-    width[e] = static_cast<uint8_t>(c.width(e));
-  }
   const uint32_t drop = 1U << c.free_bits(d);
-  valid[d] = static_cast<uint16_t>(valid[d] & ~drop);
-  code[d] = static_cast<uint16_t>(code[d] & ~drop);
-  const auto n = static_cast<size_t>(c.dims());
-  return Code({code.data(), n}, {valid.data(), n}, {width.data(), n});
+  return with_dimension(c, d, c.code(d) & ~drop, c.validation(d) & ~drop);
 }
 
 void require_space(std::span<const Code> set, const Space& space, const char* operation) {

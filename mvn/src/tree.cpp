@@ -43,6 +43,20 @@ uint32_t MvnTree::new_node() {
 
 void MvnTree::release_node(uint32_t n) { free_nodes_.push_back(n); }
 
+void MvnTree::attach_value(uint32_t node, Value value) {
+  uint32_t cell;
+  if (!free_values_.empty()) {
+    cell = free_values_.back();
+    free_values_.pop_back();
+  } else {
+    values_.emplace_back();
+    cell = static_cast<uint32_t>(values_.size() - 1);
+  }
+  values_[cell] = ValueCell{value, nodes_[node].values};
+  nodes_[node].values = cell;
+  ++size_;
+}
+
 void MvnTree::check_shape(const Code& c, const char* operation) const {
   if (!c.fits(space_)) {
     throw MvnError(std::string("mvn::MvnTree::") + operation + ": code " + c.to_string() +
@@ -72,17 +86,7 @@ void MvnTree::insert(const Code& code, Value value) {
       n = nodes_[n].next;
     }
   }
-  uint32_t cell;
-  if (!free_values_.empty()) {
-    cell = free_values_.back();
-    free_values_.pop_back();
-  } else {
-    values_.emplace_back();
-    cell = static_cast<uint32_t>(values_.size() - 1);
-  }
-  values_[cell] = ValueCell{value, nodes_[n].values};
-  nodes_[n].values = cell;
-  ++size_;
+  attach_value(n, value);
 }
 
 void MvnTree::insert_all(std::span<const Code> codes, Value first_value) {
@@ -118,17 +122,7 @@ void MvnTree::insert_all(std::span<const Code> codes, Value first_value) {
       n = tokens[t] == 2 ? nodes_[n].next : nodes_[n].child[tokens[t]];
       path[t + 1] = n;
     }
-    uint32_t cell;
-    if (!free_values_.empty()) {
-      cell = free_values_.back();
-      free_values_.pop_back();
-    } else {
-      values_.emplace_back();
-      cell = static_cast<uint32_t>(values_.size() - 1);
-    }
-    values_[cell] = ValueCell{first_value + static_cast<Value>(i), nodes_[n].values};
-    nodes_[n].values = cell;
-    ++size_;
+    attach_value(n, first_value + static_cast<Value>(i));
     prev_tokens = tokens;
     prev_length = length;
   }

@@ -1,5 +1,7 @@
 #include "mvnplan/robust/uncertainty.hpp"
 
+#include "mvnplan/geometry/convex.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -13,25 +15,7 @@ namespace {
 
 using geometry::Vec2;
 
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
-
-std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  std::vector<Vec2> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
+using geometry::cross;
 
 // The intersection of the lines a + s u and b + t v (not parallel).
 Vec2 meet(Vec2 a, Vec2 u, Vec2 b, Vec2 v) {
@@ -110,7 +94,7 @@ Track track_between(const Ellipse& from, const Ellipse& to) {
   const auto p0 = from.outer_polygon(), p1 = to.outer_polygon();
   std::vector<Vec2> all = p0;
   all.insert(all.end(), p1.begin(), p1.end());
-  track.hull = convex_hull(all);
+  track.hull = geometry::convex_hull(all);
   // The travel axis; for a rotation in place (same centre) the larger ellipse's major axis.
   Vec2 u{to.centre.x - from.centre.x, to.centre.y - from.centre.y};
   double len = std::hypot(u.x, u.y);

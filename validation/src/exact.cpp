@@ -1,6 +1,8 @@
 // The exact oracles (CGAL). See exact.hpp for what is decided and how.
 #include "mvnplan/validation/exact.hpp"
 
+#include "mvnplan/geometry/convex.hpp"
+
 #include <CGAL/Partition_traits_2.h>
 #include <CGAL/convex_hull_2.h>
 #include <CGAL/partition_2.h>
@@ -26,27 +28,7 @@ constexpr double kPushRelative = 1e-9;  // outward push of every enclosing point
 constexpr double kPushAbsolute = 1e-12;
 constexpr double kTolerance = 1e-7;  // double gaps within this are decided exactly
 
-double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
-
-// Convex hull, counter-clockwise (Andrew's monotone chain). The result keeps only input
-// points, so it contains what they enclose up to rounding far below the outward push.
-std::vector<Vec2> hull_of(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  p.erase(std::unique(p.begin(), p.end()), p.end());
-  if (p.size() < 3) return p;
-  std::vector<Vec2> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
+using geometry::cross;
 
 struct Piece {
   std::vector<Vec2> vertices;  // convex, counter-clockwise
@@ -198,7 +180,7 @@ struct ExactWorld::Impl {
 
   // Is the convex region (hull of `points`) inside the bounds and off every obstacle?
   bool region_free(const std::vector<Vec2>& points) const {
-    const std::vector<Vec2> k = hull_of(points);
+    const std::vector<Vec2> k = geometry::convex_hull(points);
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const Vec2& v : k) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
     const double tol = kTolerance * scale;

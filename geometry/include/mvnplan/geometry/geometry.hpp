@@ -1,6 +1,7 @@
 // Umbrella header of mvnplan::geometry.
 #pragma once
 
+#include "mvnplan/geometry/convex.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/geometry/grid.hpp"
 #include "mvnplan/geometry/map.hpp"

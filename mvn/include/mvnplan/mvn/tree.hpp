@@ -89,6 +89,7 @@ class MvnTree {
 
   uint32_t new_node();
   void release_node(uint32_t n);
+  void attach_value(uint32_t node, Value value);
   void check_shape(const Code& c, const char* operation) const;
   // Visits stored codes meeting `query` (or, with contained_only, lying inside it); the
   // visitor returns false to stop. Returns false when stopped.
