@@ -14,7 +14,7 @@
 namespace mvnplan::app {
 
 nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometry::Robot& robot,
-                                         const BuiltModel& built, const std::string& construction) {
+                                         const cspace::BuiltModel& built, const std::string& construction) {
   const auto& stats = built.model.stats;
   const auto& space = built.model.space;
   const uint64_t total = space.cell_count();
@@ -49,11 +49,11 @@ nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometr
   times["build_total"] = built.rasterize_ms + built.masks_ms + built.build_ms;
   times["octree_count"] = octree_ms;
   j["time_ms"] = times;
-  j["peak_memory_mib"] = peak_memory_mib();
+  j["peak_memory_mib"] = cspace::peak_memory_mib();
   return j;
 }
 
-std::string cspace_dump(const BuiltModel& built) {
+std::string cspace_dump(const cspace::BuiltModel& built) {
   const auto& f = built.frame;
   std::string out = "{\"format\": \"mvnplan-cspace/1\", \"boxes\": [\n";
   bool first = true;
@@ -82,7 +82,7 @@ std::string cspace_dump(const BuiltModel& built) {
 int run_cspace(const CommonOptions& o, const std::string& dump, bool check, uint64_t check_codes) {
   const geometry::Map map = load_map(o);
   const geometry::Robot robot = geometry::Robot::load(o.robot);
-  const BuiltModel built = build_model(map, robot, model_options(o));
+  const cspace::BuiltModel built = cspace::build_model(map, robot, model_options(o));
   auto stats = cspace_statistics(map, robot, built, o.construction);
   int status = 0;
   if (check) {

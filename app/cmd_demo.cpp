@@ -95,7 +95,7 @@ int run_demo(const std::filesystem::path& data, const std::filesystem::path& out
             << quadtree << " quadtree leaves for the same cells (coded in " << fixed(code_ms, 2) << " ms)\n";
 
   // 2. The configuration space (section 6).
-  const BuiltModel built = build_model(map, robot, model_options(o));
+  const cspace::BuiltModel built = cspace::build_model(map, robot, model_options(o));
   const auto stats = cspace_statistics(map, robot, built, o.construction);
   write_file_atomically(out_dir / "demo_cspace.json", stats.dump(2) + "\n");
   std::cout << "  configuration space, " << built.frame.sectors << " sectors: " << built.model.codes.size()

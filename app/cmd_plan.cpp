@@ -26,7 +26,7 @@ std::vector<geometry::Vec2> footprint_at(const geometry::Robot& robot, const geo
 
 }  // namespace
 
-void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const BuiltModel& built,
+void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& built,
                const std::vector<geometry::Pose>& poses, const geometry::Pose& start, const geometry::Pose& goal) {
   // The free cells of the orientation slices the path's headings lie in (their projection).
   std::set<int> sectors;
@@ -62,7 +62,7 @@ int run_plan(const PlanOptions& o) {
                                "unknown planner '" + o.planner + "' (known: mvn, mvn-holonomic, mvn-robust)");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const BuiltModel built = build_model(map, robot, model_options(o.common));
+  const cspace::BuiltModel built = cspace::build_model(map, robot, model_options(o.common));
   const double model_ms = ms_since(t0);
   const planners::Pose s{start.x, start.y, start.theta}, g{goal.x, goal.y, goal.theta};
   planners::PlanResult result;

@@ -100,8 +100,8 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
       ->check(CLI::IsMember({"dilation", "paper"}));
 }
 
-ModelOptions model_options(const CommonOptions& o) {
-  return ModelOptions{.sectors = o.angles,
+cspace::ModelOptions model_options(const CommonOptions& o) {
+  return cspace::ModelOptions{.sectors = o.angles,
                       .resolution = o.resolution,
                       .construction = o.construction == "paper" ? cspace::Construction::Paper
                                                                 : cspace::Construction::Dilation};

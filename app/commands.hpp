@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "model.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
 
 namespace mvnplan::app {
 
@@ -29,7 +29,7 @@ struct CommonOptions {
 void add_common_options(CLI::App& sub, CommonOptions& o);
 /// --map, --robot and --cell-size only (verbs that build no model).
 void add_map_robot_options(CLI::App& sub, CommonOptions& o);
-[[nodiscard]] ModelOptions model_options(const CommonOptions& o);
+[[nodiscard]] cspace::ModelOptions model_options(const CommonOptions& o);
 [[nodiscard]] geometry::Map load_map(const CommonOptions& o);
 
 /// Noise-model overrides from the command line (CONTRACT.md flags).

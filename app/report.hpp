@@ -4,15 +4,15 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "model.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
 #include "svg.hpp"
 
 namespace mvnplan::app {
 
 [[nodiscard]] nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometry::Robot& robot,
-                                                       const BuiltModel& built, const std::string& construction);
+                                                       const cspace::BuiltModel& built, const std::string& construction);
 /// The free boxes in world units ("mvnplan-cspace/1").
-[[nodiscard]] std::string cspace_dump(const BuiltModel& built);
+[[nodiscard]] std::string cspace_dump(const cspace::BuiltModel& built);
 
 /// A drawing of the map: bounds, obstacles.
 void draw_map(Svg& svg, const geometry::Map& map);
@@ -21,7 +21,7 @@ void draw_code_xy(Svg& svg, const cspace::GridFrame& frame, const mvn::Code& cod
 
 /// The free cells of the slices the path's headings lie in, the map, start and goal
 /// footprints, the path and its headings.
-void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const BuiltModel& built,
+void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& built,
                const std::vector<geometry::Pose>& poses, const geometry::Pose& start, const geometry::Pose& goal);
 
 }  // namespace mvnplan::app

@@ -2,9 +2,10 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 add_library(mvnplan_robust
+  src/track_check.cpp
   src/uncertainty.cpp
 )
 add_library(mvnplan::robust ALIAS mvnplan_robust)
 target_include_directories(mvnplan_robust PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mvnplan_robust PUBLIC mvnplan::geometry Eigen3::Eigen PRIVATE Boost::boost mvnplan_warnings)
+target_link_libraries(mvnplan_robust PUBLIC mvnplan::geometry mvnplan::cspace Eigen3::Eigen PRIVATE Boost::boost mvnplan_warnings)

@@ -1,10 +1,10 @@
-#include "model.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
 
 #include <sys/resource.h>
 
 #include <chrono>
 
-namespace mvnplan::app {
+namespace mvnplan::cspace {
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -23,23 +23,23 @@ BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, c
   out.rasterize_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  std::vector<cspace::SectorMask> masks;
+  std::vector<SectorMask> masks;
   for (const auto& m : geometry::robot_sector_masks(robot, options.sectors, out.grid.resolution)) {
-    cspace::SectorMask mask;
+    SectorMask mask;
     mask.b_min = m.b_min;
     for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
     masks.push_back(std::move(mask));
   }
   out.masks_ms = ms_since(t0);
 
-  cspace::BlockedGrid grid;
+  BlockedGrid grid;
   grid.log2_side = out.grid.log2_side;
   grid.blocked = out.blocked.cells;
   t0 = std::chrono::steady_clock::now();
-  out.model = cspace::build(grid, masks, {.construction = options.construction});
+  out.model = build(grid, masks, {.construction = options.construction});
   out.build_ms = ms_since(t0);
 
-  out.frame = cspace::GridFrame{.x0 = out.grid.x0,
+  out.frame = GridFrame{.x0 = out.grid.x0,
                                 .y0 = out.grid.y0,
                                 .resolution = out.grid.resolution,
                                 .log2_side = out.grid.log2_side,
@@ -53,4 +53,4 @@ double peak_memory_mib() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
-}  // namespace mvnplan::app
+}  // namespace mvnplan::cspace

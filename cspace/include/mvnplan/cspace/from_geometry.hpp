@@ -1,5 +1,6 @@
-// From files to a configuration-space model: load, rasterise, robot masks, build (the
-// pipeline every verb of the command line shares).
+// From a map and a robot (geometry/) to a configuration-space model: rasterise, the robot's
+// sector masks, build. The pipeline every verb of the command line shares (target
+// mvnplan::cspace_geometry, so cspace/ itself stays free of geometry).
 #pragma once
 
 #include <optional>
@@ -9,20 +10,20 @@
 #include "mvnplan/cspace/frame.hpp"
 #include "mvnplan/geometry/geometry.hpp"
 
-namespace mvnplan::app {
+namespace mvnplan::cspace {
 
 struct ModelOptions {
   int sectors = 64;
   std::optional<double> resolution;
-  cspace::Construction construction = cspace::Construction::Dilation;
+  Construction construction = Construction::Dilation;
   int max_log2_side = 12;
 };
 
 struct BuiltModel {
   geometry::GridSpec grid;
-  cspace::GridFrame frame;
+  GridFrame frame;
   geometry::BlockedGrid blocked;
-  cspace::Model model;
+  Model model;
   double rasterize_ms = 0;
   double masks_ms = 0;
   double build_ms = 0;
@@ -34,4 +35,4 @@ struct BuiltModel {
 /// Peak resident memory of this process so far, in MiB.
 [[nodiscard]] double peak_memory_mib();
 
-}  // namespace mvnplan::app
+}  // namespace mvnplan::cspace
