@@ -16,9 +16,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double cross(geometry::Vec2 o, geometry::Vec2 a, geometry::Vec2 b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
 
 // Positive-area overlap of a convex polygon (CCW) with the open unit cell (a, a+1) x (b, b+1).
 bool overlaps_cell(const std::vector<geometry::Vec2>& poly, int a, int b) {
@@ -28,7 +25,7 @@ bool overlaps_cell(const std::vector<geometry::Vec2>& poly, int a, int b) {
   if (x1 <= a || x0 >= a + 1 || y1 <= b || y0 >= b + 1) return false;
   for (size_t i = 0; i < poly.size(); ++i) {
     bool outside = true;
-    for (auto c : box) outside = outside && cross(poly[i], poly[(i + 1) % poly.size()], c) <= 0;
+    for (auto c : box) outside = outside && geometry::cross(poly[i], poly[(i + 1) % poly.size()], c) <= 0;
     if (outside) return false;
   }
   return true;

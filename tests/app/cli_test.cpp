@@ -414,3 +414,33 @@ TEST(Cli, GeneratedFlatsArePlannedAndBothCheckersAccept) {
 }
 
 }  // namespace
+
+namespace {
+
+// Our Monte Carlo and the independent checker's, on the same path and noise model: the two
+// 95 % intervals must overlap (each run uses its own random numbers).
+TEST(Cli, SimulateAgreesWithTheIndependentMonteCarlo) {
+  const fs::path p = temp_dir() / "noisy.json";
+  write(p, R"({"format": "mvnplan-path/1", "status": "solved",
+               "poses": [[6.0, 4.0, 0.0], [9.7, 4.0, 0.0], [9.7, 4.0, 1.5707963267948966], [9.7, 5.2, 1.5707963267948966]],
+               "uncertainty": {"probability": 0.9, "sigma_d": 0.02, "sigma_drift": 0.0349, "sigma_rot": 0.0349,
+                               "initial_sigma": [0.01, 0.01, 0.0175]}})");
+  const Outcome ours = run("simulate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
+                           p.string() + " --runs 1000 --seed 3");
+  ASSERT_EQ(ours.status, 0) << ours.err;
+  const auto j = nlohmann::json::parse(ours.out);
+  const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+                          "/wheelchair.json --path " + p.string() + " --mc 400 --seed 5 > " +
+                          (temp_dir() / "verify_mc.txt").string();
+  const int raw = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(raw));
+  const auto theirs = nlohmann::json::parse(slurp(temp_dir() / "verify_mc.txt"))["monte_carlo"];
+  const double lo = j["wilson95"][0], hi = j["wilson95"][1];
+  const double tlo = theirs["wilson95"][0], thi = theirs["wilson95"][1];
+  EXPECT_LE(lo, thi) << ours.out << slurp(temp_dir() / "verify_mc.txt");
+  EXPECT_LE(tlo, hi) << ours.out << slurp(temp_dir() / "verify_mc.txt");
+  EXPECT_GT(j["success_rate"].get<double>(), 0.05);
+  EXPECT_LT(j["success_rate"].get<double>(), 0.95);
+}
+
+}  // namespace
