@@ -35,7 +35,8 @@ struct Motion {
                                          double rotation_weight);
 
 /// The motion swept against the map (sound: the checker's field or else the exact checker).
-[[nodiscard]] bool motion_free(const FootprintChecker& checker, const geometry::Pose& a, const geometry::Pose& b);
+[[nodiscard]] bool motion_free(const FootprintChecker& checker, const geometry::Pose& a,
+                               const geometry::Pose& b);
 
 /// The CONTRACT.md poses of the motions through `states`: each motion's primitives, rotations of
 /// no angle dropped, and two successive rotations merged into one when their sum stays within
