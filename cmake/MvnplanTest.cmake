@@ -15,5 +15,9 @@ function(mvnplan_add_test)
     MVNPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     MVNPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # A test that loops forever fails after 10 minutes instead of hanging the suite.
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 600)
+  set(properties TIMEOUT 600)
+  if(ARG_LABELS)
+    list(APPEND properties LABELS ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
