@@ -2,6 +2,8 @@
 # No CGAL, OMPL or CLI here: mvn/, cspace/, the standard library and Boost headers only.
 find_package(Boost REQUIRED)
 add_library(mvnplan_planners
+  src/cache.cpp
+  src/cache_data.cpp
   src/check.cpp
   src/common.cpp
   src/engine.cpp
@@ -10,6 +12,8 @@ add_library(mvnplan_planners
   src/mvn.cpp
   src/region.cpp
   src/shortcut.cpp
+  src/smooth.cpp
+  src/turns.cpp
   src/types.cpp
 )
 add_library(mvnplan::planners ALIAS mvnplan_planners)

@@ -1,7 +1,10 @@
 #include "common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "smooth.hpp"
 
 namespace mvnplan::planners::detail {
 
@@ -14,9 +17,8 @@ void require_finite(const Pose& start, const Pose& goal) {
   }
 }
 
-std::optional<PlanResult> locate(const ModelIndex& idx, Engine& engine, const Pose& start, const Pose& goal,
-                                 const CheckOptions& check, PlanResult& result, std::vector<uint32_t>& start_codes) {
-  (void)idx;
+std::optional<PlanResult> locate(Engine& engine, const Pose& start, const Pose& goal, PlanResult& result,
+                                 std::vector<uint32_t>& start_codes) {
   start_codes = engine.codes_holding(start);
   if (start_codes.empty()) {
     result.status = PlanStatus::StartInvalid;
@@ -29,13 +31,24 @@ std::optional<PlanResult> locate(const ModelIndex& idx, Engine& engine, const Po
     result.message = "the goal configuration is not inside CONFIG";
     return result;
   }
-  (void)check;
   engine.set_goal_codes(goal_codes);
   return std::nullopt;
 }
 
+std::optional<PlanResult> split_components(const Engine& engine, PlanResult& result) {
+  const auto a = engine.components_holding(engine.start()), b = engine.components_holding(engine.goal());
+  std::vector<uint32_t> common;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
+  if (!common.empty()) return std::nullopt;
+  result.status = PlanStatus::NoPath;
+  result.stats.components_differ = true;
+  result.message = "no path: the start and the goal lie in different components of the voxel graph";
+  return result;
+}
+
 void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawing, const cspace::Model& model,
-            const cspace::GridFrame& frame, const CheckOptions& check, PlanResult& result, Stopwatch& clock) {
+            const cspace::GridFrame& frame, const CheckOptions& check, bool smooth, PlanResult& result,
+            Stopwatch& clock) {
   result.stats.corridor_codes = chain.size();
   // The drawing asked for first; the waypoint drawing (a stop at every window) if it fails
   // (never seen in the tests; kept so that rounding cannot turn a found corridor into NoPath).
@@ -56,6 +69,14 @@ void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawi
     if (d != drawing) result.stats.drawing_fallback = true;
     result.status = PlanStatus::Solved;
     result.poses = std::move(*poses);
+    if (smooth) {
+      size_t replaced = 0;
+      auto smoothed = smooth_path(engine.cache(), result.poses, replaced);
+      if (replaced > 0 && check_path_on_model(model, frame, smoothed, check)) {
+        result.poses = std::move(smoothed);
+        result.stats.smoothed = replaced;
+      }
+    }
     measure_path(result.poses, result.stats);
     clock.lap("realise");
     return;

@@ -33,12 +33,20 @@ void require_finite(const Pose& start, const Pose& goal);
 
 /// Start / goal validity and the codes holding them. Returns a finished result when the start or
 /// the goal is not in CONFIG.
-std::optional<PlanResult> locate(const ModelIndex& idx, Engine& engine, const Pose& start, const Pose& goal,
-                                 const CheckOptions& check, PlanResult& result, std::vector<uint32_t>& start_codes);
+std::optional<PlanResult> locate(Engine& engine, const Pose& start, const Pose& goal, PlanResult& result,
+                                 std::vector<uint32_t>& start_codes);
+
+/// A finished NoPath result when no voxel holding the start shares a component of the
+/// 6-connected voxel graph S with a voxel holding the goal: both planners (and the turn-point
+/// layer) move between 6-neighbour voxels only, so none can connect them. The components are
+/// computed once per ModelCache, on first use.
+std::optional<PlanResult> split_components(const Engine& engine, PlanResult& result);
 
 /// Draws the chain, checks it on the model and fills the result (Solved, or NoPath with the
-/// reason when drawing or the check fails: a bug, never an invalid path).
+/// reason when drawing or the check fails: a bug, never an invalid path). With `smooth`, the
+/// drawn path is straightened first (smooth_path) when that passes the check.
 void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawing, const cspace::Model& model,
-            const cspace::GridFrame& frame, const CheckOptions& check, PlanResult& result, Stopwatch& clock);
+            const cspace::GridFrame& frame, const CheckOptions& check, bool smooth, PlanResult& result,
+            Stopwatch& clock);
 
 }  // namespace mvnplan::planners::detail

@@ -1,6 +1,8 @@
 #include "engine.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace mvnplan::planners::detail {
@@ -13,40 +15,32 @@ Arc turned(const Arc& a) { return {a.lo + kPi, a.width}; }
 
 }  // namespace
 
-Engine::Engine(const ModelIndex& index, const Pose& start, const Pose& goal, const CheckOptions& check)
-    : idx_(index), start_(start), goal_(goal), check_(check) {
+Engine::Engine(const CacheData& cache, const Pose& start, const Pose& goal, const CheckOptions& check)
+    : cache_(cache), idx_(cache.index()), start_(start), goal_(goal), check_(check) {
   ps_ = {idx_.u_of(start.x), idx_.v_of(start.y)};
   pg_ = {idx_.u_of(goal.x), idx_.v_of(goal.y)};
 }
 
-const CodeInfo& Engine::info(uint32_t code) {
-  auto it = info_.find(code);
-  if (it != info_.end()) return it->second;
-  const mvn::Code& c = idx_.model().codes[code];
-  CodeInfo ci;
-  ci.rect = {static_cast<double>(c.min(0)), static_cast<double>(c.min(1)), static_cast<double>(c.max(0)) + 1.0,
-             static_cast<double>(c.max(1)) + 1.0};
-  ci.s_lo = static_cast<int>(c.min(2));
-  ci.s_hi = static_cast<int>(c.max(2));
-  ci.count = ci.s_hi - ci.s_lo + 1;
-  const double w = idx_.sector_width();
-  ci.arc = {(ci.s_lo - 0.5) * w, ci.count >= idx_.sectors() ? kTwoPi : ci.count * w};
-  return info_.emplace(code, ci).first->second;
-}
-
-const std::vector<Adjacent>& Engine::adjacent(uint32_t code) {
-  auto it = adjacent_.find(code);
-  if (it != adjacent_.end()) return it->second;
-  std::vector<Adjacent> out;
-  for (const auto& n : idx_.model().tree.neighbours(idx_.model().codes[code])) {
-    if (n.value == code) continue;
-    const bool theta = mvn::face_dim(n.face) == 2;
-    const bool dup = std::any_of(out.begin(), out.end(), [&](const Adjacent& a) {
-      return a.code == n.value && (a.face == n.face || (theta && mvn::face_dim(a.face) == 2));
-    });
-    if (!dup) out.push_back({n.value, n.face});
+std::vector<uint32_t> Engine::components_holding(const Pose& pose) const {
+  std::vector<uint32_t> out;
+  const double u = idx_.u_of(pose.x), v = idx_.v_of(pose.y);
+  const double e = check_.cell_tolerance;
+  const double sg = idx_.sigma(wrap(pose.theta));
+  const double es = check_.sector_tolerance;
+  const auto base = static_cast<int64_t>(std::floor(sg));
+  for (auto i = static_cast<int64_t>(std::ceil(u - 1 - e)); i <= static_cast<int64_t>(std::floor(u + e)); ++i) {
+    for (auto j = static_cast<int64_t>(std::ceil(v - 1 - e)); j <= static_cast<int64_t>(std::floor(v + e)); ++j) {
+      for (int64_t k = base - 1; k <= base + 1; ++k) {
+        const auto kd = static_cast<double>(k);
+        if (!(kd - es <= sg && sg <= kd + 1 + es)) continue;
+        const uint32_t c = cache_.component(i, j, idx_.wrap_sector(k));
+        if (c != CacheData::kNoComponent) out.push_back(c);
+      }
+    }
   }
-  return adjacent_.emplace(code, std::move(out)).first->second;
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
 }
 
 std::vector<uint32_t> Engine::codes_holding(const Pose& pose) const {
@@ -69,7 +63,7 @@ std::vector<uint32_t> Engine::codes_holding(const Pose& pose) const {
   return out;
 }
 
-Region Engine::start_window(uint32_t code) {
+Region Engine::start_window(uint32_t code) const {
   const Rect& r = info(code).rect;
   return {{std::clamp(ps_.x, r.x0, r.x1), std::clamp(ps_.y, r.y0, r.y1)}};
 }
@@ -83,19 +77,19 @@ bool Engine::is_goal_code(uint32_t code) const {
   return std::binary_search(goal_codes_.begin(), goal_codes_.end(), code);
 }
 
-Region Engine::reach_of(uint32_t code, const Region& window) {
+Region Engine::reach_of(uint32_t code, const Region& window) const {
   const CodeInfo& ci = info(code);
   return reach(window, ci.rect, ci.arc, ci.count, idx_.sectors());
 }
 
-bool Engine::meets_goal(uint32_t code, const Region& window) {
+bool Engine::meets_goal(uint32_t code, const Region& image) const {
   if (!is_goal_code(code)) return false;
-  return contains(reach_of(code, window), pg_, 1e-9);
+  return contains(image, pg_, 1e-9);
 }
 
-void Engine::children(uint32_t code, const Region& window, std::vector<Candidate>& out) {
+void Engine::children(uint32_t code, const Region& image, std::vector<Candidate>& out) const {
   out.clear();
-  const Region r = reach_of(code, window);
+  const Region& r = image;
   if (r.empty()) return;
   const Rect a = info(code).rect;
   for (const Adjacent& adj : adjacent(code)) {
@@ -128,14 +122,15 @@ void Engine::children(uint32_t code, const Region& window, std::vector<Candidate
   }
 }
 
-std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& chain, Drawing drawing,
-                                              std::string& why) {
+std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const Node*>& chain, const Pose& from,
+                                                      const Pose& to, Drawing drawing, std::string& why) const {
+  const V2 ps{idx_.u_of(from.x), idx_.v_of(from.y)}, pg{idx_.u_of(to.x), idx_.v_of(to.y)};
   const size_t k = chain.size() - 1;
   std::vector<uint32_t> code(k + 1);
   for (size_t j = 0; j <= k; ++j) code[j] = chain[j]->code;
   // Backward: W[j] = the points of window j from which the rest of the chain can be driven.
   std::vector<Region> w(k + 2);
-  w[k + 1] = {pg_};
+  w[k + 1] = {pg};
   for (size_t j = k + 1; j-- > 0;) {
     const CodeInfo& ci = info(code[j]);
     const Region back = reach(w[j + 1], ci.rect, turned(ci.arc), ci.count, idx_.sectors());
@@ -151,10 +146,11 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
     double delta = 0;
     V2 to;
     bool to_goal = false;
+    double heading = 0;  // of a drive: the heading it was planned with
   };
   std::vector<Act> acts;
-  V2 q = ps_;
-  double th = wrap(start_.theta);
+  V2 q = ps;
+  double th = wrap(from.theta);
   auto arc_at = [&](size_t j) -> std::optional<Arc> {  // headings free where window j is
     if (j == 0) return info(code[0]).arc;
     return join_arcs(info(code[j - 1]).arc, info(code[j]).arc);
@@ -176,14 +172,30 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
     return true;
   };
   // Moves from q (in window j) to q2 (in window j + 1 or later) inside code[j]...
-  auto move_to = [&](size_t j, V2 q2, bool to_goal) {
+  // `want`: the heading q2 was found along (q2 = q + t dir(want)), exact where the direction of
+  // the rounded displacement is not (a short drive); NaN: the direction of q2 - q.
+  auto move_to = [&](size_t j, V2 q2, bool to_goal, double want = std::numeric_limits<double>::quiet_NaN()) {
     const auto u = arc_at(j);
     if (!u) return fail("windows " + std::to_string(j) + " joins codes with no common heading");
     const Arc& arc = info(code[j]).arc;
     if (norm(q2 - q) > (to_goal ? 1e-12 : 1e-7)) {
-      const double phi = std::atan2(q2.y - q.y, q2.x - q.x);
+      double phi = std::isnan(want) ? std::atan2(q2.y - q.y, q2.x - q.x) : want;
+      // Regions are exact up to kEps (1e-10 cells): over a short drive that can turn the
+      // direction by more than the arcs' tolerance. Such a direction is taken onto the nearest
+      // end of the code's arc; the drive then leaves its line by at most about kEps.
+      if (!in_arc(arc, phi, 1e-12)) {
+        const double a = std::abs(wrap(phi - arc.lo)), b = std::abs(wrap(phi - arc.hi()));
+        if (std::min(a, b) * norm(q2 - q) <= 1e-9) {
+          phi = wrap(a <= b ? arc.lo : arc.hi());
+        } else if (std::min(a, b) <= 1e-6 && !to_goal) {
+          // A direction off the arc by rounding in a thin window: along the arc's end instead,
+          // as far (the model check below has the last word).
+          phi = wrap(a <= b ? arc.lo : arc.hi());
+          q2 = q + norm(q2 - q) * dir(phi);
+        }
+      }
       if (!rotate(*u, phi)) return;
-      acts.push_back({true, 0, q2, to_goal});
+      acts.push_back({true, 0, q2, to_goal, phi});
       th = phi;
     } else if (!in_arc(arc, th, 1e-9)) {
       const double d = std::min(arc.width / 4, 1e-6);
@@ -197,7 +209,7 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
   auto waypoint_step = [&](size_t j) {
     const CodeInfo& ci = info(code[j]);
     if (j + 1 == k + 1) {
-      move_to(j, pg_, true);
+      move_to(j, pg, true);
       return;
     }
     const Region s = intersect(w[j + 1], reach({q}, ci.rect, ci.arc, ci.count, idx_.sectors()));
@@ -205,7 +217,7 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
     move_to(j, nearest(s, chain[j + 1]->crossing), false);
   };
   auto straight_step = [&](size_t j) -> size_t {
-    std::vector<Arc> phi = intersect_arcs({info(code[j]).arc}, {directions_to(w[j + 1], q)});
+    Arcs phi = intersect_arcs({info(code[j]).arc}, {directions_to(w[j + 1], q)});
     if (phi.empty()) {
       waypoint_step(j);
       return j + 1;
@@ -240,11 +252,11 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
       return j + 1;
     }
     if (m == k + 1) {
-      if (norm(pg_ - q) <= 1e-12) {  // at the goal already: turn code by code
+      if (norm(pg - q) <= 1e-12) {  // at the goal already: turn code by code
         waypoint_step(j);
         return j + 1;
       }
-      move_to(j, pg_, true);
+      move_to(j, pg, true);
       return m;
     }
     const V2 d = dir(*best);
@@ -259,7 +271,7 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
       if (!rotate(*u, *best)) return k + 1;
       return m;
     }
-    move_to(j, q + t * d, false);
+    move_to(j, q + t * d, false, *best);
     return m;
   };
   for (size_t j = 0; j <= k && !failed;) {
@@ -270,12 +282,12 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
       ++j;
     }
   }
-  if (!failed) rotate(info(code[k]).arc, wrap(goal_.theta));
+  if (!failed) rotate(info(code[k]).arc, wrap(to.theta));
   if (failed) return std::nullopt;
 
   // Actions -> CONTRACT poses in world units; consecutive rotations merged, split below pi.
-  std::vector<Pose> poses{start_};
-  double heading = start_.theta;
+  std::vector<Pose> poses{from};
+  double heading = from.theta;
   double pending = 0;
   auto flush = [&](double end_heading, bool exact_end) {
     const double total = pending + wrap(end_heading - (heading + pending));
@@ -298,21 +310,66 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
       pending += a.delta;
       continue;
     }
-    const double x = a.to_goal ? goal_.x : idx_.x_of(a.to.x);
-    const double y = a.to_goal ? goal_.y : idx_.y_of(a.to.y);
+    const double x = a.to_goal ? to.x : idx_.x_of(a.to.x);
+    const double y = a.to_goal ? to.y : idx_.y_of(a.to.y);
     const Pose& at = poses.back();
-    if (std::hypot(x - at.x, y - at.y) <= 1e-12) continue;
-    const double phi = std::atan2(y - at.y, x - at.x);
+    const double length = std::hypot(x - at.x, y - at.y);
+    if (length <= 1e-12) continue;
+    // The planned heading: the world displacement's direction differs from it by rounding (or
+    // the kEps of the regions) over the length, which for a short drive can exceed the free
+    // arc's margin, while the sideways offset it leaves stays at that size.
+    const double phi = wrap(a.heading);
     flush(phi, false);
     poses.push_back({x, y, phi});
     heading = phi;
   }
-  if (std::abs(pending + wrap(goal_.theta - (heading + pending))) > 1e-15 || poses.back().theta != goal_.theta) {
-    flush(goal_.theta, true);
+  if (std::abs(pending + wrap(to.theta - (heading + pending))) > 1e-15 || poses.back().theta != to.theta) {
+    flush(to.theta, true);
   }
   if (poses.size() >= 2 && poses.back() == poses[poses.size() - 2]) poses.pop_back();
-  if (poses.size() == 1 && !(poses.front() == goal_)) poses.push_back(goal_);
+  if (poses.size() == 1 && !(poses.front() == to)) poses.push_back(to);
   return poses;
+}
+
+std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& chain, Drawing drawing,
+                                              std::string& why) const {
+  // Split at the jumps (straight drives between turn points, docs/planners.md): each piece is a
+  // window chain drawn from its first pose to the centre of its last code (a full-rotation
+  // code), where the robot turns toward the jump and drives.
+  std::vector<Pose> out;
+  Pose from = start_;
+  size_t first = 0;
+  for (size_t j = 1; j <= chain.size(); ++j) {
+    const bool jump = j < chain.size() && (chain[j]->entry == Entry::Jump || chain[j]->entry == Entry::JumpGoal);
+    if (j < chain.size() && !jump) continue;
+    const std::vector<const Node*> piece(chain.begin() + static_cast<std::ptrdiff_t>(first),
+                                         chain.begin() + static_cast<std::ptrdiff_t>(j));
+    Pose to = goal_;
+    if (jump) {
+      const Rect& r = info(chain[j - 1]->code).rect;
+      to = {idx_.x_of(0.5 * (r.x0 + r.x1)), idx_.y_of(0.5 * (r.y0 + r.y1)), chain[j]->jump_heading};
+    }
+    auto poses = draw_segment(piece, from, to, drawing, why);
+    if (!poses) return std::nullopt;
+    out.insert(out.end(), poses->begin() + (out.empty() ? 0 : 1), poses->end());
+    if (!jump) break;
+    const Node& n = *chain[j];
+    from = {n.world.x, n.world.y, n.jump_heading};
+    out.push_back(from);
+    if (n.entry == Entry::JumpGoal) {
+      // The last rotation, checked when the jump was made (strict).
+      const double delta = n.goal_turn;
+      const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(delta) / (kPi - 0.05))));
+      if (delta != 0.0) {
+        for (int k = 1; k < pieces; ++k) out.push_back({goal_.x, goal_.y, wrap(from.theta + delta * k / pieces)});
+        out.push_back(goal_);
+      }
+      out.back() = goal_;
+      return out;
+    }
+    first = j;
+  }
+  return out;
 }
 
 }  // namespace mvnplan::planners::detail

@@ -15,11 +15,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "cache_data.hpp"
 #include "model_index.hpp"
 #include "mvnplan/mvn/setops.hpp"
 #include "mvnplan/planners/planners.hpp"
@@ -29,31 +31,76 @@ namespace mvnplan::planners::detail {
 
 inline constexpr uint32_t kNoNode = 0xFFFFFFFFu;
 
-struct CodeInfo {
-  Rect rect;       ///< cell units
-  int s_lo = 0;    ///< sector range [s_lo, s_hi]
-  int s_hi = 0;
-  int count = 1;   ///< sectors in the range
-  Arc arc;         ///< the closed headings of those sectors
-};
-
-struct Adjacent {
-  uint32_t code = 0;
-  mvn::Face face = mvn::Face::West;  ///< face of the current code
-};
+/// THETA windows that turn back into a code already met in the same run of THETA windows
+/// (A -> B -> A, A -> B -> C -> B ...) widen the window less each time, geometrically toward a
+/// corner, until the differences are rounding-sized and the drawing cannot follow them. The
+/// searches follow at most this many such returns in one run (docs/planners.md).
+inline constexpr int kMaxThetaReturns = 4;
 
 /// How a window was entered.
-enum class Entry : uint8_t { Start, West, East, South, North, Theta };
+enum class Entry : uint8_t {
+  Start, West, East, South, North, Theta,
+  Jump,      ///< a straight drive from the centre of a full-rotation code to a turn point
+  JumpGoal,  ///< the same into the goal point (then the last rotation, goal_turn)
+};
 
 struct Node {
   uint32_t code = 0;
   uint32_t parent = kNoNode;
   Region window;
+  Region image;  ///< Reach(code, window): the image of the window in its code (7.3)
   V2 crossing;
   double g = 0, f = 0;
   double in_dir = std::numeric_limits<double>::quiet_NaN();  ///< heading of the crossing leg into it
+  /// mvn's turn estimate: the straight line from `anchor` (where the last turn was) can cross
+  /// every window since with a heading of `cone` (allowed in every code crossed).
+  V2 anchor;
+  Arcs cone;
+  // Jumps: the heading of the drive, the world point it ends at, the last rotation (JumpGoal).
+  double jump_heading = 0.0;
+  V2 world;
+  double goal_turn = 0.0;
   Entry entry = Entry::Start;
   bool closed = false;
+  bool superseded = false;  ///< an image stored later holds this window: never expanded
+  uint32_t next_in_code = 0xFFFFFFFFu;  ///< mvn: the node stored before it in the same code
+  int theta_returns = 0;  ///< returns (kMaxThetaReturns) in the run of THETA windows ending here
+};
+
+/// The theta_returns of a child of node `n` entering `code` with `entry`; `node(id)` gives the
+/// nodes of the search (parents), kNoNode-terminated.
+template <class Nodes>
+int theta_returns(const Node& n, const Nodes& node, uint32_t code, Entry entry) {
+  if (entry != Entry::Theta) return 0;
+  const int before = n.entry == Entry::Theta ? n.theta_returns : 0;
+  for (const Node* v = &n;;) {
+    if (v->code == code) return before + 1;
+    if (v->entry != Entry::Theta || v->parent == kNoNode) return before;
+    const Node* p = node(v->parent);
+    if (p == nullptr) return before;
+    v = p;
+  }
+}
+
+/// Nodes in chunks: references stay valid while it grows, and a push allocates once per chunk.
+class NodeStore {
+ public:
+  [[nodiscard]] size_t size() const { return size_; }
+  Node& operator[](size_t k) { return chunks_[k >> kShift][k & kMask]; }
+  const Node& operator[](size_t k) const { return chunks_[k >> kShift][k & kMask]; }
+  Node& push_back(Node n) {
+    if ((size_ >> kShift) == chunks_.size()) chunks_.push_back(std::make_unique<Node[]>(kChunk));
+    Node& slot = (*this)[size_];
+    slot = std::move(n);
+    ++size_;
+    return slot;
+  }
+  Node& emplace_back() { return push_back(Node{}); }
+
+ private:
+  static constexpr size_t kShift = 10, kChunk = size_t{1} << kShift, kMask = kChunk - 1;
+  std::vector<std::unique_ptr<Node[]>> chunks_;
+  size_t size_ = 0;
 };
 
 struct Candidate {
@@ -70,40 +117,54 @@ enum class Drawing {
 
 class Engine {
  public:
-  Engine(const ModelIndex& index, const Pose& start, const Pose& goal, const CheckOptions& check);
+  Engine(const CacheData& cache, const Pose& start, const Pose& goal, const CheckOptions& check);
 
   [[nodiscard]] const ModelIndex& index() const { return idx_; }
+  [[nodiscard]] const CacheData& cache() const { return cache_; }
   [[nodiscard]] V2 start_point() const { return ps_; }
   [[nodiscard]] V2 goal_point() const { return pg_; }
-  const CodeInfo& info(uint32_t code);
-  const std::vector<Adjacent>& adjacent(uint32_t code);
+  [[nodiscard]] const CodeInfo& info(uint32_t code) const { return cache_.info(code); }
+  [[nodiscard]] const std::vector<Adjacent>& adjacent(uint32_t code) const { return cache_.adjacent(code); }
 
   /// Codes that hold the configuration (point in the closed rectangle, heading in the closed
   /// arc, within the check tolerances).
   [[nodiscard]] std::vector<uint32_t> codes_holding(const Pose& pose) const;
   /// The start nodes' windows are the start point, clamped into the code's rectangle.
-  [[nodiscard]] Region start_window(uint32_t code);
+  [[nodiscard]] Region start_window(uint32_t code) const;
   void set_goal_codes(const std::vector<uint32_t>& codes);
   [[nodiscard]] bool is_goal_code(uint32_t code) const;
+  [[nodiscard]] const std::vector<uint32_t>& goal_codes() const { return goal_codes_; }
 
-  [[nodiscard]] Region reach_of(uint32_t code, const Region& window);
-  /// The children of (code, window) (duplicates and dominance are the caller's business).
-  void children(uint32_t code, const Region& window, std::vector<Candidate>& out);
-  /// True when the goal is met at (code, window).
-  [[nodiscard]] bool meets_goal(uint32_t code, const Region& window);
+  /// The S components (CacheData::component) of the voxels holding a configuration (within
+  /// the check tolerances), sorted.
+  [[nodiscard]] std::vector<uint32_t> components_holding(const Pose& pose) const;
+
+  [[nodiscard]] Region reach_of(uint32_t code, const Region& window) const;
+  /// The children of (code, image), image = reach_of(code, window) (duplicates and dominance
+  /// are the caller's business).
+  void children(uint32_t code, const Region& image, std::vector<Candidate>& out) const;
+  /// True when the goal is met at (code, image).
+  [[nodiscard]] bool meets_goal(uint32_t code, const Region& image) const;
 
   /// The CONTRACT poses of a node chain (root first). nullopt (with `why`) when drawing fails,
   /// which the windows' construction rules out up to rounding.
   [[nodiscard]] std::optional<std::vector<Pose>> draw(const std::vector<const Node*>& chain, Drawing drawing,
-                                                      std::string& why);
+                                                      std::string& why) const;
+  [[nodiscard]] const Pose& start() const { return start_; }
+  [[nodiscard]] const Pose& goal() const { return goal_; }
 
  private:
+  /// One window chain without jumps, from a pose in its first window to a pose in the image
+  /// of its last node.
+  [[nodiscard]] std::optional<std::vector<Pose>> draw_segment(const std::vector<const Node*>& chain,
+                                                              const Pose& from, const Pose& to, Drawing drawing,
+                                                              std::string& why) const;
+
+  const CacheData& cache_;
   const ModelIndex& idx_;
   Pose start_, goal_;
   V2 ps_, pg_;
   CheckOptions check_;
-  std::unordered_map<uint32_t, CodeInfo> info_;
-  std::unordered_map<uint32_t, std::vector<Adjacent>> adjacent_;
   std::vector<uint32_t> goal_codes_;
 };
 

@@ -28,7 +28,7 @@ class WindowGraph {
  public:
   using Edge = std::pair<uint32_t, uint32_t>;
 
-  WindowGraph(Engine& engine, const SearchLimits& limits, PlanStats& stats)
+  WindowGraph(const Engine& engine, const SearchLimits& limits, PlanStats& stats)
       : engine_(engine), limits_(limits), stats_(stats) {
     nodes_.emplace_back();  // vertex 0: the virtual root (the start point)
     nodes_[0].window = {engine.start_point()};
@@ -50,7 +50,12 @@ class WindowGraph {
   Node& node(uint32_t v) { return nodes_[v]; }
   [[nodiscard]] double step(uint32_t v) const { return steps_[v]; }
   [[nodiscard]] size_t size() const { return nodes_.size(); }
-  [[nodiscard]] double h(uint32_t v) const { return norm(nodes_[v].crossing - engine_.goal_point()); }
+  /// The distance field toward the goal at the crossing point (straight line until computed).
+  [[nodiscard]] double h(uint32_t v) const {
+    return field_ == nullptr ? norm(nodes_[v].crossing - engine_.goal_point())
+                             : field_->at(nodes_[v].crossing, engine_.info(nodes_[v].code).rect);
+  }
+  void set_field(const DistanceField* field) { field_ = field; }
 
  private:
   uint32_t make(uint32_t code, Region window, Entry entry, uint32_t parent) {
@@ -58,6 +63,7 @@ class WindowGraph {
     n.code = code;
     n.window = std::move(window);
     n.crossing = n.window.size() == 2 ? 0.5 * (n.window[0] + n.window[1]) : centroid(n.window);
+    n.image = engine_.reach_of(code, n.window);
     n.entry = entry;
     n.parent = parent;
     n.g = std::numeric_limits<double>::infinity();
@@ -77,12 +83,17 @@ class WindowGraph {
 
   void expand(uint32_t v) {
     ready_[v] = true;
-    engine_.children(nodes_[v].code, nodes_[v].window, scratch_);
+    engine_.children(nodes_[v].code, nodes_[v].image, scratch_);
     for (Candidate& c : scratch_) {
+      const Node& n = nodes_[v];
+      const int returns = theta_returns(
+          n, [&](uint32_t id) -> const Node* { return id == 0 ? nullptr : &nodes_[id]; }, c.code, c.entry);
+      if (returns > kMaxThetaReturns) continue;
       auto& list = by_code_[c.code];
       bool dominated = false;
+      // A window inside the image of a stored window of the same code adds no reachable point.
       for (uint32_t other : list) {
-        if (contains(nodes_[other].window, c.window, 1e-9)) {
+        if (contains(nodes_[other].image, c.window, 1e-9)) {
           dominated = true;
           break;
         }
@@ -96,19 +107,21 @@ class WindowGraph {
         continue;
       }
       const uint32_t id = make(c.code, std::move(c.window), c.entry, v);
+      nodes_[id].theta_returns = returns;
       edges_[v].push_back({v, id});
     }
   }
 
-  Engine& engine_;
+  const Engine& engine_;
   SearchLimits limits_;
   PlanStats& stats_;
-  std::vector<Node> nodes_;
+  NodeStore nodes_;
   std::vector<double> steps_{0.0};
   std::vector<std::vector<Edge>> edges_;
   std::vector<bool> ready_;
   std::unordered_map<uint32_t, std::vector<uint32_t>> by_code_;
   std::vector<Candidate> scratch_;
+  const DistanceField* field_ = nullptr;
 };
 
 // Boost.Graph free functions (found by argument-dependent lookup).
@@ -212,7 +225,7 @@ class GoalVisitor : public boost::default_astar_visitor {
     if (v == 0) return;
     ++stats_->expanded;
     const Node& n = graph_->node(v);
-    if (engine_->meets_goal(n.code, n.window)) throw Found{v};
+    if (engine_->meets_goal(n.code, n.image)) throw Found{v};
     if (stats_->expanded >= limits_.max_expansions) throw OutOfBudget{};
   }
 
@@ -228,20 +241,47 @@ class GoalVisitor : public boost::default_astar_visitor {
 PlanResult plan_holonomic(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
                           const Pose& goal, const HolonomicOptions& options) {
   require_finite(start, goal);
-  const ModelIndex idx(model, frame);
+  const ModelCache cache(model, frame);
+  PlanResult result = plan_holonomic(cache, start, goal, options);
+  result.stats.stages.insert(result.stats.stages.begin(), {"cache", cache.build_ms()});
+  result.stats.time_ms += cache.build_ms();
+  return result;
+}
+
+PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose& goal,
+                          const HolonomicOptions& options) {
+  require_finite(start, goal);
+  const cspace::Model& model = cache.model();
+  const cspace::GridFrame& frame = cache.frame();
   PlanResult result;
   result.stats.planner = planner_name(PlannerKind::MvnHolonomic);
   Stopwatch clock(result.stats);
-  Engine engine(idx, start, goal, options.check);
+  Engine engine(cache.data(), start, goal, options.check);
   std::vector<uint32_t> start_codes;
-  if (auto early = locate(idx, engine, start, goal, options.check, result, start_codes)) {
+  if (auto early = locate(engine, start, goal, result, start_codes)) {
     clock.lap("locate");
     clock.total();
-    return *early;
+    return result;  // (filled by locate; the laps above are in it)
   }
   clock.lap("locate");
+  if (auto split = split_components(engine, result)) {
+    clock.lap("components");
+    clock.total();
+    return result;  // (filled by split_components)
+  }
+  clock.lap("components");
 
+  // Heuristic: the distance field of the cells free in some sector toward the goal (octile,
+  // 8-connected), out to twice the start's distance (docs/planners.md).
+  DistanceField field;
+  field.cache = &cache.data();
+  field.goal = engine.goal_point();
+  field.from = engine.start_point();
+  field.fine = true;  // plain A* (weight 1) needs the tighter bound
+  field.ensure();
+  clock.lap("field");
   WindowGraph graph(engine, options.limits, result.stats);
+  graph.set_field(&field);
   for (uint32_t c : start_codes) graph.add_start(c);
   graph.node(0).g = 0;
   graph.node(0).f = 0;
@@ -267,7 +307,7 @@ PlanResult plan_holonomic(const cspace::Model& model, const cspace::GridFrame& f
   std::vector<const Node*> chain;
   for (uint32_t v = *found; v != 0; v = graph.node(v).parent) chain.push_back(&graph.node(v));
   std::reverse(chain.begin(), chain.end());
-  finish(engine, chain, Drawing::Waypoints, model, frame, options.check, result, clock);
+  finish(engine, chain, Drawing::Waypoints, model, frame, options.check, options.smooth, result, clock);
   clock.total();
   return result;
 }

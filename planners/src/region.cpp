@@ -1,5 +1,11 @@
 #include "region.hpp"
 
+// GCC's middle end reports copies of boost::container::small_vector that may leave the inline
+// buffer (when the heap part is used) as reading past it: a known false positive.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wstringop-overread"
+#endif
+
 #include <algorithm>
 #include <limits>
 
@@ -33,11 +39,11 @@ V2 seg_nearest(V2 a, V2 b, V2 p) {
 
 }  // namespace
 
-Region hull(std::vector<V2> pts) {
+Region hull(Points pts) {
   std::sort(pts.begin(), pts.end(), [](V2 a, V2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   pts.erase(std::unique(pts.begin(), pts.end(), [](V2 a, V2 b) { return near(a, b, 1e-13); }), pts.end());
-  if (pts.size() <= 2) return pts;
-  std::vector<V2> h(2 * pts.size());
+  if (pts.size() <= 2) return Region(pts.begin(), pts.end());
+  boost::container::small_vector<V2, 64> h(2 * pts.size());
   size_t k = 0;
   auto turn = [](V2 o, V2 a, V2 b) { return cross(a - o, b - o); };
   for (size_t i = 0; i < pts.size(); ++i) {
@@ -50,7 +56,7 @@ Region hull(std::vector<V2> pts) {
   }
   h.resize(k - 1);
   if (h.size() == 2 && near(h[0], h[1], 1e-13)) h.resize(1);
-  return h;
+  return Region(h.begin(), h.end());
 }
 
 Region clip(const Region& r, double a, double b, double c) {
@@ -67,7 +73,7 @@ Region clip(const Region& r, double a, double b, double c) {
   const size_t n = r.size();
   if (n == 0) return {};
   if (n == 1) return f(r[0]) <= kEps ? r : Region{};
-  std::vector<V2> out;
+  Points out;
   if (n == 2) {
     const double f0 = f(r[0]), f1 = f(r[1]);
     const bool i0 = f0 <= kEps, i1 = f1 <= kEps;
@@ -98,10 +104,11 @@ bool contains(const Region& r, V2 p, double eps) {
   if (n == 0) return false;
   if (n == 1) return norm(p - r[0]) <= eps;
   if (n == 2) return seg_distance(r[0], r[1], p) <= eps;
+  const double e2 = eps * eps;
   for (size_t i = 0; i < n; ++i) {
     const V2 a = r[i], b = r[(i + 1) % n];
-    const double len = norm(b - a);
-    if (cross(b - a, p - a) < -eps * len) return false;
+    const double c = cross(b - a, p - a);
+    if (c < 0 && c * c > e2 * dot(b - a, b - a)) return false;  // c < -eps * |b - a|
   }
   return true;
 }
@@ -176,7 +183,7 @@ Region reach(const Region& e, const Rect& rect, const Arc& arc, int sectors, int
   }
   const double len = (rect.diagonal() + 1.0) / std::cos(arc.width / 2);
   const V2 d1 = len * dir(arc.lo), d2 = len * dir(arc.hi());
-  std::vector<V2> pts;
+  Points pts;
   pts.reserve(3 * e.size());
   for (V2 p : e) {
     pts.push_back(p);
@@ -198,8 +205,8 @@ Arc directions_to(const Region& r, V2 q) {
   return {base + lo, hi - lo};
 }
 
-std::vector<Arc> intersect_arcs(const std::vector<Arc>& as, const std::vector<Arc>& bs) {
-  std::vector<Arc> out;
+Arcs intersect_arcs(const Arcs& as, const Arcs& bs) {
+  Arcs out;
   constexpr double tol = 1e-12;
   for (const Arc& a : as) {
     for (const Arc& b : bs) {

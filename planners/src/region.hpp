@@ -3,6 +3,7 @@
 // one vertex is a point, two a segment. Tolerances are absolute, in cells (kEps).
 #pragma once
 
+#include <boost/container/small_vector.hpp>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -21,10 +22,13 @@ inline V2 operator-(V2 a, V2 b) { return {a.x - b.x, a.y - b.y}; }
 inline V2 operator*(double k, V2 a) { return {k * a.x, k * a.y}; }
 inline double dot(V2 a, V2 b) { return a.x * b.x + a.y * b.y; }
 inline double cross(V2 a, V2 b) { return a.x * b.y - a.y * b.x; }
-inline double norm(V2 a) { return std::hypot(a.x, a.y); }
+inline double norm(V2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 inline V2 dir(double a) { return {std::cos(a), std::sin(a)}; }
 
-using Region = std::vector<V2>;
+/// Small inline buffers: the windows, images and arc lists of the searches rarely exceed them,
+/// so most of them never touch the heap.
+using Region = boost::container::small_vector<V2, 8>;
+using Points = boost::container::small_vector<V2, 32>;
 
 /// An axis-aligned rectangle [x0, x1] x [y0, y1].
 struct Rect {
@@ -39,9 +43,10 @@ struct Arc {
   [[nodiscard]] double hi() const { return lo + width; }
   [[nodiscard]] bool full() const { return width >= kTwoPi - 1e-12; }
 };
+using Arcs = boost::container::small_vector<Arc, 4>;
 
 /// Convex hull (counter-clockwise), dropping duplicates and collinear points.
-[[nodiscard]] Region hull(std::vector<V2> pts);
+[[nodiscard]] Region hull(Points pts);
 /// The part of r with a*x + b*y <= c. Axis-aligned cuts (a or b zero) put the new vertices
 /// exactly on the line.
 [[nodiscard]] Region clip(const Region& r, double a, double b, double c);
@@ -66,7 +71,7 @@ struct Arc {
 /// then the full circle).
 [[nodiscard]] Arc directions_to(const Region& r, V2 q);
 /// Intersection of arc lists (each list a union of disjoint arcs).
-[[nodiscard]] std::vector<Arc> intersect_arcs(const std::vector<Arc>& a, const std::vector<Arc>& b);
+[[nodiscard]] Arcs intersect_arcs(const Arcs& a, const Arcs& b);
 /// True when heading t lies in the arc (within eps radians).
 [[nodiscard]] bool in_arc(const Arc& arc, double t, double eps = 1e-12);
 /// The union of two closed arcs that overlap or touch (nullopt when they do not).

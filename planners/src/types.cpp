@@ -50,8 +50,13 @@ void measure_path(const std::vector<Pose>& poses, PlanStats& stats) {
 std::vector<ParamInfo> parameters(PlannerKind kind) {
   std::vector<ParamInfo> out;
   if (kind == PlannerKind::Mvn) {
-    out.push_back({"rotation_weight", "0:1e6", "cost of turning at a crossing point, cells of length per radian"});
+    out.push_back({"rotation_weight", "0:1e6", "cost of turning, cells of length per radian"});
+    out.push_back({"turn_cost", "0:1e6", "cost of one turn, cells of length"});
+    out.push_back({"turn_points", "0:1", "1: the turn-point layer first, 0: the window search only"});
+    out.push_back({"turn_radius", "1:1e6", "turn-point layer and jumps: longest edge, cells"});
+    out.push_back({"jumps", "0:1", "1: straight drives between turn points in the window search too"});
   }
+  out.push_back({"smooth", "0:1", "1: straighten the path found (checked), 0: the raw drawing"});
   out.push_back({"max_expansions", "1:1e12", "search nodes expanded before giving up (NoPath)"});
   out.push_back({"max_windows_per_code", "1:1e9", "windows kept per CONFIG code"});
   out.push_back({"heuristic_weight", "1:100", "A* ranks nodes by g + heuristic_weight * h (weighted A* above 1)"});
@@ -74,18 +79,35 @@ bool set_limit(SearchLimits& limits, std::string_view name, double value) {
 }
 }  // namespace
 
+namespace {
+bool set_flag(bool& flag, std::string_view name, double value) {
+  if (value != 0 && value != 1) throw std::invalid_argument("planners: " + std::string(name) + " must be 0 or 1");
+  flag = value == 1;
+  return true;
+}
+}  // namespace
+
 bool set_parameter(MvnOptions& options, std::string_view name, double value) {
-  if (name == "rotation_weight") {
+  if (name == "rotation_weight" || name == "turn_cost") {
     if (!(value >= 0) || !std::isfinite(value)) {
-      throw std::invalid_argument("planners: rotation_weight must be a finite number >= 0");
+      throw std::invalid_argument("planners: " + std::string(name) + " must be a finite number >= 0");
     }
-    options.rotation_weight = value;
+    (name == "rotation_weight" ? options.rotation_weight : options.turn_cost) = value;
     return true;
   }
+  if (name == "turn_radius") {
+    if (!(value >= 1) || !std::isfinite(value)) throw std::invalid_argument("planners: turn_radius must be >= 1");
+    options.turn_radius = value;
+    return true;
+  }
+  if (name == "turn_points") return set_flag(options.turn_points, name, value);
+  if (name == "jumps") return set_flag(options.jumps, name, value);
+  if (name == "smooth") return set_flag(options.smooth, name, value);
   return set_limit(options.limits, name, value);
 }
 
 bool set_parameter(HolonomicOptions& options, std::string_view name, double value) {
+  if (name == "smooth") return set_flag(options.smooth, name, value);
   return set_limit(options.limits, name, value);
 }
 

@@ -1,5 +1,11 @@
 mvnplan_add_test(NAME planners_check_test SOURCES check_test.cpp LIBS mvnplan::planners)
 mvnplan_add_test(NAME planners_test SOURCES planner_test.cpp LIBS mvnplan::planners)
-# Not a test: query times on a 512 x 512 rooms map (docs/planners.md). Built on demand.
+mvnplan_add_test(NAME planners_fast_test SOURCES fast_test.cpp LIBS mvnplan::planners)
+# Not a test: query time, expanded nodes, rotations and length on a generated 512 x 512 rooms map
+# and the shared maps (docs/planners.md, "Measurements"). Built on demand.
 add_executable(planners_perf EXCLUDE_FROM_ALL perf_main.cpp)
-target_link_libraries(planners_perf PRIVATE mvnplan::planners GTest::gtest mvnplan_warnings)
+target_link_libraries(planners_perf PRIVATE mvnplan::planners mvnplan::cspace_geometry mvnplan::geometry
+                      GTest::gtest mvnplan_warnings)
+target_compile_definitions(planners_perf PRIVATE
+  MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MVNPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

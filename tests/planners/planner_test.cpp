@@ -224,7 +224,8 @@ TEST(planners_plan, ParametersByName) {
   EXPECT_THROW(set_parameter(m, "rotation_weight", -1), std::invalid_argument);
   HolonomicOptions h;
   EXPECT_FALSE(set_parameter(h, "rotation_weight", 1));
-  EXPECT_EQ(parameters(PlannerKind::Mvn).size(), 4U);
+  EXPECT_EQ(parameters(PlannerKind::Mvn).size(), 9U);
+  EXPECT_EQ(parameters(PlannerKind::MvnHolonomic).size(), 4U);
   EXPECT_EQ(planner_from_name("mvn"), PlannerKind::Mvn);
   EXPECT_EQ(planner_from_name("mvn-holonomic"), PlannerKind::MvnHolonomic);
   EXPECT_FALSE(planner_from_name("rrt"));

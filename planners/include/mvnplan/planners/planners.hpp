@@ -16,9 +16,13 @@
 // - plan_mvn ("mvn", sections 7.2-7.4): PLANNING(S, G) over image codes stored in a multivalue
 //   tree inside the cell codes, labelled by face; cost evaluated at crossing points (window
 //   middles) with a rotation term; the path is drawn as straight lines through as many
-//   consecutive windows as one heading can cross, so it turns only where it must.
+//   consecutive windows as one heading can cross, so it turns only where it must. Before it,
+//   an acceleration: the turn-point layer (straight drives between points of the codes where
+//   every heading is free); in it, jumps between such codes; after it, smoothing. The window
+//   search alone decides NoPath, so completeness does not depend on the accelerations.
 //
-// docs/planners.md gives the algorithms, the voxel graph both are complete for, and numbers.
+// Both accept a ModelCache (cache.hpp) built once per model for many queries. docs/planners.md
+// gives the algorithms, the voxel graph both are complete for, and numbers.
 #pragma once
 
 #include <cstddef>
@@ -28,6 +32,7 @@
 
 #include "mvnplan/cspace/cspace.hpp"
 #include "mvnplan/cspace/frame.hpp"
+#include "mvnplan/planners/cache.hpp"
 #include "mvnplan/planners/check.hpp"
 #include "mvnplan/planners/types.hpp"
 
@@ -49,13 +54,34 @@ struct SearchLimits {
 struct HolonomicOptions {
   SearchLimits limits{};
   CheckOptions check{};
+  /// Straighten the path found (as MvnOptions::smooth). Off: 7.1's drawing turns at every
+  /// window, which is what this planner is for.
+  bool smooth = false;
 };
 
 struct MvnOptions {
-  /// Cost of turning, in cells of path length per radian, added at every crossing point where
-  /// the line through the crossing points bends (section 7.4's cost evaluated at crossing points).
+  /// Cost of turning, in cells of path length per radian: in the window search at every
+  /// crossing point where the straight line through the windows must bend (section 7.4's
+  /// cost evaluated at crossing points), in the turn-point layer at every turn point.
   double rotation_weight = 2.0;
-  SearchLimits limits{};
+  /// Cost of one turn, in cells of path length, added with the rotation term (both stages).
+  double turn_cost = 16.0;
+  /// Try the turn-point layer first (docs/planners.md): a lazy weighted A* over points of the
+  /// codes where every heading is free, straight drives between them. When it finds nothing,
+  /// the window search runs, so completeness does not depend on it. false: the window search only.
+  bool turn_points = true;
+  /// Turn-point layer and jumps: longest edge between two turn points, in cells.
+  double turn_radius = 48.0;
+  /// Jumps in the window search: from a node in a full-rotation code, strict straight drives
+  /// from the code's centre to turn points and into the goal are children too (moves the
+  /// windows would need many nodes for). false: the paper's children only.
+  bool jumps = true;
+  /// Straighten the path found (strict rotations and drives replacing runs of motions, only
+  /// when the result passes the model check). false: the raw drawing of the stage that found it.
+  bool smooth = true;
+  /// heuristic_weight 3 here (both stages): the turn costs are in g but not in h, so plain
+  /// A* would widen toward the turns the goal still needs.
+  SearchLimits limits{.heuristic_weight = 3.0};
   CheckOptions check{};
 };
 
@@ -72,13 +98,20 @@ bool set_parameter(MvnOptions& options, std::string_view name, double value);
 bool set_parameter(HolonomicOptions& options, std::string_view name, double value);
 
 /// Paper 7.1. Throws std::invalid_argument on non-finite poses or a frame that does not
-/// match the model.
+/// match the model. Builds a temporary ModelCache (its time is the stage "cache").
 [[nodiscard]] PlanResult plan_holonomic(const cspace::Model& model, const cspace::GridFrame& frame,
                                         const Pose& start, const Pose& goal, const HolonomicOptions& options = {});
+/// The same on a cache built once for many queries.
+[[nodiscard]] PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose& goal,
+                                        const HolonomicOptions& options = {});
 
-/// Paper 7.2-7.4, PLANNING(S, G). Throws like plan_holonomic.
+/// Paper 7.2-7.4, PLANNING(S, G), after the turn-point layer (MvnOptions::turn_points).
+/// Throws like plan_holonomic.
 [[nodiscard]] PlanResult plan_mvn(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
                                   const Pose& goal, const MvnOptions& options = {});
+/// The same on a cache built once for many queries.
+[[nodiscard]] PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal,
+                                  const MvnOptions& options = {});
 
 /// Dispatch by kind with default options.
 [[nodiscard]] PlanResult plan(PlannerKind kind, const cspace::Model& model, const cspace::GridFrame& frame,

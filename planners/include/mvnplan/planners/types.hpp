@@ -54,6 +54,13 @@ struct PlanStats {
   double length_m = 0.0;          ///< total driven distance
   std::size_t drives = 0;         ///< straight drive steps
   bool drawing_fallback = false;  ///< mvn: the straight drawing failed, the waypoint drawing was used
+  /// mvn: which stage produced the path: "turn-points" (the turn-point layer), "windows"
+  /// (PLANNING(S, G), the window search), or "" (no path / no search).
+  std::string method;
+  std::size_t turn_layer_expanded = 0;  ///< mvn: turn points closed by the turn-point layer
+  std::size_t turn_layer_edges = 0;     ///< mvn: edges the turn-point layer checked (lazily)
+  std::size_t smoothed = 0;             ///< replacements made by the smoothing (0: raw output)
+  bool components_differ = false;       ///< NoPath decided by the voxel-graph components
 };
 
 struct PlanResult {

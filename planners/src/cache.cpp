@@ -1,0 +1,23 @@
+#include "mvnplan/planners/cache.hpp"
+
+#include <chrono>
+
+#include "cache_data.hpp"
+
+namespace mvnplan::planners {
+
+ModelCache::ModelCache(const cspace::Model& model, const cspace::GridFrame& frame) {
+  const auto t0 = std::chrono::steady_clock::now();
+  data_ = std::make_unique<detail::CacheData>(model, frame);
+  build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+ModelCache::~ModelCache() = default;
+ModelCache::ModelCache(ModelCache&&) noexcept = default;
+ModelCache& ModelCache::operator=(ModelCache&&) noexcept = default;
+
+const cspace::Model& ModelCache::model() const { return data_->model(); }
+const cspace::GridFrame& ModelCache::frame() const { return data_->index().frame(); }
+std::size_t ModelCache::bytes() const { return data_->bytes(); }
+std::size_t ModelCache::turn_points() const { return data_->full_codes(); }
+
+}  // namespace mvnplan::planners

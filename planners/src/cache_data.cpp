@@ -1,0 +1,372 @@
+#include "cache_data.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+namespace mvnplan::planners::detail {
+namespace {
+
+constexpr double kCellTol = 1e-7;    // cells: "comes within" for the strict motions
+constexpr double kSectorTol = 1e-7;  // sector widths
+
+double wrap(double a) { return cspace::GridFrame::wrap(a); }
+
+// Cells [i, i + 1] meeting [lo, hi].
+inline int64_t first_cell(double lo) { return static_cast<int64_t>(std::ceil(lo - 1.0)); }
+inline int64_t last_cell(double hi) { return static_cast<int64_t>(std::floor(hi)); }
+
+uint32_t find(std::vector<uint32_t>& parent, uint32_t a) {
+  while (parent[a] != a) {
+    parent[a] = parent[parent[a]];
+    a = parent[a];
+  }
+  return a;
+}
+void unite(std::vector<uint32_t>& parent, uint32_t a, uint32_t b) {
+  a = find(parent, a);
+  b = find(parent, b);
+  if (a != b) parent[std::max(a, b)] = std::min(a, b);
+}
+
+}  // namespace
+
+CacheData::CacheData(const cspace::Model& model, const cspace::GridFrame& frame)
+    : idx_(model, frame), side_(idx_.side()), sectors_(idx_.sectors()) {
+  words_ = static_cast<size_t>((sectors_ + 63) / 64);
+  const size_t cells = static_cast<size_t>(side_) * static_cast<size_t>(side_);
+  bits_.assign(cells * words_, 0);
+  std::vector<uint64_t> mask(words_, 0);
+  for (size_t k = 0; k < model.codes.size(); ++k) {
+    const mvn::Code& c = model.codes[k];
+    const CodeInfo ci = make_info(static_cast<uint32_t>(k));
+    // The code's voxels into the bitset, word by word.
+    std::fill(mask.begin(), mask.end(), 0);
+    for (int s = ci.s_lo; s <= ci.s_hi; ++s) mask[static_cast<size_t>(s >> 6)] |= uint64_t{1} << (s & 63);
+    for (uint32_t j = c.min(1); j <= c.max(1); ++j) {
+      for (uint32_t i = c.min(0); i <= c.max(0); ++i) {
+        uint64_t* cell = &bits_[cell_word(i, j)];
+        for (size_t q = 0; q < words_; ++q) cell[q] |= mask[q];
+      }
+    }
+    if (ci.count >= sectors_) {
+      TurnPoint t;
+      t.x = idx_.x_of(0.5 * (ci.rect.x0 + ci.rect.x1));
+      t.y = idx_.y_of(0.5 * (ci.rect.y0 + ci.rect.y1));
+      t.p = {idx_.u_of(t.x), idx_.v_of(t.y)};
+      t.code = static_cast<uint32_t>(k);
+      turn_points_.push_back(t);
+    }
+  }
+  full_.assign(cells, 0);
+  for (size_t c = 0; c < cells; ++c) {
+    int n = 0;
+    for (size_t q = 0; q < words_; ++q) n += std::popcount(bits_[c * words_ + q]);
+    full_[c] = n == sectors_ ? 1 : 0;
+  }
+
+  // Bucket grid of the turn points.
+  bucket_cells_ = 16;
+  buckets_ = std::max(1, (side_ + bucket_cells_ - 1) / bucket_cells_);
+  const auto nb = static_cast<size_t>(buckets_) * static_cast<size_t>(buckets_);
+  bucket_begin_.assign(nb + 1, 0);
+  auto bucket_of = [&](const TurnPoint& t) {
+    const int bx = std::clamp(static_cast<int>(std::floor(t.p.x / bucket_cells_)), 0, buckets_ - 1);
+    const int by = std::clamp(static_cast<int>(std::floor(t.p.y / bucket_cells_)), 0, buckets_ - 1);
+    return static_cast<size_t>(by) * static_cast<size_t>(buckets_) + static_cast<size_t>(bx);
+  };
+  for (const TurnPoint& t : turn_points_) ++bucket_begin_[bucket_of(t) + 1];
+  std::partial_sum(bucket_begin_.begin(), bucket_begin_.end(), bucket_begin_.begin());
+  bucket_items_.resize(turn_points_.size());
+  std::vector<uint32_t> fill(bucket_begin_.begin(), bucket_begin_.end() - 1);
+  for (size_t k = 0; k < turn_points_.size(); ++k) bucket_items_[fill[bucket_of(turn_points_[k])]++] = static_cast<uint32_t>(k);
+}
+
+CodeInfo CacheData::make_info(uint32_t code) const {
+  const mvn::Code& c = model().codes[code];
+  CodeInfo ci;
+  ci.rect = {static_cast<double>(c.min(0)), static_cast<double>(c.min(1)), static_cast<double>(c.max(0)) + 1.0,
+             static_cast<double>(c.max(1)) + 1.0};
+  ci.s_lo = static_cast<int>(c.min(2));
+  ci.s_hi = static_cast<int>(c.max(2));
+  ci.count = ci.s_hi - ci.s_lo + 1;
+  const double w = idx_.sector_width();
+  ci.arc = {(ci.s_lo - 0.5) * w, ci.count >= sectors_ ? kTwoPi : ci.count * w};
+  return ci;
+}
+
+void CacheData::build_infos() const {
+  const size_t n = model().codes.size();
+  info_.resize(n);
+  for (size_t k = 0; k < n; ++k) info_[k] = make_info(static_cast<uint32_t>(k));
+  adjacent_.resize(n);
+  adjacent_ready_ = std::make_unique<std::atomic<uint8_t>[]>(n);
+  for (size_t k = 0; k < n; ++k) adjacent_ready_[k].store(0, std::memory_order_relaxed);
+}
+
+const std::vector<Adjacent>& CacheData::adjacent(uint32_t code) const {
+  std::call_once(infos_once_, [this] { build_infos(); });
+  if (adjacent_ready_[code].load(std::memory_order_acquire) != 0) return adjacent_[code];
+  const std::lock_guard<std::mutex> lock(adjacent_mutex_);
+  if (adjacent_ready_[code].load(std::memory_order_relaxed) != 0) return adjacent_[code];
+  std::vector<Adjacent> out;
+  for (const auto& n : model().tree.neighbours(model().codes[code])) {
+    if (n.value == code) continue;
+    const bool theta = mvn::face_dim(n.face) == 2;
+    const bool dup = std::any_of(out.begin(), out.end(), [&](const Adjacent& a) {
+      return a.code == n.value && (a.face == n.face || (theta && mvn::face_dim(a.face) == 2));
+    });
+    if (!dup) out.push_back({n.value, n.face});
+  }
+  adjacent_[code] = std::move(out);
+  adjacent_ready_[code].store(1, std::memory_order_release);
+  return adjacent_[code];
+}
+
+bool CacheData::free_range(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) const {
+  if (i < 0 || j < 0 || i >= side_ || j >= side_) return false;
+  if (s_hi - s_lo + 1 >= sectors_) return full_cell(i, j);
+  for (int64_t s = s_lo; s <= s_hi; ++s) {
+    if (!free(i, j, idx_.wrap_sector(s))) return false;
+  }
+  return true;
+}
+
+void CacheData::build_components() const {
+  const size_t cells = static_cast<size_t>(side_) * static_cast<size_t>(side_);
+  run_begin_.assign(cells + 1, 0);
+  runs_.clear();
+  for (size_t c = 0; c < cells; ++c) {
+    run_begin_[c] = static_cast<uint32_t>(runs_.size());
+    if (words_ == 1) {
+      // Runs of set bits, by counting zeros.
+      uint64_t x = bits_[c];
+      int base = 0;
+      while (x != 0) {
+        const int lo = base + std::countr_zero(x);
+        x >>= (lo - base);
+        const int len = std::countr_one(x);
+        runs_.push_back({static_cast<uint16_t>(lo), static_cast<uint16_t>(lo + len - 1), 0});
+        if (lo + len >= 64) break;
+        x >>= len;
+        base = lo + len;
+      }
+      continue;
+    }
+    int s = 0;
+    while (s < sectors_) {
+      const bool f = ((bits_[c * words_ + static_cast<size_t>(s >> 6)] >> (s & 63)) & 1U) != 0;
+      if (!f) {
+        ++s;
+        continue;
+      }
+      const int lo = s;
+      while (s < sectors_ && ((bits_[c * words_ + static_cast<size_t>(s >> 6)] >> (s & 63)) & 1U) != 0) ++s;
+      runs_.push_back({static_cast<uint16_t>(lo), static_cast<uint16_t>(s - 1), 0});
+    }
+  }
+  run_begin_[cells] = static_cast<uint32_t>(runs_.size());
+  std::vector<uint32_t> parent(runs_.size());
+  std::iota(parent.begin(), parent.end(), 0U);
+  auto join_cells = [&](size_t a, size_t b) {
+    uint32_t p = run_begin_[a], q = run_begin_[b];
+    const uint32_t pe = run_begin_[a + 1], qe = run_begin_[b + 1];
+    while (p < pe && q < qe) {
+      if (runs_[p].lo <= runs_[q].hi && runs_[q].lo <= runs_[p].hi) unite(parent, p, q);
+      if (runs_[p].hi < runs_[q].hi) {
+        ++p;
+      } else {
+        ++q;
+      }
+    }
+  };
+  for (int j = 0; j < side_; ++j) {
+    for (int i = 0; i < side_; ++i) {
+      const size_t c = static_cast<size_t>(j) * static_cast<size_t>(side_) + static_cast<size_t>(i);
+      const uint32_t b = run_begin_[c], e = run_begin_[c + 1];
+      // The theta axis wraps: sector N - 1 touches sector 0.
+      if (e - b >= 2 && runs_[b].lo == 0 && runs_[e - 1].hi == sectors_ - 1) unite(parent, b, e - 1);
+      if (i + 1 < side_) join_cells(c, c + 1);
+      if (j + 1 < side_) join_cells(c, c + static_cast<size_t>(side_));
+    }
+  }
+  for (uint32_t r = 0; r < runs_.size(); ++r) runs_[r].component = find(parent, r);
+}
+
+uint32_t CacheData::component(int64_t i, int64_t j, int s) const {
+  if (i < 0 || j < 0 || i >= side_ || j >= side_) return kNoComponent;
+  std::call_once(components_once_, [this] { build_components(); });
+  const size_t c = static_cast<size_t>(j) * static_cast<size_t>(side_) + static_cast<size_t>(i);
+  for (uint32_t r = run_begin_[c]; r < run_begin_[c + 1]; ++r) {
+    if (runs_[r].lo <= s && s <= runs_[r].hi) return runs_[r].component;
+  }
+  return kNoComponent;
+}
+
+void CacheData::build_blocks() const {
+  const int b = field_block(), n = field_side();
+  block_free_.assign(static_cast<size_t>(n) * static_cast<size_t>(n), 0);
+  for (int j = 0; j < side_; ++j) {
+    for (int i = 0; i < side_; ++i) {
+      const size_t c = (static_cast<size_t>(j) * static_cast<size_t>(side_) + static_cast<size_t>(i)) * words_;
+      bool any = false;
+      for (size_t q = 0; q < words_ && !any; ++q) any = bits_[c + q] != 0;
+      if (any) block_free_[static_cast<size_t>(j / b) * static_cast<size_t>(n) + static_cast<size_t>(i / b)] = 1;
+    }
+  }
+}
+
+uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out, bool fine) const {
+  const int bs = field_block(fine);
+  if (bs > 1) std::call_once(blocks_once_, [this] { build_blocks(); });
+  const int64_t side = field_side(fine);
+  const size_t n = static_cast<size_t>(side);
+  out.assign(n * n, kFar);
+  auto free_block = [&](size_t c) {
+    if (bs > 1) return block_free_[c] != 0;
+    for (size_t q = 0; q < words_; ++q) {
+      if (bits_[c * words_ + q] != 0) return true;
+    }
+    return false;
+  };
+  auto blocks_of = [&](V2 p, std::vector<size_t>& cells) {
+    cells.clear();
+    for (int64_t i = first_cell(p.x); i <= last_cell(p.x); ++i) {
+      for (int64_t j = first_cell(p.y); j <= last_cell(p.y); ++j) {
+        if (i < 0 || j < 0 || i >= side_ || j >= side_) continue;
+        const size_t c = static_cast<size_t>(j / bs) * n + static_cast<size_t>(i / bs);
+        if (free_block(c) && std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
+      }
+    }
+  };
+  std::vector<size_t> seeds, targets;
+  blocks_of(goal, seeds);
+  blocks_of(from, targets);
+  // Dial's algorithm: edge costs 2 and 3, so four rotating buckets.
+  std::array<std::vector<uint32_t>, 4> bucket;
+  size_t pending = 0;
+  for (size_t g : seeds) {
+    out[g] = 0;
+    bucket[0].push_back(static_cast<uint32_t>(g));
+    ++pending;
+  }
+  uint32_t limit = kFar;
+  for (uint32_t d = 0; pending > 0 && d <= limit; ++d) {
+    auto& b = bucket[d % 4];
+    for (size_t k = 0; k < b.size(); ++k) {
+      const uint32_t c = b[k];
+      --pending;
+      if (out[c] != d) continue;
+      if (limit == kFar && std::find(targets.begin(), targets.end(), c) != targets.end()) limit = 2 * d + 64;
+      const int64_t i = c % n, j = c / n;
+      for (int dj = -1; dj <= 1; ++dj) {
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0) continue;
+          const int64_t a = i + di, bj = j + dj;
+          if (a < 0 || bj < 0 || a >= side || bj >= side) continue;
+          const size_t e = static_cast<size_t>(bj) * n + static_cast<size_t>(a);
+          const uint32_t nd = d + (di != 0 && dj != 0 ? 3U : 2U);
+          if (nd >= out[e] || !free_block(e)) continue;
+          out[e] = nd;
+          bucket[nd % 4].push_back(static_cast<uint32_t>(e));
+          ++pending;
+        }
+      }
+    }
+    b.clear();
+  }
+  return limit == kFar ? 0 : limit;
+}
+
+void CacheData::turn_points_near(V2 p, double radius, std::vector<uint32_t>& out) const {
+  out.clear();
+  const auto b = static_cast<double>(bucket_cells_);
+  const int bx0 = std::clamp(static_cast<int>(std::floor((p.x - radius) / b)), 0, buckets_ - 1);
+  const int bx1 = std::clamp(static_cast<int>(std::floor((p.x + radius) / b)), 0, buckets_ - 1);
+  const int by0 = std::clamp(static_cast<int>(std::floor((p.y - radius) / b)), 0, buckets_ - 1);
+  const int by1 = std::clamp(static_cast<int>(std::floor((p.y + radius) / b)), 0, buckets_ - 1);
+  const double r2 = radius * radius;
+  for (int by = by0; by <= by1; ++by) {
+    for (int bx = bx0; bx <= bx1; ++bx) {
+      const size_t k = static_cast<size_t>(by) * static_cast<size_t>(buckets_) + static_cast<size_t>(bx);
+      for (uint32_t q = bucket_begin_[k]; q < bucket_begin_[k + 1]; ++q) {
+        const uint32_t t = bucket_items_[q];
+        const V2 d = turn_points_[t].p - p;
+        if (dot(d, d) <= r2) out.push_back(t);
+      }
+    }
+  }
+}
+
+bool CacheData::strict_pose(V2 p, double theta) const {
+  const double sg = idx_.sigma(wrap(theta));
+  const int64_t k0 = first_cell(sg - kSectorTol), k1 = last_cell(sg + kSectorTol);
+  for (int64_t i = first_cell(p.x - kCellTol); i <= last_cell(p.x + kCellTol); ++i) {
+    for (int64_t j = first_cell(p.y - kCellTol); j <= last_cell(p.y + kCellTol); ++j) {
+      if (!free_range(i, j, k0, k1)) return false;
+    }
+  }
+  return true;
+}
+
+bool CacheData::strict_rotation(V2 p, double from, double delta) const {
+  if (!(std::abs(delta) <= 2 * std::numbers::pi)) return false;
+  const double a = idx_.sigma(wrap(from));
+  const double b = a + delta / idx_.sector_width();
+  const int64_t k0 = first_cell(std::min(a, b) - kSectorTol), k1 = last_cell(std::max(a, b) + kSectorTol);
+  for (int64_t i = first_cell(p.x); i <= last_cell(p.x); ++i) {
+    for (int64_t j = first_cell(p.y); j <= last_cell(p.y); ++j) {
+      if (free_range(i, j, k0, k1)) return true;
+    }
+  }
+  return false;
+}
+
+bool CacheData::strict_drive(V2 a, V2 b, double theta) const {
+  int s = 0;
+  if (sectors_ > 1) {
+    const double sg = idx_.sigma(wrap(theta));
+    const double k = std::floor(sg);
+    const double f = sg - k;
+    if (f < kSectorTol || f > 1.0 - kSectorTol) return false;
+    s = idx_.wrap_sector(static_cast<int64_t>(k));
+  }
+  const double du = b.x - a.x, dv = b.y - a.y;
+  const int64_t i0 = first_cell(std::min(a.x, b.x) - kCellTol), i1 = last_cell(std::max(a.x, b.x) + kCellTol);
+  for (int64_t i = i0; i <= i1; ++i) {
+    if (i < 0 || i >= side_) return false;
+    double t0 = 0.0, t1 = 1.0;
+    if (du != 0.0) {
+      double ta = (static_cast<double>(i) - kCellTol - a.x) / du;
+      double tb = (static_cast<double>(i + 1) + kCellTol - a.x) / du;
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) continue;
+    }
+    const double va = a.y + t0 * dv, vb = a.y + t1 * dv;
+    const int64_t j0 = first_cell(std::min(va, vb) - kCellTol), j1 = last_cell(std::max(va, vb) + kCellTol);
+    for (int64_t j = j0; j <= j1; ++j) {
+      if (!free(i, j, s)) return false;
+    }
+  }
+  return true;
+}
+
+void DistanceField::ensure() {
+  if (ready) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  far = 0.5 * cache->distance_field(goal, from, d, fine);
+  ready = true;
+  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+size_t CacheData::bytes() const {
+  return bits_.size() * sizeof(uint64_t) + full_.size() +
+         turn_points_.size() * sizeof(TurnPoint) + (bucket_begin_.size() + bucket_items_.size()) * sizeof(uint32_t);
+}
+
+}  // namespace mvnplan::planners::detail
