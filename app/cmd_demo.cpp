@@ -127,7 +127,7 @@ int run_demo(const std::filesystem::path& data, const std::filesystem::path& out
     write_file_atomically(name, slice.str());
   }
 
-  // 3. A path (section 7): from the kitchen, through the 0.95 m door, into the bedroom.
+  // 3. A path (section 7): from the kitchen to the bedroom.
   const geometry::Pose start{1.5, 3.5, 0.0}, goal{3.5, 7.0, std::numbers::pi};
   const auto result = planners::plan_mvn(built.model, built.frame, {start.x, start.y, start.theta},
                                          {goal.x, goal.y, goal.theta});
