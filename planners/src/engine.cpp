@@ -21,8 +21,10 @@ Engine::Engine(const CacheData& cache, const Pose& start, const Pose& goal, cons
   pg_ = {idx_.u_of(goal.x), idx_.v_of(goal.y)};
 }
 
-std::vector<uint32_t> Engine::components_holding(const Pose& pose) const {
-  std::vector<uint32_t> out;
+template <class F>
+void Engine::for_each_voxel_holding(const Pose& pose, F&& f) const {
+  // The voxels whose closed cell holds (x, y) and whose closed sector holds theta, within the
+  // check's tolerances: up to 2 x 2 cells and 2 sectors.
   const double u = idx_.u_of(pose.x), v = idx_.v_of(pose.y);
   const double e = check_.cell_tolerance;
   const double sg = idx_.sigma(wrap(pose.theta));
@@ -32,35 +34,35 @@ std::vector<uint32_t> Engine::components_holding(const Pose& pose) const {
     for (auto j = static_cast<int64_t>(std::ceil(v - 1 - e)); j <= static_cast<int64_t>(std::floor(v + e)); ++j) {
       for (int64_t k = base - 1; k <= base + 1; ++k) {
         const auto kd = static_cast<double>(k);
-        if (!(kd - es <= sg && sg <= kd + 1 + es)) continue;
-        const uint32_t c = cache_.component(i, j, idx_.wrap_sector(k));
-        if (c != CacheData::kNoComponent) out.push_back(c);
+        if (kd - es <= sg && sg <= kd + 1 + es) f(i, j, idx_.wrap_sector(k));
       }
     }
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+}
+
+namespace {
+
+std::vector<uint32_t> sorted_unique(std::vector<uint32_t> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+}  // namespace
+
+std::vector<uint32_t> Engine::components_holding(const Pose& pose) const {
+  std::vector<uint32_t> out;
+  for_each_voxel_holding(pose, [&](int64_t i, int64_t j, auto sector) {
+    const uint32_t c = cache_.component(i, j, sector);
+    if (c != CacheData::kNoComponent) out.push_back(c);
+  });
+  return sorted_unique(std::move(out));
 }
 
 std::vector<uint32_t> Engine::codes_holding(const Pose& pose) const {
   std::vector<uint32_t> out;
-  const double u = idx_.u_of(pose.x), v = idx_.v_of(pose.y);
-  const double e = check_.cell_tolerance;
-  const double sg = idx_.sigma(wrap(pose.theta));
-  const double es = check_.sector_tolerance;
-  const auto base = static_cast<int64_t>(std::floor(sg));
-  for (auto i = static_cast<int64_t>(std::ceil(u - 1 - e)); i <= static_cast<int64_t>(std::floor(u + e)); ++i) {
-    for (auto j = static_cast<int64_t>(std::ceil(v - 1 - e)); j <= static_cast<int64_t>(std::floor(v + e)); ++j) {
-      for (int64_t k = base - 1; k <= base + 1; ++k) {
-        const auto kd = static_cast<double>(k);
-        if (kd - es <= sg && sg <= kd + 1 + es) idx_.codes_at(i, j, idx_.wrap_sector(k), out);
-      }
-    }
-  }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  for_each_voxel_holding(pose, [&](int64_t i, int64_t j, auto sector) { idx_.codes_at(i, j, sector, out); });
+  return sorted_unique(std::move(out));
 }
 
 Region Engine::start_window(uint32_t code) const {

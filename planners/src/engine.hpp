@@ -129,6 +129,9 @@ class Engine {
   /// Codes that hold the configuration (point in the closed rectangle, heading in the closed
   /// arc, within the check tolerances).
   [[nodiscard]] std::vector<uint32_t> codes_holding(const Pose& pose) const;
+  /// Calls f(i, j, sector) for each voxel holding the pose (the tolerances of the check).
+  template <class F>
+  void for_each_voxel_holding(const Pose& pose, F&& f) const;
   /// The start nodes' windows are the start point, clamped into the code's rectangle.
   [[nodiscard]] Region start_window(uint32_t code) const;
   void set_goal_codes(const std::vector<uint32_t>& codes);

@@ -19,81 +19,16 @@
 #include "mvnplan/cspace/frame.hpp"
 #include "mvnplan/planners/planners.hpp"
 
+#include "../common/synthetic_masks.hpp"
+
 namespace mvnplan::planners::testing {
 
 constexpr double kPi = std::numbers::pi;
 
-struct V {
-  double x, y;
-};
-
-inline double cross(V o, V a, V b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
-
-inline std::vector<V> hull(std::vector<V> p) {
-  std::sort(p.begin(), p.end(), [](V a, V b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  std::vector<V> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-// Positive-area overlap of a convex polygon and an axis-aligned box (separating axes).
-inline bool overlaps(const std::vector<V>& poly, double x0, double x1, double y0, double y1) {
-  double px0 = 1e300, px1 = -1e300, py0 = 1e300, py1 = -1e300;
-  for (V v : poly) {
-    px0 = std::min(px0, v.x), px1 = std::max(px1, v.x), py0 = std::min(py0, v.y), py1 = std::max(py1, v.y);
-  }
-  if (px1 <= x0 || px0 >= x1 || py1 <= y0 || py0 >= y1) return false;
-  const V box[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const V a = poly[i], b = poly[(i + 1) % poly.size()];
-    bool all_outside = true;
-    for (V c : box) all_outside = all_outside && cross(a, b, c) <= 0;
-    if (all_outside) return false;
-  }
-  return true;
-}
-
-// The cell mask of a convex hull containing the origin (cells of the hull grown by one cell).
-inline cspace::SectorMask mask_of(const std::vector<V>& h) {
-  double reach = 0;
-  for (V v : h) reach = std::max({reach, std::abs(v.x), std::abs(v.y)});
-  const int r = static_cast<int>(std::ceil(reach)) + 2;
-  cspace::SectorMask m;
-  m.b_min = 1 << 30;
-  for (int b = -r; b <= r; ++b) {
-    int lo = 1 << 30, hi = -(1 << 30);
-    for (int a = -r; a <= r; ++a) {
-      if (overlaps(h, a - 1.0, a + 1.0, b - 1.0, b + 1.0)) lo = std::min(lo, a), hi = std::max(hi, a);
-    }
-    if (lo > hi) continue;
-    if (m.b_min == (1 << 30)) m.b_min = b;
-    m.rows.emplace_back(lo, hi);
-  }
-  return m;
-}
-
-// A random convex shape containing the origin, one per sector (unrelated sectors).
-inline cspace::SectorMask random_mask(std::mt19937& rng, double scale) {
-  std::uniform_real_distribution<double> u(-scale, scale);
-  std::vector<V> pts{{0, 0}};
-  for (int i = 0; i < 6; ++i) pts.push_back({u(rng), 0.5 * u(rng)});
-  return mask_of(hull(pts));
-}
-
-inline std::vector<cspace::SectorMask> random_masks(std::mt19937& rng, int sectors, double scale) {
-  std::vector<cspace::SectorMask> masks;
-  for (int s = 0; s < sectors; ++s) masks.push_back(random_mask(rng, scale));
-  return masks;
-}
+using mvnplan::testing::mask_of;
+using mvnplan::testing::random_mask;
+using mvnplan::testing::random_masks;
+using V = geometry::Vec2;
 
 // A rectangle robot [back, front] x [-half, half] (cells) turning about the origin: the hull of
 // its corners over the sector (sampled finely, pushed out a little for the arcs between samples).
@@ -111,7 +46,7 @@ inline std::vector<cspace::SectorMask> rectangle_masks(int sectors, double back,
         pts.push_back({grow * (c.x * std::cos(t) - c.y * std::sin(t)), grow * (c.x * std::sin(t) + c.y * std::cos(t))});
       }
     }
-    masks.push_back(mask_of(hull(pts)));
+    masks.push_back(mask_of(geometry::convex_hull(pts)));
   }
   return masks;
 }
