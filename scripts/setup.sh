@@ -4,6 +4,8 @@
 set -euo pipefail
 MVNPLAN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 MVNPLAN_BUILD="${MVNPLAN_BUILD:-$MVNPLAN_ROOT/build}"
+# ccache hashes paths under the source tree relative to it, so clones share one cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$MVNPLAN_ROOT}"
 
 packages=(
   g++ cmake ninja-build ccache pkg-config
