@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "mvnplan/planners/planners.hpp"
+#include "mvnplan/planners/refine.hpp"
 #include "output.hpp"
 #include "path_io.hpp"
 #include "report.hpp"
@@ -66,6 +67,7 @@ int run_plan(const PlanOptions& o) {
   const double model_ms = ms_since(t0);
   const planners::Pose s{start.x, start.y, start.theta}, g{goal.x, goal.y, goal.theta};
   planners::PlanResult result;
+  planners::RefinedPlan refined;
   if (*kind == planners::PlannerKind::Mvn) {
     planners::MvnOptions options;
     for (const auto& [name, value] : o.params) {
@@ -73,7 +75,10 @@ int run_plan(const PlanOptions& o) {
         throw geometry::InputError("command line", "--param", "unknown parameter '" + name + "' of mvn");
       }
     }
-    result = planners::plan_mvn(built.model, built.frame, s, g, options);
+    const planners::ModelCache cache(built.model, built.frame);
+    refined = planners::plan_refined(map, robot, built, model_options(o.common), cache, s, g, options,
+                                     {.levels = o.refine_levels});
+    result = refined.result;
   } else {
     planners::HolonomicOptions options;
     for (const auto& [name, value] : o.params) {
@@ -122,6 +127,21 @@ int run_plan(const PlanOptions& o) {
   st["grid"] = {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
   st["sectors"] = built.frame.sectors;
   st["shortcut"] = o.shortcut;
+  if (!result.stats.method.empty()) st["method"] = result.stats.method;
+  if (!refined.windows.empty() || refined.windows_tried > 0) {
+    nlohmann::ordered_json windows = nlohmann::ordered_json::array();
+    for (const auto& w : refined.windows) {
+      windows.push_back({{"bounds", {w.bounds.xmin, w.bounds.ymin, w.bounds.xmax, w.bounds.ymax}},
+                         {"resolution", w.resolution},
+                         {"sectors", w.sectors},
+                         {"codes", w.codes},
+                         {"build_ms", w.build_ms},
+                         {"entry", {w.entry.x, w.entry.y, w.entry.theta}},
+                         {"exit", {w.exit.x, w.exit.y, w.exit.theta}}});
+    }
+    st["refinement"] = {{"windows", windows}, {"windows_built", refined.windows_tried}, {"links", refined.links}};
+    if (!refined.message.empty()) st["refinement"]["message"] = refined.message;
+  }
   if (!result.message.empty()) st["message"] = result.message;
   write_file_atomically(o.out, path_json(doc));
   if (!o.svg.empty()) {
@@ -129,6 +149,13 @@ int run_plan(const PlanOptions& o) {
     std::vector<geometry::Pose> drawn;
     for (const auto& p : poses) drawn.push_back({p.x, p.y, p.theta});
     draw_plan(svg, map, robot, built, drawn, start, goal);
+    svg.begin_group("refinement-windows");
+    for (const auto& w : refined.windows) {
+      const auto& b = w.bounds;
+      svg.polygon({{b.xmin, b.ymin}, {b.xmax, b.ymin}, {b.xmax, b.ymax}, {b.xmin, b.ymax}},
+                  "fill:none;stroke:#80c;stroke-width:2;stroke-dasharray:6,4");
+    }
+    svg.end_group();
     svg.caption(map.name() + ", " + robot.name() + ", planner " + o.planner + ": " + doc.status + ", " +
                 std::to_string(result.stats.rotations) + " rotations, " + std::to_string(result.stats.length_m).substr(0, 5) +
                 " m, " + std::to_string(result.stats.time_ms).substr(0, 6) + " ms (model " +

@@ -101,10 +101,11 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
 }
 
 cspace::ModelOptions model_options(const CommonOptions& o) {
-  return cspace::ModelOptions{.sectors = o.angles,
-                      .resolution = o.resolution,
-                      .construction = o.construction == "paper" ? cspace::Construction::Paper
-                                                                : cspace::Construction::Dilation};
+  cspace::ModelOptions options;
+  options.sectors = o.angles;
+  options.resolution = o.resolution;
+  options.construction = o.construction == "paper" ? cspace::Construction::Paper : cspace::Construction::Dilation;
+  return options;
 }
 
 geometry::Map load_map(const CommonOptions& o) {
@@ -143,6 +144,9 @@ void register_commands(CLI::App& cli) {
   r.plan_cmd->add_option("--svg", r.plan.svg, "write a picture of the map, the cells used and the path");
   r.plan_cmd->add_flag("--shortcut", r.plan.shortcut, "post-process: shortcut the path (keeps it exactly collision-free)");
   r.plan_cmd->add_option("--param", r.plan.raw_params, "planner parameter name=value (repeatable)");
+  r.plan_cmd->add_option("--refine", r.plan.refine_levels, "mvn: refine near tight spots up to this level (0: off)")
+      ->check(CLI::Range(0, 4))
+      ->capture_default_str();
   r.plan_cmd->add_option("--probability", r.plan.probability, "mvn-robust: whole-path success probability")
       ->capture_default_str();
   add_noise_flags(*r.plan_cmd, r.plan.noise);

@@ -52,6 +52,8 @@ struct PlanOptions {
   std::vector<std::string> raw_params;
   NoiseFlags noise;
   double probability = 0.9;
+  /// mvn: finest local refinement level near tight spots (0: none; docs/narrow_passages.md).
+  int refine_levels = 2;
 };
 int run_plan(const PlanOptions& o);
 

@@ -20,3 +20,9 @@ add_library(mvnplan::planners ALIAS mvnplan_planners)
 target_include_directories(mvnplan_planners PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mvnplan_planners PUBLIC mvnplan::cspace PRIVATE mvnplan_warnings Boost::headers)
+
+# mvnplan::planners_refine — local refinement near tight spots (window models built from the
+# map and robot, so it depends on cspace_geometry; its header stays free of CGAL).
+add_library(mvnplan_planners_refine src/refine.cpp)
+add_library(mvnplan::planners_refine ALIAS mvnplan_planners_refine)
+target_link_libraries(mvnplan_planners_refine PUBLIC mvnplan::planners mvnplan::cspace_geometry PRIVATE mvnplan_warnings)

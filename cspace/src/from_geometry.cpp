@@ -2,7 +2,10 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 namespace mvnplan::cspace {
 namespace {
@@ -17,7 +20,23 @@ BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, c
   geometry::check_sector_count(options.sectors, "--angles");
   geometry::check_robot_fits(robot, map);
   BuiltModel out;
-  out.grid = geometry::choose_grid(map, options.resolution, options.max_log2_side);
+  if (!options.window) {
+    out.grid = geometry::choose_grid(map, options.resolution, options.max_log2_side);
+  } else {
+    const geometry::Bounds& w = *options.window;
+    if (!(std::isfinite(w.xmin) && std::isfinite(w.ymin) && std::isfinite(w.xmax) && std::isfinite(w.ymax)) ||
+        !(w.xmax > w.xmin && w.ymax > w.ymin)) {
+      throw std::invalid_argument("build_model: the window must be a finite rectangle of positive area");
+    }
+    const double r = options.resolution.value_or(map.native_resolution().value_or(0.05));
+    if (!std::isfinite(r) || !(r > 0.0)) {
+      throw std::invalid_argument("build_model: the window's resolution must be positive and finite");
+    }
+    const double cells = std::ceil(std::max(w.width(), w.height()) / r);
+    int log2 = 0;
+    while (log2 < options.max_log2_side && static_cast<double>(1 << log2) < cells) ++log2;
+    out.grid = geometry::GridSpec{w.xmin, w.ymin, r, log2};
+  }
   auto t0 = std::chrono::steady_clock::now();
   out.blocked = geometry::rasterize(map, out.grid);
   out.rasterize_ms = ms_since(t0);

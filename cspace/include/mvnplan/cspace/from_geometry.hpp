@@ -17,6 +17,11 @@ struct ModelOptions {
   std::optional<double> resolution;
   Construction construction = Construction::Dilation;
   int max_log2_side = 12;
+  /// A model of part of the map only (the local refinement, docs/narrow_passages.md): the grid
+  /// starts at the window's lower-left corner and its power-of-two side covers the window.
+  /// The model stays exact for the whole map: cells are rasterised against every obstacle and
+  /// the map bounds, and the robot may not leave the grid (cells outside it count as blocked).
+  std::optional<geometry::Bounds> window;
 };
 
 struct BuiltModel {

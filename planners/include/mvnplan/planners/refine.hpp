@@ -1,0 +1,69 @@
+// Local refinement near tight spots (docs/narrow_passages.md).
+//
+// A conservative model at one resolution can lose a passage the robot fits through with a few
+// centimetres to spare: the reference point may lie anywhere in its cell and the heading
+// anywhere in its sector. Dyadic codes allow finer cells and sectors where they are needed
+// instead of everywhere. When the base model has no path, plan_refined:
+//   1. takes the components of the base model's voxel graph S that hold the start and the
+//      goal, and looks for the places where one component comes within a robot's reach of
+//      another (the tight spots: the robot would cross there if the model were finer);
+//   2. chains components from the start's to the goal's through such places (fewest links,
+//      closest contacts first);
+//   3. for each link, builds a model of a window around the contact only, with cells 2^-l as
+//      wide and 2^l times more sectors (l = 1, then up to `levels`), picks a pose on each side
+//      that both models call free, and plans across the window in the fine model;
+//   4. plans the stretches between the windows in the base model and joins the pieces.
+// Every piece passes the model check of the model it was planned in, and every model is
+// conservative for the whole map (a window model's robot may not leave the window's grid), so
+// the joined path is collision-free exactly as an unrefined one is. The refinement only adds
+// paths: a query the base model solves is answered by the base model alone.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/planners/planners.hpp"
+
+namespace mvnplan::planners {
+
+struct RefineOptions {
+  /// Finest level tried in a window: cells 2^-levels of the base size, sectors 2^levels times
+  /// as many (at most 256 sectors). 0 turns the refinement off.
+  int levels = 2;
+  /// Room around a contact, beyond the robot's reach (the largest distance from the reference
+  /// point to a footprint vertex), in metres.
+  double margin_m = 0.3;
+  /// Components of S linked at most (chains of tight spots).
+  int max_links = 8;
+  /// Components whose neighbourhood is searched for contacts at most.
+  int max_components = 32;
+};
+
+/// One window a refined path crosses.
+struct RefineWindow {
+  geometry::Bounds bounds;
+  double resolution = 0;
+  int sectors = 0;
+  int level = 0;
+  std::size_t codes = 0;   ///< CONFIG codes of the window's model
+  double build_ms = 0;     ///< its model build
+  Pose entry, exit;        ///< where the path enters and leaves the fine model
+};
+
+struct RefinedPlan {
+  PlanResult result;  ///< the joined path; stats summed over the pieces, method "refined"
+  std::vector<RefineWindow> windows;  ///< empty when the base model answered
+  std::size_t windows_tried = 0;      ///< window models built (including those that failed)
+  std::size_t links = 0;              ///< links of the component chain tried
+  std::string message;                ///< why the refinement gave up, when it did
+};
+
+/// Plans with plan_mvn on `base`; on NoPath, refines as above (RefineOptions::levels > 0).
+/// `base_options` are the options `base` was built with (construction, max side).
+[[nodiscard]] RefinedPlan plan_refined(const geometry::Map& map, const geometry::Robot& robot,
+                                       const cspace::BuiltModel& base, const cspace::ModelOptions& base_options,
+                                       const ModelCache& base_cache, const Pose& start, const Pose& goal,
+                                       const MvnOptions& options = {}, const RefineOptions& refine = {});
+
+}  // namespace mvnplan::planners

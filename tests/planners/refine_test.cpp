@@ -1,0 +1,237 @@
+// Local refinement near tight spots (planners/refine.hpp, docs/narrow_passages.md): doors that
+// leave the wheelchair a few centimetres each side are passed with the default settings, the
+// paths pass the exact CGAL check and the independent checker, the windows stay local, and
+// what the base model solves is answered by the base model alone.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/planners/refine.hpp"
+#include "mvnplan/validation/exact.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace mvnplan;
+using geometry::Vec2;
+using Polygon = std::vector<Vec2>;
+
+const std::string kData = std::string(MVNPLAN_SOURCE_DIR) + "/data";
+const std::string kShared = MVNPLAN_SHARED_DIR;
+
+Polygon rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+/// A wall at x in [wx, wx + 0.1] across the whole height h, with a door of width w centred at dy.
+void wall_with_door(std::vector<Polygon>& obstacles, double wx, double h, double dy, double w) {
+  obstacles.push_back(rect(wx, 0, wx + 0.1, dy - w / 2));
+  obstacles.push_back(rect(wx, dy + w / 2, wx + 0.1, h));
+}
+
+struct Outcome {
+  planners::RefinedPlan plan;
+  validation::PathReport exact;
+  bool independent = false;
+  std::string independent_output;
+};
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("mvnplan_refine_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The independent checker on a path, writing the map as mvnplan-map/1 JSON.
+bool independent_check(const geometry::Map& map, const std::vector<planners::Pose>& poses, const std::string& tag,
+                       std::string& output) {
+  const fs::path dir = temp_dir();
+  const fs::path map_file = dir / (tag + "_map.json"), path_file = dir / (tag + "_path.json"),
+                 report = dir / (tag + "_report.txt");
+  {
+    std::ofstream m(map_file);
+    char buf[128];
+    m << R"({"format": "mvnplan-map/1", "bounds": [)";
+    const auto& b = map.bounds();
+    std::snprintf(buf, sizeof buf, "%.17g, %.17g, %.17g, %.17g", b.xmin, b.ymin, b.xmax, b.ymax);
+    m << buf << R"(], "obstacles": [)";
+    for (size_t k = 0; k < map.obstacles().size(); ++k) {
+      m << (k ? ", " : "") << "[";
+      const auto& poly = map.obstacles()[k];
+      for (size_t v = 0; v < poly.size(); ++v) {
+        std::snprintf(buf, sizeof buf, "[%.17g, %.17g]", poly[v].x, poly[v].y);
+        m << (v ? ", " : "") << buf;
+      }
+      m << "]";
+    }
+    m << "]}\n";
+  }
+  {
+    std::ofstream p(path_file);
+    p << R"({"format": "mvnplan-path/1", "status": "solved", "poses": [)";
+    char buf[96];
+    for (size_t k = 0; k < poses.size(); ++k) {
+      std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", poses[k].x, poses[k].y, poses[k].theta);
+      p << (k ? ", " : "") << buf;
+    }
+    p << "]}\n";
+  }
+  const std::string cmd = kShared + "/tools/verify_path.py --map " + map_file.string() + " --robot " + kData +
+                          "/wheelchair.json --path " + path_file.string() + " > " + report.string() + " 2>&1";
+  const int raw = std::system(cmd.c_str());
+  output = slurp(report);
+  return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
+}
+
+/// Plans with the defaults (0.05 m cells, 64 sectors, refinement to level 2) and checks the
+/// path exactly and independently.
+Outcome plan_and_check(const geometry::Map& map, const planners::Pose& start, const planners::Pose& goal,
+                       const std::string& tag, bool run_independent = true) {
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const cspace::ModelOptions options;
+  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(base.model, base.frame);
+  Outcome out;
+  out.plan = planners::plan_refined(map, robot, base, options, cache, start, goal);
+  if (!out.plan.result.solved()) return out;
+  std::vector<geometry::Pose> poses;
+  for (const auto& p : out.plan.result.poses) poses.push_back({p.x, p.y, p.theta});
+  const validation::ExactWorld world(map, robot);
+  out.exact = validation::check_path(world, poses);
+  if (run_independent) out.independent = independent_check(map, out.plan.result.poses, tag, out.independent_output);
+  return out;
+}
+
+void expect_exact_ends(const std::vector<planners::Pose>& poses, const planners::Pose& s, const planners::Pose& g) {
+  ASSERT_FALSE(poses.empty());
+  EXPECT_EQ(poses.front(), s);
+  EXPECT_EQ(poses.back(), g);
+}
+
+TEST(planners_refine, DoorsWithSixCentimetresEachSidePassWithTheDefaults) {
+  // 0.66 m wide robot: 0.78 m leaves 6 cm each side, 0.74 m leaves 4 cm (level 2).
+  for (const double w : {0.78, 0.80, 0.74}) {
+    std::vector<Polygon> obstacles;
+    wall_with_door(obstacles, 3.0, 4.0, 2.0, w);
+    const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
+    // Straight at the door, and from an angle with turns on both sides.
+    const std::vector<std::pair<planners::Pose, planners::Pose>> queries = {
+        {{1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}}, {{1.0, 1.0, 0.4}, {5.3, 3.1, -2.0}}};
+    for (size_t q = 0; q < queries.size(); ++q) {
+      const auto& [s, g] = queries[q];
+      const std::string tag = "door" + std::to_string(static_cast<int>(w * 100)) + "_" + std::to_string(q);
+      const Outcome o = plan_and_check(map, s, g, tag);
+      ASSERT_TRUE(o.plan.result.solved()) << tag << ": " << o.plan.message << " / " << o.plan.result.message;
+      EXPECT_EQ(o.plan.result.stats.method, "refined") << tag;
+      ASSERT_FALSE(o.plan.windows.empty()) << tag;
+      expect_exact_ends(o.plan.result.poses, s, g);
+      EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
+      EXPECT_TRUE(o.independent) << tag << ": " << o.independent_output;
+      for (const auto& win : o.plan.windows) {
+        // Local: every window is a fraction of the map, finer than the base model.
+        EXPECT_LT(win.bounds.width() * win.bounds.height(), 0.75 * 6.4 * 4.0) << tag;
+        EXPECT_LT(win.resolution, 0.05) << tag;
+        EXPECT_GT(win.sectors, 64) << tag;
+      }
+    }
+  }
+}
+
+TEST(planners_refine, WhatTheBaseModelSolvesNeedsNoWindow) {
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 4.0, 2.0, 1.0);
+  const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
+  const planners::Pose s{1.0, 2.0, 0.0}, g{5.0, 2.0, 0.0};
+  const Outcome o = plan_and_check(map, s, g, "wide", false);
+  ASSERT_TRUE(o.plan.result.solved());
+  EXPECT_TRUE(o.plan.windows.empty());
+  EXPECT_EQ(o.plan.windows_tried, 0U);
+  EXPECT_NE(o.plan.result.stats.method, "refined");
+  EXPECT_TRUE(o.exact.valid) << o.exact.problem;
+}
+
+TEST(planners_refine, ADoorNarrowerThanTheRobotStaysClosed) {
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 4.0, 2.0, 0.62);  // the footprint is 0.66 m wide
+  const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
+  const Outcome o = plan_and_check(map, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "closed", false);
+  EXPECT_EQ(o.plan.result.status, planners::PlanStatus::NoPath);
+  EXPECT_FALSE(o.plan.message.empty());
+  EXPECT_TRUE(o.plan.result.poses.empty());
+}
+
+TEST(planners_refine, TwoTightDoorsInARow) {
+  // Two walls, doors of 0.78 m at different heights: two windows, the base model between.
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 5.0, 1.4, 0.78);
+  wall_with_door(obstacles, 6.5, 5.0, 3.6, 0.78);
+  const geometry::Map map = geometry::Map::from_polygons("doors", {0, 0, 9.6, 5.0}, obstacles);
+  const planners::Pose s{1.0, 1.4, 0.0}, g{8.6, 3.6, 0.0};
+  const Outcome o = plan_and_check(map, s, g, "two");
+  ASSERT_TRUE(o.plan.result.solved()) << o.plan.message;
+  EXPECT_GE(o.plan.windows.size(), 2U);  // one per door at least (a tight turn may add one)
+  expect_exact_ends(o.plan.result.poses, s, g);
+  EXPECT_TRUE(o.exact.valid) << o.exact.problem;
+  EXPECT_TRUE(o.independent) << o.independent_output;
+}
+
+TEST(planners_refine, GeneratedFlatsWithTightDoors) {
+  // 3 x 2 rooms of 3-4 m, walls 0.1 m, each with a door of 0.78-0.84 m (6-9 cm each side) at
+  // a random place: every room reachable by construction, none with the base model alone.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> room(3.0, 4.0), door(0.78, 0.84), where(0.0, 1.0),
+      heading(-std::numbers::pi, std::numbers::pi);
+  for (int trial = 0; trial < 2; ++trial) {
+    std::vector<double> xs{0}, ys{0};
+    for (int i = 0; i < 3; ++i) xs.push_back(xs.back() + room(rng));
+    for (int j = 0; j < 2; ++j) ys.push_back(ys.back() + room(rng));
+    std::vector<Polygon> obstacles;
+    const double t = 0.05;
+    for (int i = 1; i < 3; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        const double y0 = ys[j] + (j > 0 ? t : 0), y1 = ys[j + 1] - (j + 1 < 2 ? t : 0);
+        const double w = door(rng), d0 = y0 + 1.0 + where(rng) * (y1 - y0 - 2.0 - w);
+        obstacles.push_back(rect(xs[i] - t, y0, xs[i] + t, d0));
+        obstacles.push_back(rect(xs[i] - t, d0 + w, xs[i] + t, y1));
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      const double x0 = xs[i] + (i > 0 ? t : 0), x1 = xs[i + 1] - (i + 1 < 3 ? t : 0);
+      const double w = door(rng), d0 = x0 + 1.0 + where(rng) * (x1 - x0 - 2.0 - w);
+      obstacles.push_back(rect(x0, ys[1] - t, d0, ys[1] + t));
+      obstacles.push_back(rect(d0 + w, ys[1] - t, x1, ys[1] + t));
+    }
+    for (int i = 1; i < 3; ++i) obstacles.push_back(rect(xs[i] - t, ys[1] - t, xs[i] + t, ys[1] + t));
+    const geometry::Map map = geometry::Map::from_polygons("tight-flat", {0, 0, xs.back(), ys.back()}, obstacles);
+    // From the first room to the last (at least two doors).
+    const planners::Pose s{(xs[0] + xs[1]) / 2, (ys[0] + ys[1]) / 2, heading(rng)};
+    const planners::Pose g{(xs[2] + xs[3]) / 2, (ys[1] + ys[2]) / 2, heading(rng)};
+    const std::string tag = "flat" + std::to_string(trial);
+    const Outcome o = plan_and_check(map, s, g, tag);
+    ASSERT_TRUE(o.plan.result.solved()) << tag << ": " << o.plan.message;
+    EXPECT_GE(o.plan.windows.size(), 2U) << tag;
+    expect_exact_ends(o.plan.result.poses, s, g);
+    EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
+    EXPECT_TRUE(o.independent) << tag << ": " << o.independent_output;
+  }
+}
+
+}  // namespace
