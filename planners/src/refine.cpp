@@ -4,16 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <exception>
-#include <functional>
-#include <limits>
-#include <map>
-#include <numbers>
 #include <optional>
-#include <queue>
-#include <set>
-#include <unordered_map>
 #include <utility>
 
 #include "cache_data.hpp"

@@ -4,15 +4,13 @@
 // centimetres to spare: the reference point may lie anywhere in its cell and the heading
 // anywhere in its sector. Dyadic codes allow finer cells and sectors where they are needed
 // instead of everywhere. When the base model has no path, plan_refined:
-//   1. takes the components of the base model's voxel graph S that hold the start and the
-//      goal, and looks for the places where one component comes within a robot's reach of
-//      another (the tight spots: the robot would cross there if the model were finer);
-//   2. chains components from the start's to the goal's through such places (fewest links,
-//      closest contacts first);
-//   3. for each link, builds a model of a window around the contact only, with cells 2^-l as
-//      wide and 2^l times more sectors (l = 1, then up to `levels`), picks a pose on each side
-//      that both models call free, and plans across the window in the fine model;
-//   4. plans the stretches between the windows in the base model and joins the pieces.
+//   1. plans a guide path in an optimistic model (the footprint shrunk by what the base model's
+//      cells and sectors can cost); no guide path: no path;
+//   2. marks the stretches of the guide path the base model does not hold (the tight spots);
+//   3. around each, builds a model of a window only, with cells 2^-l as wide and 2^l times the
+//      sectors (l = 1, then up to `levels`), and crosses the window in it from an entry pose
+//      before the stretch to an exit pose after it (both free in the base model);
+//   4. joins the start, the windows and the goal in the base model.
 // Every piece passes the model check of the model it was planned in, and every model is
 // conservative for the whole map (a window model's robot may not leave the window's grid), so
 // the joined path is collision-free exactly as an unrefined one is. The refinement only adds
@@ -34,10 +32,8 @@ struct RefineOptions {
   /// Room around a contact, beyond the robot's reach (the largest distance from the reference
   /// point to a footprint vertex), in metres.
   double margin_m = 0.3;
-  /// Components of S linked at most (chains of tight spots).
+  /// Tight spots (windows) along the guide path at most.
   int max_links = 8;
-  /// Components whose neighbourhood is searched for contacts at most.
-  int max_components = 32;
 };
 
 /// One window a refined path crosses.
@@ -55,7 +51,7 @@ struct RefinedPlan {
   PlanResult result;  ///< the joined path; stats summed over the pieces, method "refined"
   std::vector<RefineWindow> windows;  ///< empty when the base model answered
   std::size_t windows_tried = 0;      ///< window models built (including those that failed)
-  std::size_t links = 0;              ///< links of the component chain tried
+  std::size_t links = 0;              ///< tight spots found along the guide path
   std::string message;                ///< why the refinement gave up, when it did
 };
 
