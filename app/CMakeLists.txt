@@ -4,6 +4,7 @@ find_package(nlohmann_json REQUIRED)
 add_executable(mvnplan
   main.cpp
   commands.cpp
+  cmd_bench.cpp
   cmd_check.cpp
   cmd_cspace.cpp
   cmd_demo.cpp
@@ -15,5 +16,5 @@ add_executable(mvnplan
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mvnplan PRIVATE MVNPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_link_libraries(mvnplan PRIVATE mvnplan::planners mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(mvnplan PRIVATE mvnplan::planners mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation mvnplan::harness CLI11::CLI11 nlohmann_json::nlohmann_json
                       mvnplan_warnings)

@@ -157,11 +157,13 @@ void register_commands(CLI::App& cli) {
   r.simulate_cmd->add_option("--runs", r.simulate_runs, "executions")->capture_default_str();
   r.simulate_cmd->add_option("--seed", r.simulate_seed, "random seed")->capture_default_str();
   add_noise_flags(*r.simulate_cmd, r.simulate_noise);
+  register_bench(cli);
 }
 
 int run_selected(CLI::App& cli) {
   Registry& r = registry();
   (void)cli;
+  if (const auto bench = run_bench_if_selected()) return *bench;
   if (r.cspace_cmd->parsed()) return run_cspace(r.cspace, r.cspace_dump, r.cspace_check, r.cspace_check_codes);
   if (r.demo_cmd->parsed()) return run_demo(r.demo_data, r.demo_out);
   if (r.reproduce_cmd->parsed()) return run_reproduce();

@@ -62,4 +62,9 @@ int run_cspace(const CommonOptions& o, const std::string& dump, bool check, uint
 int run_reproduce();
 int run_demo(const std::filesystem::path& data, const std::filesystem::path& out_dir);
 
+/// bench, bench-merge, bench-report (cmd_bench.cpp): registered after the other verbs; the exit
+/// status when one of them was chosen.
+void register_bench(CLI::App& cli);
+[[nodiscard]] std::optional<int> run_bench_if_selected();
+
 }  // namespace mvnplan::app

@@ -1,0 +1,121 @@
+// The planners a suite can name, by registry entry (docs/bench.md "Adding a planner"). Each entry
+// turns a suite's planner configuration into a BenchPlanner that plans one query on a map's
+// context; the harness does everything else (isolation, metrics, Monte Carlo, results). Adding a
+// planner is one row of planner_table() in src/registry.cpp plus its adapter.
+#pragma once
+
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mvnplan/baselines/baselines.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/harness/suite.hpp"
+#include "mvnplan/planners/cache.hpp"
+
+namespace mvnplan::harness {
+
+struct Query {
+  geometry::Pose start, goal;
+  std::string label;  ///< e.g. "scen line 123" or "generated 4"
+};
+
+/// Everything built once per map and robot in one process: the map, the robot, the baselines'
+/// world (raster, clearance field, exact checkers), and on demand the MVN model with its cache.
+class MapContext {
+ public:
+  MapContext(const SuiteMap& spec, geometry::Map map, geometry::Robot robot);
+  MapContext(const MapContext&) = delete;
+  MapContext& operator=(const MapContext&) = delete;
+  ~MapContext();
+
+  [[nodiscard]] const SuiteMap& spec() const { return spec_; }
+  [[nodiscard]] const geometry::Map& map() const { return map_; }
+  [[nodiscard]] const geometry::Robot& robot() const { return robot_; }
+  [[nodiscard]] const baselines::BaselineWorld& world() const { return *world_; }
+  [[nodiscard]] double world_ms() const { return world_ms_; }
+  /// The MVN model and its per-model cache, built on first call (model_ms: both builds).
+  [[nodiscard]] const cspace::BuiltModel& model();
+  [[nodiscard]] const planners::ModelCache& cache();
+  [[nodiscard]] double model_ms() const { return model_ms_; }
+  [[nodiscard]] bool model_built() const { return built_ != nullptr; }
+
+ private:
+  SuiteMap spec_;
+  geometry::Map map_;
+  geometry::Robot robot_;
+  std::unique_ptr<baselines::BaselineWorld> world_;
+  double world_ms_ = 0;
+  std::unique_ptr<cspace::BuiltModel> built_;
+  std::unique_ptr<planners::ModelCache> cache_;
+  double model_ms_ = 0;
+};
+
+/// What one planner run returns to the harness.
+struct RunOutcome {
+  /// "solved", "no_path", "invalid_start", "invalid_goal", "approximate", "timeout", "crashed",
+  /// "error".
+  std::string status = "no_path";
+  std::string detail;
+  /// The path: CONTRACT poses when contract_path, else dense samples along curves.
+  std::vector<geometry::Pose> poses;
+  bool contract_path = true;
+  /// For non-CONTRACT paths, the planner's own exact post-check (baselines::valid_exact).
+  bool valid_exact_claimed = false;
+  double time_first_s = std::numeric_limits<double>::quiet_NaN();
+  double time_final_s = std::numeric_limits<double>::quiet_NaN();
+  double time_total_s = 0;  ///< the whole call (planning, simplification)
+  /// (s since the start, best cost so far) when the planner reports intermediate solutions.
+  std::vector<std::pair<double, double>> progress;
+  /// Set by planners whose paths are not CONTRACT paths (curve length, cusps; turned angle and
+  /// rotations as the planner counts them); CONTRACT paths are measured by the harness.
+  std::optional<double> length_m;
+  std::optional<int> cusps, rotations;
+  std::optional<double> turned_rad;
+  double cost = std::numeric_limits<double>::quiet_NaN();  ///< the planner's own cost
+  int ompl_status = -1;  ///< ompl::base::PlannerStatus code, -1: not an OMPL planner
+  double model_ms = 0;   ///< model and cache build of this process (cold time = model_ms + time)
+};
+
+struct RunSettings {
+  double time_limit_s = 1.0;
+  uint64_t seed = 1;
+};
+
+struct PlannerTraits {
+  bool isolate = false;        ///< run in a forked child (third-party code that may abort)
+  bool deterministic = false;  ///< same inputs, same path: one run per query is enough
+  bool reference = false;      ///< not a path (the lower bound): left out of best-length and success
+  bool uses_model = false;     ///< needs the MVN model (MapContext::model)
+};
+
+class BenchPlanner {
+ public:
+  virtual ~BenchPlanner() = default;
+  [[nodiscard]] virtual PlannerTraits traits() const = 0;
+  /// "key value" settings lines (OMPL's benchmark log "common properties").
+  [[nodiscard]] virtual std::vector<std::pair<std::string, std::string>> settings() const = 0;
+  /// One run. Throws only for misuse; planning outcomes are in the result.
+  [[nodiscard]] virtual RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const = 0;
+};
+
+/// One registry row.
+struct PlannerEntry {
+  std::string name;
+  std::string help;
+  /// Builds the planner from a suite configuration; throws geometry::InputError(suite file,
+  /// "planners[i].KEY", problem) for bad settings.
+  std::function<std::unique_ptr<BenchPlanner>(const SuitePlanner&, const std::string& suite_file,
+                                              const std::string& place)>
+      make;
+};
+
+[[nodiscard]] const std::vector<PlannerEntry>& planner_table();
+[[nodiscard]] const PlannerEntry* find_planner(const std::string& name);
+
+}  // namespace mvnplan::harness

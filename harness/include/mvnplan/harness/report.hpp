@@ -1,0 +1,19 @@
+// The report of a results folder (docs/bench.md "Report"): docs/results/ (Markdown tables, SVG
+// plots of time to first solution, length, rotations and Monte Carlo success per planner per
+// map, where MVN stands against the targets) and the generated section of docs/performance.md.
+#pragma once
+
+#include <filesystem>
+
+namespace mvnplan::harness {
+
+struct ReportOptions {
+  std::filesystem::path results;           ///< a results folder (meta.json, runs.jsonl)
+  std::filesystem::path out_dir;           ///< e.g. docs/results
+  std::filesystem::path performance_md;    ///< docs/performance.md (its marked section); empty: skip
+  std::string command;                     ///< the command that produced the results (stated)
+};
+
+void write_report(const ReportOptions& options);
+
+}  // namespace mvnplan::harness

@@ -1,0 +1,92 @@
+// One row per run, and the files a benchmark writes (docs/bench.md "Results"): runs.jsonl (the
+// records, what shards merge from), results.csv, results.db (SQLite in the layout of OMPL's
+// benchmark database: experiments, plannerConfigs, enums, runs, progress; Planner Arena reads
+// it) and results.log (OMPL's benchmark log format, which ompl_benchmark_statistics.py reads).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mvnplan::harness {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct RunRecord {
+  uint64_t task = 0;  ///< index in the suite's task list (shards merge by it)
+  std::string map;
+  int query = 0;
+  std::string query_label;
+  double start[3] = {0, 0, 0}, goal[3] = {0, 0, 0};
+  std::string planner;  ///< the suite's id
+  std::string kind;     ///< the registry entry
+  int run = 0;
+  uint64_t seed = 0;
+  std::string status;
+  std::string detail;
+  int ompl_status = -1;
+  bool reference = false;    ///< the lower bound: not a path
+  bool success = false;      ///< reached the goal with a path valid under the exact check
+  bool valid_exact = false;  ///< the exact check of the returned path passed
+  double time_first_s = kNaN, time_final_s = kNaN, time_total_s = kNaN;
+  double model_ms = 0;  ///< model and cache build in this process (MVN); cold = model + query
+  double length_m = kNaN;
+  int rotations = 0;
+  double turned_rad = kNaN;
+  int cusps = 0;
+  int poses = 0;
+  double clearance_min_m = kNaN, clearance_mean_m = kNaN;
+  uint64_t mc_runs = 0, mc_successes = 0;
+  double mc_rate = kNaN, mc_lo = kNaN, mc_hi = kNaN;
+  double memory_mib = kNaN;  ///< peak resident memory added by the run
+  double cost = kNaN;
+  std::vector<std::pair<double, double>> progress;  ///< (s, best cost)
+};
+
+[[nodiscard]] nlohmann::json to_json(const RunRecord& r);
+[[nodiscard]] RunRecord record_from_json(const nlohmann::json& j);
+
+/// What the results were made with (stored in meta.json and the experiments table).
+struct RunMeta {
+  std::string suite_name;
+  nlohmann::json suite;  ///< the suite file's JSON
+  std::string hostname, cpu, date, version = "mvnplan 0.1.0";
+  double time_limit_s = 0;
+  int runs = 0;
+  uint64_t seed = 0;
+  uint64_t mc_runs = 0, mc_seed = 0;
+  int jobs = 1;
+  double total_s = 0;
+  uint64_t tasks = 0;  ///< of the whole suite (all shards)
+  std::vector<std::string> shards;  ///< "i/n" of each merged part
+  nlohmann::json maps = nlohmann::json::array();   ///< per map: name, file, grid, model and world ms
+  nlohmann::json planners = nlohmann::json::array();  ///< id, kind, settings lines
+};
+
+[[nodiscard]] nlohmann::json to_json(const RunMeta& m);
+[[nodiscard]] RunMeta meta_from_json(const nlohmann::json& j);
+
+/// Writes meta.json, runs.jsonl, results.csv, results.log and results.db into `dir` (created),
+/// each atomically. Records are sorted by task.
+void write_results(const std::filesystem::path& dir, const RunMeta& meta, std::vector<RunRecord> records);
+/// Reads meta.json and runs.jsonl of a results folder. Throws geometry::InputError.
+void read_results(const std::filesystem::path& dir, RunMeta& meta, std::vector<RunRecord>& records);
+/// Merges shard folders of one suite into `out`: the same suite (else InputError), every task
+/// once; a task missing from every shard is an error unless `allow_partial`.
+void merge_results(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& out,
+                   bool allow_partial = false);
+
+/// The OMPL benchmark log text and the SQLite database (exposed for tests).
+[[nodiscard]] std::string ompl_log(const RunMeta& meta, const std::vector<RunRecord>& records);
+void write_sqlite(const std::filesystem::path& file, const RunMeta& meta, const std::vector<RunRecord>& records);
+[[nodiscard]] std::string csv(const std::vector<RunRecord>& records);
+
+/// Writes `contents` to `path` through a temporary file and a rename.
+void write_atomically(const std::filesystem::path& path, const std::string& contents);
+
+}  // namespace mvnplan::harness

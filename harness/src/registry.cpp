@@ -1,0 +1,316 @@
+// The planner registry (registry.hpp) and the built-in adapters: the MVN planners of paper
+// section 7, the OMPL baselines (baselines/), and the grid lower bound.
+#include "mvnplan/harness/registry.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "mvnplan/baselines/lower_bound.hpp"
+#include "mvnplan/geometry/error.hpp"
+#include "mvnplan/planners/planners.hpp"
+
+namespace mvnplan::harness {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Keys a configuration may carry besides its own.
+bool common_key(const std::string& key) { return key == "id" || key == "planner" || key == "comment"; }
+
+void reject_unknown_keys(const SuitePlanner& config, const std::vector<std::string>& known, const std::string& file,
+                         const std::string& place) {
+  for (const auto& [key, value] : config.settings.items()) {
+    if (common_key(key)) continue;
+    bool ok = false;
+    for (const auto& k : known) ok = ok || k == key;
+    if (!ok) throw geometry::InputError(file, place + "." + key, "unknown key for planner '" + config.planner + "'");
+  }
+}
+
+// ---- mvn, mvn-holonomic (paper 7.2-7.4 and 7.1) ----
+
+template <class Options>
+class MvnFamily final : public BenchPlanner {
+ public:
+  MvnFamily(planners::PlannerKind kind, const SuitePlanner& config, const std::string& file, const std::string& place)
+      : kind_(kind) {
+    reject_unknown_keys(config, {"params"}, file, place);
+    if (!config.settings.contains("params")) return;
+    const json& params = config.settings.at("params");
+    if (!params.is_object()) throw geometry::InputError(file, place + ".params", "must be an object of numbers");
+    for (const auto& [name, value] : params.items()) {
+      const std::string where = place + ".params." + name;
+      if (!value.is_number()) throw geometry::InputError(file, where, "must be a number");
+      try {
+        if (!planners::set_parameter(options_, name, value.template get<double>())) {
+          throw geometry::InputError(file, where, std::string("unknown parameter of ") + planners::planner_name(kind));
+        }
+      } catch (const std::invalid_argument& e) {
+        throw geometry::InputError(file, where, e.what());
+      }
+      settings_.emplace_back(name, format_number(value.template get<double>()));
+    }
+  }
+  [[nodiscard]] PlannerTraits traits() const override {
+    return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
+  }
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
+  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings&) const override {
+    RunOutcome out;
+    const planners::ModelCache& cache = context.cache();
+    out.model_ms = context.model_ms();
+    const planners::Pose s{query.start.x, query.start.y, query.start.theta};
+    const planners::Pose g{query.goal.x, query.goal.y, query.goal.theta};
+    const auto t0 = Clock::now();
+    planners::PlanResult result;
+    if constexpr (std::is_same_v<Options, planners::MvnOptions>) {
+      result = planners::plan_mvn(cache, s, g, options_);
+    } else {
+      result = planners::plan_holonomic(cache, s, g, options_);
+    }
+    out.time_total_s = seconds_since(t0);
+    switch (result.status) {
+      case planners::PlanStatus::Solved: out.status = "solved"; break;
+      case planners::PlanStatus::NoPath: out.status = "no_path"; break;
+      case planners::PlanStatus::StartInvalid: out.status = "invalid_start"; break;
+      case planners::PlanStatus::GoalInvalid: out.status = "invalid_goal"; break;
+    }
+    out.detail = result.message.empty() ? result.stats.method : result.message;
+    for (const auto& p : result.poses) out.poses.push_back({p.x, p.y, p.theta});
+    if (result.solved()) {
+      out.time_first_s = out.time_final_s = out.time_total_s;
+      out.cost = result.stats.length_m;
+      out.progress.emplace_back(out.time_total_s, result.stats.length_m);
+    }
+    return out;
+  }
+
+ private:
+  planners::PlannerKind kind_;
+  Options options_{};
+  std::vector<std::pair<std::string, std::string>> settings_;
+};
+
+// ---- OMPL baselines (docs/baselines.md) ----
+
+class OmplPlanner final : public BenchPlanner {
+ public:
+  OmplPlanner(const SuitePlanner& config, const std::string& file, const std::string& place) {
+    const json& j = config.settings;
+    reject_unknown_keys(config,
+                        {"space", "algorithm", "turning_radius", "rotation_weight", "motion_check",
+                         "motion_resolution", "simplify", "simplify_time_s", "params", "post_check_step"},
+                        file, place);
+    const auto text = [&](const char* key, std::string& into) {
+      if (!j.contains(key)) return;
+      if (!j.at(key).is_string()) throw geometry::InputError(file, place + "." + key, "must be a string");
+      into = j.at(key).get<std::string>();
+    };
+    const auto number = [&](const char* key, double& into) {
+      if (!j.contains(key)) return;
+      if (!j.at(key).is_number()) throw geometry::InputError(file, place + "." + key, "must be a number");
+      into = j.at(key).get<double>();
+    };
+    text("space", options_.space);
+    text("algorithm", options_.planner);
+    text("motion_check", options_.motion_check);
+    number("turning_radius", options_.turning_radius);
+    number("rotation_weight", options_.rotation_weight);
+    number("motion_resolution", options_.motion_resolution);
+    number("simplify_time_s", options_.simplify_time_s);
+    number("post_check_step", options_.post_check_step);
+    if (j.contains("simplify")) {
+      if (!j.at("simplify").is_boolean()) throw geometry::InputError(file, place + ".simplify", "must be true or false");
+      options_.simplify = j.at("simplify").get<bool>();
+    }
+    if (j.contains("params")) {
+      const json& params = j.at("params");
+      if (!params.is_object()) throw geometry::InputError(file, place + ".params", "must be an object");
+      for (const auto& [name, value] : params.items()) {
+        options_.params[name] = value.is_string() ? value.get<std::string>() : value.dump();
+      }
+    }
+    try {
+      baselines::check_options(options_);
+    } catch (const geometry::InputError& e) {
+      throw geometry::InputError(file, place + " (" + e.place() + ")", e.problem());
+    }
+  }
+  [[nodiscard]] PlannerTraits traits() const override {
+    return {.isolate = true, .deterministic = false, .reference = false, .uses_model = false};
+  }
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override {
+    std::vector<std::pair<std::string, std::string>> out = {
+        {"space", options_.space},
+        {"algorithm", options_.planner},
+        {"motion_check", options_.motion_check},
+        {"simplify", options_.simplify ? "1" : "0"},
+        {"simplify_time_s", format_number(options_.simplify_time_s)}};
+    if (options_.space != "turn_in_place") out.emplace_back("turning_radius", format_number(options_.turning_radius));
+    if (options_.space == "turn_in_place") out.emplace_back("rotation_weight", format_number(options_.rotation_weight));
+    for (const auto& [k, v] : options_.params) out.emplace_back(k, v);
+    return out;
+  }
+  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const override {
+    baselines::BaselineOptions o = options_;
+    o.time_limit_s = run.time_limit_s;
+    o.seed = run.seed;
+    const baselines::BaselineResult r = baselines::plan_ompl(context.world(), query.start, query.goal, o);
+    RunOutcome out;
+    out.detail = r.detail.empty() ? r.check_problem : r.detail;
+    if (r.status == "solved" || r.status == "approximate") {
+      out.status = r.success() ? "solved" : (r.exact ? "invalid" : "approximate");
+      if (r.exact && !r.valid_exact) out.detail = r.check_problem;
+    } else if (r.status == "no_solution") {
+      out.status = "no_path";
+    } else {
+      out.status = r.status;  // invalid_start, invalid_goal, error
+    }
+    // ompl::base::PlannerStatus codes (the enum of the benchmark log).
+    out.ompl_status = r.status == "solved" ? (r.exact ? 6 : 5)
+                      : r.status == "approximate" ? 5
+                      : r.status == "no_solution" ? 4
+                      : r.status == "invalid_start" ? 1
+                      : r.status == "invalid_goal" ? 2
+                      : 8;
+    out.contract_path = r.space == "turn_in_place";
+    out.valid_exact_claimed = r.valid_exact;
+    out.poses = r.poses;
+    out.time_first_s = r.time_to_first_s;
+    out.time_total_s = r.time_setup_s + r.time_total_s + r.time_simplify_s;
+    out.progress = r.progress;
+    out.cost = r.cost;
+    if (r.solved) {
+      // Time of the final solution: when the planner last improved (its timeline), plus the
+      // simplification that produced the returned path.
+      out.time_final_s = (r.progress.empty() ? r.time_total_s : r.progress.back().first) + r.time_simplify_s;
+      if (!r.progress.empty()) {
+        // The timeline ends with the returned path's cost; the first time that cost was reached.
+        const double last = r.progress.back().second;
+        for (const auto& [t, c] : r.progress) {
+          if (c <= last) {
+            out.time_final_s = t + r.time_simplify_s;
+            break;
+          }
+        }
+      }
+    }
+    if (!out.contract_path && r.solved) {
+      out.length_m = r.length_m;
+      out.cusps = r.cusps;
+      out.rotations = r.rotations;
+      out.turned_rad = r.turned_rad;
+    }
+    return out;
+  }
+
+ private:
+  baselines::BaselineOptions options_;
+};
+
+// ---- the lower bound (baselines/lower_bound.hpp) ----
+
+class LowerBoundPlanner final : public BenchPlanner {
+ public:
+  LowerBoundPlanner(const SuitePlanner& config, const std::string& file, const std::string& place) {
+    reject_unknown_keys(config, {}, file, place);
+  }
+  [[nodiscard]] PlannerTraits traits() const override {
+    return {.isolate = false, .deterministic = true, .reference = true, .uses_model = false};
+  }
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override {
+    return {{"lattice", "8-connected cell corners"}};
+  }
+  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings&) const override {
+    RunOutcome out;
+    const auto t0 = Clock::now();
+    const auto lb = baselines::grid_lower_bound_detail(context.world().grid(), {query.start.x, query.start.y},
+                                                       {query.goal.x, query.goal.y});
+    out.time_total_s = seconds_since(t0);
+    out.status = lb.reachable ? "solved" : "no_path";
+    if (lb.reachable) {
+      out.time_first_s = out.time_final_s = out.time_total_s;
+      out.length_m = lb.bound;
+      out.cost = lb.bound;
+      out.cusps = 0;
+      out.rotations = 0;
+      out.turned_rad = 0;
+    }
+    out.contract_path = false;
+    out.detail = std::to_string(lb.expanded) + " expansions";
+    return out;
+  }
+};
+
+template <class T>
+std::function<std::unique_ptr<BenchPlanner>(const SuitePlanner&, const std::string&, const std::string&)> make() {
+  return [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
+    return std::make_unique<T>(c, f, p);
+  };
+}
+
+}  // namespace
+
+MapContext::MapContext(const SuiteMap& spec, geometry::Map map, geometry::Robot robot)
+    : spec_(spec), map_(std::move(map)), robot_(std::move(robot)) {
+  const auto t0 = Clock::now();
+  baselines::CheckerOptions options;
+  options.resolution = spec_.resolution;
+  world_ = std::make_unique<baselines::BaselineWorld>(map_, robot_, options);
+  world_ms_ = seconds_since(t0) * 1000;
+}
+
+MapContext::~MapContext() = default;
+
+const cspace::BuiltModel& MapContext::model() {
+  if (!built_) {
+    const auto t0 = Clock::now();
+    built_ = std::make_unique<cspace::BuiltModel>(cspace::build_model(
+        map_, robot_, cspace::ModelOptions{.sectors = spec_.angles, .resolution = spec_.resolution}));
+    cache_ = std::make_unique<planners::ModelCache>(built_->model, built_->frame);
+    model_ms_ = seconds_since(t0) * 1000;
+  }
+  return *built_;
+}
+
+const planners::ModelCache& MapContext::cache() {
+  (void)model();
+  return *cache_;
+}
+
+const std::vector<PlannerEntry>& planner_table() {
+  // One row per planner a suite can name. A new planner (e.g. "mvn-robust") is one more row.
+  static const std::vector<PlannerEntry> table = {
+      {"mvn", "paper 7.2-7.4 on the MVN model (params: planners::parameters(Mvn))",
+       [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
+         return std::make_unique<MvnFamily<planners::MvnOptions>>(planners::PlannerKind::Mvn, c, f, p);
+       }},
+      {"mvn-holonomic", "paper 7.1 on the MVN model",
+       [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
+         return std::make_unique<MvnFamily<planners::HolonomicOptions>>(planners::PlannerKind::MvnHolonomic, c, f, p);
+       }},
+      {"ompl", "an OMPL baseline: space (reeds_shepp, dubins, turn_in_place), algorithm (RRTConnect, ...), params",
+       make<OmplPlanner>()},
+      {"grid-lower-bound", "8-connected grid A* of a point: a length no path can beat", make<LowerBoundPlanner>()},
+  };
+  return table;
+}
+
+const PlannerEntry* find_planner(const std::string& name) {
+  for (const auto& e : planner_table()) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+}  // namespace mvnplan::harness

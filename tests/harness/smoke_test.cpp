@@ -1,0 +1,138 @@
+// The smoke suite (harness/suites/smoke.json) through the program, as CI runs it: every planner
+// has rows, the MVN paths pass the exact check, the result files are complete, shards merge into
+// the same records, the report is written, bad input exits 2 with one line.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "mvnplan/harness/results.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
+const std::string kSuite = MVNPLAN_SOURCE_DIR "/harness/suites/smoke.json";
+
+fs::path temp_dir() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("mvnplan-smoke-" + std::to_string(::getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+int run(const std::string& args, std::string* err = nullptr) {
+  const fs::path e = temp_dir() / "stderr.txt";
+  const int raw = std::system((kBinary + " " + args + " >/dev/null 2>" + e.string() + " </dev/null").c_str());
+  if (err) {
+    std::ifstream in(e);
+    std::stringstream s;
+    s << in.rdbuf();
+    *err = s.str();
+  }
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+}
+
+class Smoke : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    whole_ = temp_dir() / "whole";
+    ASSERT_EQ(run("bench --suite " + kSuite + " --out " + whole_.string() + " --jobs 2"), 0);
+  }
+  static fs::path whole_;
+};
+fs::path Smoke::whole_;
+
+TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
+  mvnplan::harness::RunMeta meta;
+  std::vector<mvnplan::harness::RunRecord> records;
+  mvnplan::harness::read_results(whole_, meta, records);
+  EXPECT_EQ(records.size(), meta.tasks);
+  std::set<std::string> planners;
+  int mvn_solved = 0;
+  for (const auto& r : records) {
+    planners.insert(r.planner);
+    EXPECT_NE(r.status, "error") << r.planner << ": " << r.detail;
+    if (r.kind == "mvn" && r.status == "solved") {
+      ++mvn_solved;
+      EXPECT_TRUE(r.valid_exact);
+      EXPECT_GT(r.clearance_min_m, 0);
+      EXPECT_LE(r.clearance_min_m, r.clearance_mean_m + 1e-12);
+      EXPECT_EQ(r.mc_runs, meta.mc_runs);
+      EXPECT_GE(r.mc_rate, 0);
+      EXPECT_EQ(r.cusps, 0);
+    }
+    if (r.success && !r.reference) {
+      // No path is shorter than the grid lower bound of its query where the bound is proven.
+      for (const auto& b : records) {
+        if (b.reference && b.map == r.map && b.query == r.query && b.success && r.map == "apartment") {
+          EXPECT_GE(r.length_m, b.length_m - 1e-9) << r.planner;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(planners.size(), meta.planners.size());
+  EXPECT_GE(mvn_solved, 2);
+}
+
+TEST_F(Smoke, ResultFilesAreComplete) {
+  for (const char* f : {"results.csv", "results.db", "results.log", "meta.json", "runs.jsonl"}) {
+    EXPECT_TRUE(fs::exists(whole_ / f)) << f;
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((whole_ / "results.db").string().c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT count(*) FROM runs JOIN experiments ON runs.experimentid = experiments.id",
+                               -1, &st, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_GT(sqlite3_column_int(st, 0), 0);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+}
+
+TEST_F(Smoke, ShardsMergeIntoTheSameTasks) {
+  const fs::path a = temp_dir() / "s1", b = temp_dir() / "s2", merged = temp_dir() / "merged";
+  ASSERT_EQ(run("bench --suite " + kSuite + " --shard 1/2 --out " + a.string() + " --jobs 1 --quiet"), 0);
+  ASSERT_EQ(run("bench --suite " + kSuite + " --shard 2/2 --out " + b.string() + " --jobs 1 --quiet"), 0);
+  ASSERT_EQ(run("bench-merge " + a.string() + " " + b.string() + " --out " + merged.string()), 0);
+  mvnplan::harness::RunMeta m1, m2;
+  std::vector<mvnplan::harness::RunRecord> r1, r2;
+  mvnplan::harness::read_results(whole_, m1, r1);
+  mvnplan::harness::read_results(merged, m2, r2);
+  ASSERT_EQ(r1.size(), r2.size());
+  for (size_t i = 0; i < r1.size(); ++i) {
+    EXPECT_EQ(r1[i].task, r2[i].task);
+    EXPECT_EQ(r1[i].planner, r2[i].planner);
+    EXPECT_EQ(r1[i].query_label, r2[i].query_label);
+    // Deterministic planners give the same path in every process.
+    if (r1[i].kind == "mvn" || r1[i].kind == "grid-lower-bound") {
+      EXPECT_EQ(r1[i].status, r2[i].status);
+      EXPECT_DOUBLE_EQ(r1[i].length_m, r2[i].length_m);
+    }
+  }
+  ASSERT_EQ(run("bench-report --results " + merged.string() + " --out " + (temp_dir() / "report").string()), 0);
+  EXPECT_TRUE(fs::exists(temp_dir() / "report" / "README.md"));
+  EXPECT_TRUE(fs::exists(temp_dir() / "report" / "time_first.svg"));
+}
+
+TEST(SmokeErrors, BadInputExitsTwoWithOneLine) {
+  std::string err;
+  EXPECT_EQ(run("bench --suite /nonexistent.json --out " + (temp_dir() / "x").string(), &err), 2);
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("/nonexistent.json"), std::string::npos);
+  EXPECT_EQ(run("bench --suite " + kSuite + " --shard 3/2", &err), 2);
+  EXPECT_NE(err.find("--shard"), std::string::npos);
+  EXPECT_EQ(run("bench-merge " + (temp_dir() / "none").string() + " --out " + (temp_dir() / "y").string(), &err), 2);
+  EXPECT_FALSE(fs::exists(temp_dir() / "x" / "results.csv"));
+}
+
+}  // namespace
