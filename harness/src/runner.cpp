@@ -477,6 +477,14 @@ std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options
   if (options.shard_count < 1 || options.shard_index < 1 || options.shard_index > options.shard_count) {
     throw geometry::InputError("command line", "--shard", "must be i/n with 1 <= i <= n");
   }
+  {
+    // The results folder first, so a bad --out fails before the runs rather than after them.
+    std::error_code ec;
+    std::filesystem::create_directories(options.out, ec);
+    if (ec || !std::filesystem::is_directory(options.out)) {
+      throw geometry::InputError(options.out.string(), "--out", "cannot create the results folder");
+    }
+  }
   const auto t_start = Clock::now();
   Plan plan;
   plan.suite = &suite;

@@ -133,6 +133,10 @@ TEST(SmokeErrors, BadInputExitsTwoWithOneLine) {
   EXPECT_NE(err.find("--shard"), std::string::npos);
   EXPECT_EQ(run("bench-merge " + (temp_dir() / "none").string() + " --out " + (temp_dir() / "y").string(), &err), 2);
   EXPECT_FALSE(fs::exists(temp_dir() / "x" / "results.csv"));
+  // A results folder that cannot be created fails at once, before any run.
+  std::ofstream(temp_dir() / "plain-file") << "x";
+  EXPECT_EQ(run("bench --suite " + kSuite + " --out " + (temp_dir() / "plain-file" / "sub").string(), &err), 2);
+  EXPECT_NE(err.find("--out"), std::string::npos);
 }
 
 }  // namespace
