@@ -21,7 +21,7 @@ struct ModelOptions {
   /// starts at the window's lower-left corner and its power-of-two side covers the window.
   /// The model stays exact for the whole map: cells are rasterised against every obstacle and
   /// the map bounds, and the robot may not leave the grid (cells outside it count as blocked).
-  std::optional<geometry::Bounds> window;
+  std::optional<geometry::Bounds> window = std::nullopt;
 };
 
 struct BuiltModel {
