@@ -11,9 +11,10 @@ add_executable(mvnplan
   cmd_reproduce.cpp
   output.cpp
   path_io.cpp
+  plan_robust.cpp
   svg.cpp
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mvnplan PRIVATE MVNPLAN_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_link_libraries(mvnplan PRIVATE mvnplan::planners mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(mvnplan PRIVATE mvnplan::planners mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation mvnplan::robust CLI11::CLI11 nlohmann_json::nlohmann_json
                       mvnplan_warnings)

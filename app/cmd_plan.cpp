@@ -8,6 +8,7 @@
 #include "mvnplan/planners/planners.hpp"
 #include "output.hpp"
 #include "path_io.hpp"
+#include "plan_robust.hpp"
 #include "report.hpp"
 
 namespace mvnplan::app {
@@ -56,6 +57,7 @@ int run_plan(const PlanOptions& o) {
   const geometry::Map map = load_map(o.common);
   const geometry::Robot robot = geometry::Robot::load(o.common.robot);
   const geometry::Pose start = parse_pose(o.start, "--start"), goal = parse_pose(o.goal, "--goal");
+  if (o.planner == "mvn-robust") return run_plan_robust(o, map, robot, start, goal);
   const auto kind = planners::planner_from_name(o.planner);
   if (!kind) {
     throw geometry::InputError("command line", "--planner",

@@ -1,0 +1,129 @@
+// The robust planner of paper section 8.3 (`mvnplan plan --planner mvn-robust`), in two steps:
+//
+// Step 1: plan a path with the section 7 planner (planners::plan_mvn).
+// Step 2: check every track (section 8.2: the quadrilateral / hull of the uncertainty ellipses
+//   of two consecutive poses, with the heading spread) against the model, and treat what hits:
+//   Case 1 (one tangent hits): slide toward the track axis; the matching point P of the axis
+//     becomes an intermediate point; check again.
+//   Case 2 (both tangents hit, a doorway): the collision closest to the track's origin is treated
+//     as Case 1; if the track still collides, the risk coefficient R = M*/M at P weighs the code
+//     holding X_i (its cost multiplied by 1/R, see docs/robust.md) and A* runs again from the
+//     trajectory prefix.
+//   Case 3 (an obstacle inside the track): handled as Case 1.
+//   What the cases cannot free is handed to relocalisation (the pose error returns to the
+//   initial one there; the paper relocalises at the start), placed at the start of the track or,
+//   by splitting a drive, just before the blocked piece.
+// Then the claim is certified: a Monte Carlo of the whole path under the noise model with exact
+// collision checks (validation::simulate, fixed seed); while the Wilson lower bound of its
+// success rate is below the requested probability, the path is repaired (relocalisation where
+// the runs fail first, k raised, the track step run again). `claimed_probability` is the
+// requested probability only when the certificate holds; otherwise the certified lower bound.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mvnplan/planners/planners.hpp"
+#include "mvnplan/robust/track_check.hpp"
+#include "mvnplan/robust/uncertainty.hpp"
+#include "mvnplan/validation/exact.hpp"
+
+namespace mvnplan::robust {
+
+/// How k (the ellipse's Mahalanobis radius) is chosen.
+enum class KRule {
+  Paper,       ///< per pose: k^2 = chi-square quantile at p, 2 degrees of freedom (section 8.1)
+  UnionBound,  ///< per track: the quantile at 1 - (1 - p) / (number of tracks)
+};
+
+struct RobustOptions {
+  double probability = 0.9;
+  Noise noise{};
+  KRule k_rule = KRule::Paper;
+  /// Longest drive piece between two ellipses of a track (m); longer drives are checked piecewise.
+  double max_piece = 0.5;
+  /// Intermediate points tried per motion before it is handed to relocalisation.
+  int max_intermediate_per_motion = 2;
+  /// Re-plans from the prefix after a risk coefficient (Case 2), per query.
+  int max_replans = 2;
+  /// Codes above which a re-plan (which builds a model without the risk codes) is skipped.
+  std::size_t max_codes_for_replan = 400'000;
+  /// The certificate: Monte Carlo runs, seed, repair rounds. certify = false skips it (the
+  /// claim is then the requested probability, unverified: only for the paper variant's tests).
+  bool certify = true;
+  uint64_t certificate_runs = 1000;
+  uint64_t seed = 1;
+  int max_rounds = 8;
+  /// Factor on k per repair round.
+  double k_growth = 1.15;
+  planners::MvnOptions mvn{};
+};
+
+/// One piece of the final track check (for the statistics and the picture).
+struct TrackPiece {
+  std::size_t motion = 0;  ///< poses[motion] -> poses[motion + 1]
+  Ellipse from, to;
+  Track track;
+  double theta_lo = 0, theta_hi = 0;
+  TrackCase result = TrackCase::Free;
+};
+
+struct RiskNode {
+  std::size_t code = 0;  ///< index into model.codes
+  double risk = 1;       ///< R = M*/M
+};
+
+struct Certificate {
+  bool run = false;
+  uint64_t runs = 0, successes = 0, seed = 0;
+  double success_rate = 0;
+  std::array<double, 2> wilson95{0, 0};
+};
+
+struct RobustStats {
+  double plain_ms = 0, robust_ms = 0, certificate_ms = 0, time_ms = 0;
+  int cases[4] = {0, 0, 0, 0};  ///< tracks met per TrackCase (Free counts the free ones of the last pass)
+  int intermediate_points = 0;
+  int replans = 0;
+  int relocalisations = 0;  ///< besides start and goal
+  int drive_splits = 0;
+  int rounds = 0;           ///< certificate rounds
+  double k_paper = 0, k_used = 0;
+  double plain_length_m = 0, length_m = 0;
+  std::size_t plain_poses = 0;
+  int unresolved_tracks = 0;  ///< tracks still blocked on the model after the last pass
+  Certificate certificate;
+};
+
+struct RobustResult {
+  planners::PlanStatus status = planners::PlanStatus::NoPath;
+  std::vector<planners::Pose> poses;
+  std::vector<int> relocalize;  ///< sorted, with 0 and the last index
+  double claimed_probability = 0;
+  bool certified = false;
+  planners::PlanResult plain;  ///< step 1's result
+  RobustStats stats;
+  std::vector<TrackPiece> tracks;
+  std::vector<geometry::Vec2> intermediate_points;
+  std::vector<RiskNode> risk_nodes;
+  std::string message;
+  [[nodiscard]] bool solved() const { return status == planners::PlanStatus::Solved; }
+};
+
+/// k for the rule (n_tracks: the tracks of the path, for the union bound).
+[[nodiscard]] double k_for(KRule rule, double probability, std::size_t n_tracks);
+
+/// Section 8.3 on a model (through its cache) with the exact world for the certificate.
+/// Throws std::invalid_argument on a probability outside (0, 1) or non-finite poses.
+[[nodiscard]] RobustResult plan_robust(const planners::ModelCache& cache, const validation::ExactWorld& world,
+                                       const planners::Pose& start, const planners::Pose& goal,
+                                       const RobustOptions& options = {});
+
+/// The tracks of a path under a relocalisation set with a given k (what step 2 checks).
+[[nodiscard]] std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
+                                                  const std::vector<planners::Pose>& poses,
+                                                  const std::vector<int>& relocalize, const Noise& noise, double k,
+                                                  double max_piece = 0.5);
+
+}  // namespace mvnplan::robust

@@ -1,0 +1,497 @@
+// Section 8.3, the robust planner: step 1 (plan), step 2 (tracks, Cases 1-3, intermediate
+// points, risk, re-plan, relocalisation), then the Monte Carlo certificate (planner.hpp).
+#include "mvnplan/robust/planner.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+
+#include "mvnplan/mvn/code.hpp"
+#include "mvnplan/validation/monte_carlo.hpp"
+
+namespace mvnplan::robust {
+namespace {
+
+using geometry::Vec2;
+using planners::Pose;
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double wrap(double a) { return cspace::GridFrame::wrap(a); }
+
+bool is_rotation(const Pose& a, const Pose& b) { return std::hypot(b.x - a.x, b.y - a.y) <= 1e-9; }
+
+double path_length(const std::vector<Pose>& poses, std::size_t from = 0) {
+  double s = 0;
+  for (std::size_t i = from; i + 1 < poses.size(); ++i) s += std::hypot(poses[i + 1].x - poses[i].x, poses[i + 1].y - poses[i].y);
+  return s;
+}
+
+// The path being made robust: poses with a relocalisation flag and an intermediate-point flag.
+struct Work {
+  std::vector<Pose> poses;
+  std::vector<uint8_t> reloc, intermediate;
+  void insert(std::size_t at, const std::vector<Pose>& added, uint8_t as_intermediate) {
+    poses.insert(poses.begin() + static_cast<std::ptrdiff_t>(at), added.begin(), added.end());
+    reloc.insert(reloc.begin() + static_cast<std::ptrdiff_t>(at), added.size(), 0);
+    intermediate.insert(intermediate.begin() + static_cast<std::ptrdiff_t>(at), added.size(), as_intermediate);
+  }
+};
+
+// One checked piece of a motion's track, with the covariances at its ends.
+struct Piece {
+  double s0 = 0, s1 = 0;  // distances along the drive (0 for a rotation)
+  Covariance c0, c1;
+  Ellipse e0, e1;
+  Track track;
+  double lo = 0, hi = 0;
+  TrackCheck check;
+  [[nodiscard]] bool blocked() const { return !check.region_free; }
+};
+
+// The tracks of motion poses[m] -> poses[m + 1] from covariance c (at poses[m]); *c_end gets
+// the covariance at poses[m + 1].
+std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& a,
+                                 const Pose& b, const Covariance& c, const Noise& noise, double k, double max_piece,
+                                 Covariance* c_end) {
+  std::vector<Piece> out;
+  if (is_rotation(a, b)) {
+    const double d = wrap(b.theta - a.theta);
+    Piece p;
+    p.c0 = c;
+    p.c1 = after_rotation(c, d, noise);
+    p.e0 = position_ellipse(p.c0, {a.x, a.y}, k);
+    p.e1 = p.e0;
+    p.track = track_between(p.e0, p.e1);
+    const double spread = k * std::sqrt(std::max(p.c1(2, 2), 0.0));
+    p.lo = std::min(a.theta, a.theta + d) - spread;
+    p.hi = std::max(a.theta, a.theta + d) + spread;
+    p.check = check_track_on_model(model, frame, p.track.hull, p.track.t1, p.track.t2, p.lo, p.hi);
+    *c_end = p.c1;
+    out.push_back(std::move(p));
+    return out;
+  }
+  const double dist = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::max(1, static_cast<int>(std::ceil(dist / max_piece - 1e-9)));
+  const double ct = std::cos(a.theta), st = std::sin(a.theta);
+  Covariance cur = c;
+  for (int i = 0; i < n; ++i) {
+    Piece p;
+    p.s0 = dist * i / n;
+    p.s1 = dist * (i + 1) / n;
+    p.c0 = cur;
+    p.c1 = after_drive(cur, a.theta, p.s1 - p.s0, noise);
+    cur = p.c1;
+    p.e0 = position_ellipse(p.c0, {a.x + p.s0 * ct, a.y + p.s0 * st}, k);
+    p.e1 = position_ellipse(p.c1, {a.x + p.s1 * ct, a.y + p.s1 * st}, k);
+    p.track = track_between(p.e0, p.e1);
+    const double spread = k * std::sqrt(std::max(p.c1(2, 2), 0.0));
+    p.lo = a.theta - spread;
+    p.hi = a.theta + spread;
+    p.check = check_track_on_model(model, frame, p.track.hull, p.track.t1, p.track.t2, p.lo, p.hi);
+    out.push_back(std::move(p));
+  }
+  *c_end = cur;
+  return out;
+}
+
+std::size_t blocked_cells(const std::vector<Piece>& pieces) {
+  std::size_t n = 0;
+  for (const auto& p : pieces) n += p.check.blocked_cells.size();
+  return n;
+}
+
+// The blocked cells of a piece in the frame of the drive from `a` (along, lateral: + left).
+struct Local {
+  double along, lateral;
+  Vec2 world;
+};
+std::vector<Local> local_cells(const cspace::GridFrame& frame, const Piece& p, const Pose& a) {
+  std::vector<Local> out;
+  const double ct = std::cos(a.theta), st = std::sin(a.theta);
+  for (auto [i, j] : p.check.blocked_cells) {
+    const Vec2 w{frame.x_of(i + 0.5), frame.y_of(j + 0.5)};
+    out.push_back({(w.x - a.x) * ct + (w.y - a.y) * st, -(w.x - a.x) * st + (w.y - a.y) * ct, w});
+  }
+  return out;
+}
+
+// Which side of the axis a blocked piece is treated on (+1 left = T1, -1 right = T2).
+int treated_side(const Piece& p, const std::vector<Local>& cells, const Pose& a) {
+  const double ct = std::cos(a.theta), st = std::sin(a.theta);
+  switch (p.check.result) {
+    case TrackCase::OneSide: return p.check.t1_hit ? 1 : -1;
+    case TrackCase::BothSides: {
+      // Case 2: "the closest collision point on T1 or T2 from their origin".
+      const double a1 = (p.check.t1_point.x - a.x) * ct + (p.check.t1_point.y - a.y) * st;
+      const double a2 = (p.check.t2_point.x - a.x) * ct + (p.check.t2_point.y - a.y) * st;
+      return a1 <= a2 ? 1 : -1;
+    }
+    default: {
+      // Case 3: the side of the axis the obstacle inside the track lies on.
+      double sum = 0;
+      for (const auto& c : cells) sum += c.lateral;
+      return sum >= 0 ? 1 : -1;
+    }
+  }
+}
+
+class Step2 {
+ public:
+  Step2(const planners::ModelCache& cache, const RobustOptions& o, Work& work, RobustStats& stats,
+        std::vector<RiskNode>& risk)
+      : model_(cache.model()), frame_(cache.frame()), o_(o), w_(work), stats_(stats), risk_(risk) {}
+
+  // Section 8.3 step 2 over the whole path with radius k.
+  void run(double k, const Pose& goal) {
+    k_ = k;
+    const Covariance initial = initial_covariance(o_.noise);
+    Covariance c = initial;
+    std::size_t m = 0;
+    int tries = 0;
+    bool risk_done = false;
+    int guard = 0;
+    while (m + 1 < w_.poses.size() && guard++ < 4000) {
+      if (m > 0 && w_.reloc[m]) c = initial;
+      Covariance c_end;
+      const auto pieces = pieces_of(m, c, &c_end);
+      const auto first = std::find_if(pieces.begin(), pieces.end(), [](const Piece& p) { return p.blocked(); });
+      if (first == pieces.end()) {
+        ++stats_.cases[static_cast<int>(TrackCase::Free)];
+        c = c_end, ++m, tries = 0, risk_done = false;
+        continue;
+      }
+      const TrackCase met = first->check.result;
+      ++stats_.cases[static_cast<int>(met)];
+      const bool drive = !is_rotation(w_.poses[m], w_.poses[m + 1]);
+      // Cases 1, 3 and the first treatment of Case 2: an intermediate point.
+      if (drive && tries < o_.max_intermediate_per_motion) {
+        ++tries;
+        if (intermediate_point(m, c, pieces, *first)) {
+          ++stats_.intermediate_points;
+          continue;
+        }
+      }
+      // Case 2 still colliding: the risk coefficient and A* again from the prefix.
+      if (met == TrackCase::BothSides && drive && !risk_done) {
+        risk_done = true;
+        if (risk_and_replan(m, *first, goal)) continue;
+      }
+      // Relocalisation at the track's start, else just before the blocked piece.
+      if (m > 0 && !w_.reloc[m]) {
+        w_.reloc[m] = 1;
+        ++stats_.relocalisations;
+        continue;
+      }
+      if (drive && first->s0 >= 2 * frame_.resolution) {
+        const Pose a = w_.poses[m];
+        const Pose split{a.x + first->s0 * std::cos(a.theta), a.y + first->s0 * std::sin(a.theta), a.theta};
+        w_.insert(m + 1, {split}, 0);
+        w_.reloc[m + 1] = 1;
+        ++stats_.relocalisations;
+        ++stats_.drive_splits;
+        continue;  // motion m (now shorter) is checked again
+      }
+      ++stats_.unresolved_tracks;
+      c = c_end, ++m, tries = 0, risk_done = false;
+    }
+  }
+
+ private:
+  std::vector<Piece> pieces_of(std::size_t m, const Covariance& c, Covariance* c_end) const {
+    return motion_pieces(model_, frame_, w_.poses[m], w_.poses[m + 1], c, o_.noise, k_, o_.max_piece, c_end);
+  }
+
+  // Case 1 (and 2, 3): slide toward the track axis until the obstacle leaves the track; the
+  // matching point P of the axis becomes an intermediate point between X_{i-1} and X_i.
+  bool intermediate_point(std::size_t m, const Covariance& c, const std::vector<Piece>& pieces, const Piece& hit) {
+    const Pose a = w_.poses[m], b = w_.poses[m + 1];
+    const double dist = std::hypot(b.x - a.x, b.y - a.y);
+    if (dist < 6 * frame_.resolution) return false;
+    const auto cells = local_cells(frame_, hit, a);
+    if (cells.empty()) return false;
+    const int side = treated_side(hit, cells, a);
+    double along = 1e300;
+    for (const auto& l : cells) {
+      if (l.lateral * side >= 0) along = std::min(along, l.along);
+    }
+    if (along == 1e300) along = cells.front().along;
+    along = std::clamp(along, 0.2 * dist, 0.8 * dist);
+    // The track's half-width across the axis at the blocked piece's end.
+    const Eigen::Vector2d normal(-std::sin(a.theta), std::cos(a.theta));
+    const double half = k_ * std::sqrt(std::max(normal.dot(hit.c1.topLeftCorner<2, 2>() * normal), 0.0));
+    double depth = frame_.resolution;
+    for (const auto& l : cells) {
+      if (l.lateral * side >= 0) depth = std::max(depth, half - std::abs(l.lateral) + 0.75 * frame_.resolution);
+    }
+    const std::size_t before = blocked_cells(pieces);
+    std::vector<Pose> best;
+    std::size_t best_blocked = before;
+    Vec2 best_point{};
+    for (double f : {1.0, 0.5, 1.5}) {
+      const double slide = depth * f;
+      const Vec2 p{a.x + along * std::cos(a.theta) - side * slide * normal.x(),
+                   a.y + along * std::sin(a.theta) - side * slide * normal.y()};
+      const double phi1 = std::atan2(p.y - a.y, p.x - a.x), phi2 = std::atan2(b.y - p.y, b.x - p.x);
+      std::vector<Pose> sub{a};
+      if (std::abs(wrap(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
+      sub.push_back({p.x, p.y, phi1});
+      if (std::abs(wrap(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
+      sub.push_back({b.x, b.y, phi2});
+      if (std::abs(wrap(b.theta - phi2)) > 1e-12) {
+        sub.push_back(b);
+      } else {
+        sub.back() = b;
+      }
+      if (!planners::check_path_on_model(model_, frame_, sub)) continue;
+      Covariance cc = c, next;
+      std::size_t blocked = 0;
+      for (std::size_t i = 0; i + 1 < sub.size(); ++i) {
+        blocked += blocked_cells(motion_pieces(model_, frame_, sub[i], sub[i + 1], cc, o_.noise, k_, o_.max_piece, &next));
+        cc = next;
+      }
+      if (blocked < best_blocked) best_blocked = blocked, best = sub, best_point = p;
+    }
+    if (best.empty()) return false;
+    // Replace poses[m] -> poses[m + 1] by the sub-path (its end points are those two poses).
+    std::vector<Pose> inner(best.begin() + 1, best.end() - 1);
+    w_.insert(m + 1, inner, 0);
+    for (std::size_t i = 0; i < inner.size(); ++i) {
+      if (std::hypot(inner[i].x - best_point.x, inner[i].y - best_point.y) < 1e-12) {
+        w_.intermediate[m + 1 + i] = 1;
+        break;
+      }
+    }
+    return true;
+  }
+
+  // Case 2: R = M*/M at the blocked piece's end (M: major axis of the ellipse there; M*: the
+  // same ellipse scaled to touch T, the blocked point closest to the axis). The code holding X_i
+  // is weighed by 1/R and A* runs again from the prefix.
+  bool risk_and_replan(std::size_t m, const Piece& hit, const Pose& goal) {
+    const Pose a = w_.poses[m], b = w_.poses[m + 1];
+    const auto cells = local_cells(frame_, hit, a);
+    if (cells.empty()) return false;
+    const Local* t = &cells.front();
+    for (const auto& l : cells) {
+      if (std::abs(l.lateral) < std::abs(t->lateral)) t = &l;
+    }
+    const Eigen::Matrix2d cxy = hit.c1.topLeftCorner<2, 2>();
+    const Eigen::Vector2d d(t->world.x - hit.e1.centre.x, t->world.y - hit.e1.centre.y);
+    const double mahalanobis = cxy.determinant() > 0 ? std::sqrt(std::max(d.dot(cxy.inverse() * d), 0.0)) : 0.0;
+    const double risk = std::clamp(mahalanobis / k_, 1e-3, 1.0);
+    const auto code = code_holding(b);
+    if (!code) return false;
+    risk_.push_back({*code, risk});
+    if (stats_.replans >= o_.max_replans || model_.codes.size() > o_.max_codes_for_replan) return false;
+    if (m + 2 >= w_.poses.size() || code_holding(a) == code || code_holding(goal) == code) return false;
+    // A* again from the prefix: the penalised code weighs 1/R on the cost of reaching it; the
+    // search on the model without that code finds the best way around, which replaces the
+    // rest of the path when it costs less than the way through the code with its penalty.
+    cspace::Model reduced;
+    reduced.space = model_.space;
+    std::vector<std::size_t> removed;
+    for (const auto& r : risk_) removed.push_back(r.code);
+    std::sort(removed.begin(), removed.end());
+    for (std::size_t i = 0; i < model_.codes.size(); ++i) {
+      if (!std::binary_search(removed.begin(), removed.end(), i)) reduced.codes.push_back(model_.codes[i]);
+    }
+    reduced.tree = mvn::MvnTree(reduced.space);
+    reduced.tree.insert_all(reduced.codes);
+    ++stats_.replans;
+    planners::PlanResult alt;
+    try {
+      const planners::ModelCache cache(reduced, frame_);
+      alt = planners::plan_mvn(cache, a, goal, o_.mvn);
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+    if (!alt.solved()) return false;
+    const double through = std::hypot(b.x - a.x, b.y - a.y) / risk + path_length(w_.poses, m + 1);
+    if (path_length(alt.poses) >= through) return false;
+    w_.poses.resize(m + 1);
+    w_.reloc.resize(m + 1);
+    w_.intermediate.resize(m + 1);
+    w_.insert(m + 1, std::vector<Pose>(alt.poses.begin() + 1, alt.poses.end()), 0);
+    return true;
+  }
+
+  std::optional<std::size_t> code_holding(const Pose& p) const {
+    const int64_t i = frame_.cell_x(p.x), j = frame_.cell_y(p.y);
+    if (i < 0 || j < 0 || i >= frame_.side() || j >= frame_.side()) return std::nullopt;
+    const mvn::Code q = mvn::Code::cell(model_.space, {static_cast<uint32_t>(i), static_cast<uint32_t>(j),
+                                                       static_cast<uint32_t>(frame_.sector_of(p.theta))});
+    std::optional<std::size_t> found;
+    model_.tree.for_each_intersecting(q, [&](const mvn::Code&, mvn::MvnTree::Value v) { found = v; });
+    return found;
+  }
+
+  const cspace::Model& model_;
+  const cspace::GridFrame& frame_;
+  const RobustOptions& o_;
+  Work& w_;
+  RobustStats& stats_;
+  std::vector<RiskNode>& risk_;
+  double k_ = 1;
+};
+
+std::vector<int> reloc_indices(const Work& w) {
+  std::vector<int> out{0};
+  for (std::size_t i = 1; i + 1 < w.poses.size(); ++i) {
+    if (w.reloc[i]) out.push_back(static_cast<int>(i));
+  }
+  if (w.poses.size() > 1) out.push_back(static_cast<int>(w.poses.size() - 1));
+  return out;
+}
+
+Certificate certify(const validation::ExactWorld& world, const Work& w, const RobustOptions& o,
+                    std::vector<uint64_t>* first_collisions) {
+  std::vector<geometry::Pose> poses;
+  for (const auto& p : w.poses) poses.push_back({p.x, p.y, p.theta});
+  const validation::NoiseModel noise{.sigma_d = o.noise.sigma_d,
+                                     .sigma_drift = o.noise.sigma_drift,
+                                     .sigma_rot = o.noise.sigma_rot,
+                                     .initial_sigma = o.noise.initial_sigma,
+                                     .step = o.noise.step};
+  const auto r = validation::simulate(world, poses, reloc_indices(w), noise, o.certificate_runs, o.seed);
+  if (first_collisions) *first_collisions = r.first_collision_at;
+  return Certificate{true, r.runs, r.successes, o.seed, r.success_rate, r.wilson95};
+}
+
+}  // namespace
+
+double k_for(KRule rule, double probability, std::size_t n_tracks) {
+  if (rule == KRule::Paper || n_tracks <= 1) return std::sqrt(chi_square_quantile(probability, 2));
+  return std::sqrt(chi_square_quantile(1.0 - (1.0 - probability) / static_cast<double>(n_tracks), 2));
+}
+
+std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
+                                    const std::vector<Pose>& poses, const std::vector<int>& relocalize,
+                                    const Noise& noise, double k, double max_piece) {
+  std::vector<TrackPiece> out;
+  std::vector<uint8_t> reset(poses.size(), 0);
+  for (int i : relocalize) {
+    if (i > 0 && static_cast<std::size_t>(i) < poses.size()) reset[static_cast<std::size_t>(i)] = 1;
+  }
+  const Covariance initial = initial_covariance(noise);
+  Covariance c = initial;
+  for (std::size_t m = 0; m + 1 < poses.size(); ++m) {
+    if (reset[m]) c = initial;
+    Covariance next;
+    for (auto& p : motion_pieces(model, frame, poses[m], poses[m + 1], c, noise, k, max_piece, &next)) {
+      out.push_back({m, p.e0, p.e1, p.track, p.lo, p.hi, p.check.result});
+    }
+    c = next;
+  }
+  return out;
+}
+
+RobustResult plan_robust(const planners::ModelCache& cache, const validation::ExactWorld& world, const Pose& start,
+                         const Pose& goal, const RobustOptions& options) {
+  if (!(options.probability > 0 && options.probability < 1)) {
+    throw std::invalid_argument("plan_robust: the probability must be in (0, 1)");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  RobustResult out;
+  auto& st = out.stats;
+  // Step 1: the path of section 7.
+  out.plain = planners::plan_mvn(cache, start, goal, options.mvn);
+  st.plain_ms = ms_since(t0);
+  out.status = out.plain.status;
+  out.message = out.plain.message;
+  if (!out.plain.solved()) {
+    st.time_ms = ms_since(t0);
+    return out;
+  }
+  Work w;
+  for (const auto& p : out.plain.poses) {
+    if (!w.poses.empty() && std::hypot(p.x - w.poses.back().x, p.y - w.poses.back().y) <= 1e-9 &&
+        std::abs(wrap(p.theta - w.poses.back().theta)) <= 1e-12) {
+      continue;
+    }
+    w.poses.push_back(p);
+  }
+  w.reloc.assign(w.poses.size(), 0);
+  w.intermediate.assign(w.poses.size(), 0);
+  st.plain_poses = w.poses.size();
+  st.plain_length_m = path_length(w.poses);
+  st.k_paper = k_for(KRule::Paper, options.probability, 1);
+  double k = k_for(options.k_rule, options.probability, w.poses.size() - 1);
+  Step2 step2(cache, options, w, st, out.risk_nodes);
+  const auto t1 = std::chrono::steady_clock::now();
+  step2.run(k, goal);
+  st.robust_ms = ms_since(t1);
+  if (options.certify) {
+    const auto t2 = std::chrono::steady_clock::now();
+    std::vector<uint64_t> first;
+    st.certificate = certify(world, w, options, &first);
+    while (st.certificate.wilson95[0] < options.probability && st.rounds < options.max_rounds) {
+      ++st.rounds;
+      // Repair where the runs fail first: relocalise at the start of that motion (or split it
+      // and relocalise before its second half), then a wider k and step 2 again.
+      const auto worst = std::max_element(first.begin(), first.end());
+      if (worst != first.end() && *worst > 0) {
+        const auto m = static_cast<std::size_t>(worst - first.begin());
+        if (m > 0 && !w.reloc[m]) {
+          w.reloc[m] = 1;
+          ++st.relocalisations;
+        } else if (m + 1 < w.poses.size() && !is_rotation(w.poses[m], w.poses[m + 1]) &&
+                   std::hypot(w.poses[m + 1].x - w.poses[m].x, w.poses[m + 1].y - w.poses[m].y) >
+                       4 * cache.frame().resolution) {
+          const Pose a = w.poses[m], b = w.poses[m + 1];
+          w.insert(m + 1, {Pose{(a.x + b.x) / 2, (a.y + b.y) / 2, a.theta}}, 0);
+          w.reloc[m + 1] = 1;
+          ++st.relocalisations;
+          ++st.drive_splits;
+        }
+      }
+      k *= options.k_growth;
+      const auto t3 = std::chrono::steady_clock::now();
+      step2.run(k, goal);
+      st.robust_ms += ms_since(t3);
+      st.certificate = certify(world, w, options, &first);
+    }
+    if (st.certificate.wilson95[0] < options.probability) {
+      // Last resort: relocalise at every pose.
+      for (std::size_t i = 1; i + 1 < w.poses.size(); ++i) {
+        if (!w.reloc[i]) w.reloc[i] = 1, ++st.relocalisations;
+      }
+      ++st.rounds;
+      st.certificate = certify(world, w, options, &first);
+    }
+    st.certificate_ms = ms_since(t2);
+    out.certified = st.certificate.wilson95[0] >= options.probability;
+    out.claimed_probability =
+        out.certified ? options.probability : std::floor(st.certificate.wilson95[0] * 1000.0) / 1000.0;
+  } else {
+    out.claimed_probability = options.probability;
+  }
+  st.k_used = k;
+  // The whole path must still pass the model check (every motion was checked when it was made).
+  const auto check = planners::check_path_on_model(cache.model(), cache.frame(), w.poses);
+  if (!check) {
+    out.status = planners::PlanStatus::NoPath;
+    out.message = "robust path failed the model check: " + check.reason;
+    out.poses.clear();
+    st.time_ms = ms_since(t0);
+    return out;
+  }
+  out.poses = w.poses;
+  out.relocalize = reloc_indices(w);
+  for (std::size_t i = 0; i < w.poses.size(); ++i) {
+    if (w.intermediate[i]) out.intermediate_points.push_back({w.poses[i].x, w.poses[i].y});
+  }
+  st.length_m = path_length(w.poses);
+  out.tracks = path_tracks(cache.model(), cache.frame(), w.poses, out.relocalize, options.noise, k, options.max_piece);
+  st.time_ms = ms_since(t0);
+  return out;
+}
+
+}  // namespace mvnplan::robust
