@@ -12,6 +12,7 @@ add_executable(mvnplan
   output.cpp
   path_io.cpp
   plan_robust.cpp
+  reproduce_robust.cpp
   svg.cpp
 )
 target_include_directories(mvnplan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "report.hpp"
+#include "reproduce_robust.hpp"
 
 namespace mvnplan::app {
 namespace {
@@ -163,7 +164,8 @@ int run_reproduce() {
      << " | " << fmt(ms, 3) << " |\n";
   md << "| paper, Fig. 2 | 1417 | 7107 | - | 274 (PC-486) |\n\n";
   md << "As in the paper, the tree has about 4 to 5 nodes per code; the quadtree of the same cells needs "
-        "several times more leaves than MVN needs codes.\n";
+        "several times more leaves than MVN needs codes.\n\n";
+  md << reproduce_robust_section();
   std::cout << md.str();
   return 0;
 }

@@ -1,3 +1,8 @@
 mvnplan_add_test(NAME robust_test SOURCES uncertainty_test.cpp LIBS mvnplan::robust)
 mvnplan_add_test(NAME robust_track_test SOURCES track_check_test.cpp
                  LIBS mvnplan::robust mvnplan::cspace_geometry mvnplan::validation)
+mvnplan_add_test(NAME robust_planner_test SOURCES planner_test.cpp
+                 LIBS mvnplan::robust mvnplan::cspace_geometry mvnplan::validation)
+find_package(nlohmann_json REQUIRED)
+mvnplan_add_test(NAME robust_cli_test SOURCES cli_robust_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(robust_cli_test mvnplan)

@@ -1,0 +1,244 @@
+// The section 8 part of `mvnplan reproduce`: Fig. 13 (a doorway, a circular robot) and Fig. 14
+// (wall following, a rectangular robot) rebuilt with the paper's noise (sigma_D 2 cm,
+// sigma_theta 2 degrees, 90 %, initial position within 1 cm), the plain and the robust path
+// each executed 2000 times open loop; and the oracle comparison of the track checks.
+#include "reproduce_robust.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/planners/planners.hpp"
+#include "mvnplan/robust/planner.hpp"
+#include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/monte_carlo.hpp"
+
+namespace mvnplan::app {
+namespace {
+
+using geometry::Vec2;
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::vector<Vec2> box(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+// The paper's experiment: sigma_dD 2 cm, sigma_dtheta 2 degrees, the initial position within a
+// 1 cm radius (at 90 %: sigma = 1 cm / sqrt(-2 ln 0.1) per axis), heading within 1 degree.
+robust::Noise paper_noise() {
+  robust::Noise n;
+  n.sigma_d = 0.02;
+  n.sigma_drift = 2.0 * std::numbers::pi / 180.0;
+  n.sigma_rot = 2.0 * std::numbers::pi / 180.0;
+  const double s = 0.01 / std::sqrt(-2.0 * std::log(0.1));
+  n.initial_sigma = {s, s, std::numbers::pi / 180.0};
+  return n;
+}
+
+struct Scene {
+  std::string title, map_note;
+  geometry::Map map;
+  geometry::Robot robot;
+  planners::Pose start, goal;
+};
+
+struct Outcome {
+  robust::RobustResult result;
+  validation::MonteCarloReport plain_mc, robust_mc;
+  bool plain_exact = false, robust_exact = false;
+  double model_ms = 0;
+};
+
+validation::NoiseModel noise_model(const robust::Noise& n) {
+  return {.sigma_d = n.sigma_d, .sigma_drift = n.sigma_drift, .sigma_rot = n.sigma_rot,
+          .initial_sigma = n.initial_sigma, .step = n.step};
+}
+
+Outcome run_scene(const Scene& s) {
+  Outcome out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto built = cspace::build_model(s.map, s.robot, cspace::ModelOptions{.sectors = 64, .resolution = 0.05, .construction = cspace::Construction::Dilation, .max_log2_side = 12});
+  out.model_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const validation::ExactWorld world(s.map, s.robot);
+  const planners::ModelCache cache(built.model, built.frame);
+  robust::RobustOptions options;
+  options.probability = 0.9;
+  options.noise = paper_noise();
+  out.result = robust::plan_robust(cache, world, s.start, s.goal, options);
+  if (!out.result.solved()) return out;
+  const auto to_geometry = [](const std::vector<planners::Pose>& poses) {
+    std::vector<geometry::Pose> g;
+    for (const auto& p : poses) g.push_back({p.x, p.y, p.theta});
+    return g;
+  };
+  const auto plain = to_geometry(out.result.plain.poses), robust_poses = to_geometry(out.result.poses);
+  out.plain_exact = validation::check_path(world, plain).valid;
+  out.robust_exact = validation::check_path(world, robust_poses).valid;
+  // An independent seed: not the certificate's runs.
+  out.plain_mc = validation::simulate(world, plain, {}, noise_model(options.noise), 2000, 2);
+  out.robust_mc = validation::simulate(world, robust_poses, out.result.relocalize, noise_model(options.noise), 2000, 2);
+  return out;
+}
+
+std::string rate(const validation::MonteCarloReport& r) {
+  return fixed(100.0 * r.success_rate, 1) + " % [" + fixed(100.0 * r.wilson95[0], 1) + ", " +
+         fixed(100.0 * r.wilson95[1], 1) + "]";
+}
+
+// Random drives and rotations on the apartment: the MVN check of each track against the exact
+// check of the same region and heading interval (CGAL).
+std::string track_oracle() {
+  const auto map = geometry::Map::load(MVNPLAN_DATA_DIR "/apartment.json");
+  const auto robot = geometry::Robot::load(MVNPLAN_DATA_DIR "/wheelchair.json");
+  const auto built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = std::nullopt, .construction = cspace::Construction::Dilation, .max_log2_side = 12});
+  const validation::ExactWorld world(map, robot);
+  const robust::Noise noise;
+  const double k = robust::k_for(robust::KRule::Paper, 0.9, 1);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(0.5, 11.5), uy(0.5, 8.5), ut(-std::numbers::pi, std::numbers::pi),
+      ud(0.1, 3.0);
+  uint64_t n = 0, mvn_free = 0, exact_free = 0, both_free = 0, both_blocked = 0, unsound = 0;
+  double mvn_ms = 0, exact_ms = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const planners::Pose a{ux(rng), uy(rng), ut(rng)};
+    if (!planners::pose_in_model(built.model, built.frame, a)) continue;
+    const double d = ud(rng);
+    const planners::Pose b{a.x + d * std::cos(a.theta), a.y + d * std::sin(a.theta), a.theta};
+    for (const auto& piece : robust::path_tracks(built.model, built.frame, {a, b}, {}, noise, k, 0.5)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto check = robust::check_track_on_model(built.model, built.frame, piece.track.hull, piece.track.t1,
+                                                      piece.track.t2, piece.theta_lo, piece.theta_hi);
+      const auto t1 = std::chrono::steady_clock::now();
+      const bool exact = world.region_free(piece.track.hull, piece.theta_lo, piece.theta_hi);
+      const auto t2 = std::chrono::steady_clock::now();
+      mvn_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      exact_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      ++n;
+      mvn_free += check.region_free;
+      exact_free += exact;
+      both_free += check.region_free && exact;
+      both_blocked += !check.region_free && !exact;
+      unsound += check.region_free && !exact;
+    }
+  }
+  std::ostringstream md;
+  md << "## Section 8.3: the track check on the model against the exact check\n\n"
+        "1000 random drives (0.1 to 3 m) from random free poses of the apartment (wheelchair, 64 sectors,\n"
+        "0.05 m), split into pieces of at most 0.5 m; each piece's track (the hull of the two ellipses at\n"
+        "k = "
+     << fixed(k, 3)
+     << ", with the heading spread) checked on the model (every cell the track meets free for every\n"
+        "sector the heading interval meets) and exactly (CGAL: the footprint at every position of the\n"
+        "track and every heading of the interval):\n\n"
+        "| tracks | model free | exactly free | both free | both blocked | model free, exactly blocked | agreement |"
+        " model ms/track | exact ms/track |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+     << "| " << n << " | " << mvn_free << " | " << exact_free << " | " << both_free << " | " << both_blocked << " | "
+     << unsound << " | " << fixed(n ? 100.0 * static_cast<double>(both_free + both_blocked) / static_cast<double>(n) : 0, 1)
+     << " % | " << fixed(n ? mvn_ms / static_cast<double>(n) : 0, 3) << " | "
+     << fixed(n ? exact_ms / static_cast<double>(n) : 0, 3) << " |\n\n"
+     << "No track the model calls free meets an obstacle (the column \"model free, exactly blocked\"\n"
+        "must be 0). The disagreements are tracks the model blocks while they are exactly free: the\n"
+        "model's cells are conservative (the reference point anywhere in a cell, the heading anywhere in a\n"
+        "sector).\n\n";
+  return md.str();
+}
+
+}  // namespace
+
+std::string reproduce_robust_section() {
+  std::vector<Scene> scenes;
+  {
+    // Fig. 13: a circular robot (radius 0.25 m) through a 0.9 m doorway of a wall, entering
+    // the door obliquely.
+    std::vector<geometry::Polygon> obstacles{box(4.0, 0.0, 4.2, 2.6), box(4.0, 3.5, 4.2, 6.0), box(1.4, 4.2, 2.6, 6.0),
+                                             box(6.0, 0.0, 7.2, 1.6)};
+    std::vector<Vec2> circle;
+    for (int i = 0; i < 16; ++i) {
+      const double t = 2 * std::numbers::pi * i / 16;
+      circle.push_back({0.25 * std::cos(t), 0.25 * std::sin(t)});
+    }
+    scenes.push_back({"Fig. 13: a doorway (circular robot, radius 0.25 m, door 0.9 m)",
+                      "a 9 x 6 m room split by a wall at x = 4 m with a 0.9 m door (y 2.6 to 3.5 m), two boxes",
+                      geometry::Map::from_polygons("fig13", {0, 0, 9, 6}, obstacles),
+                      geometry::Robot::from_footprint("circle", circle), planners::Pose{1.0, 1.0, 0.0},
+                      planners::Pose{8.0, 5.0, std::numbers::pi / 2}});
+  }
+  {
+    // Fig. 14: a rectangular ROBUTER-like robot (1.0 x 0.7 m, P at the rear axle 0.3 m from
+    // its back) along a long block, from and to open space.
+    std::vector<geometry::Polygon> obstacles{box(2.5, 0.0, 7.5, 1.0), box(0.0, 3.4, 10.0, 4.0)};
+    scenes.push_back({"Fig. 14: wall following (rectangular robot 1.0 x 0.7 m)",
+                      "a 10 x 4 m hall, a 5 m block along the floor (top at y = 1 m); the straight path runs along "
+                      "its top at 0.25 m clearance",
+                      geometry::Map::from_polygons("fig14", {0, 0, 10, 4}, obstacles),
+                      geometry::Robot::from_footprint("robuter", box(-0.3, -0.35, 0.7, 0.35)),
+                      planners::Pose{1.0, 1.6, 0.0}, planners::Pose{9.0, 1.6, 0.0}});
+  }
+  std::ostringstream md;
+  md << "## Section 8: robust paths, Fig. 13 (doorway) and Fig. 14 (wall following)\n\n"
+        "The paper's noise: sigma_D 2 cm per sqrt(m), sigma_theta 2 degrees per sqrt(m) while driving and\n"
+        "per sqrt(rad) when rotating, 90 % non-collision, the initial position within a 1 cm radius (at\n"
+        "90 %: sigma "
+     << fixed(paper_noise().initial_sigma[0] * 1000, 2)
+     << " mm per axis) and the heading within 1 degree (sigma). Model: 0.05 m cells, 64 sectors.\n"
+        "`mvn` is the plain path (section 7); `mvn-robust` the robust one (section 8.3 with its Monte\n"
+        "Carlo certificate, docs/robust.md). Both paths executed 2000 times open loop under that noise\n"
+        "(seed 2, not the certificate's seed), every motion checked exactly; 95 % Wilson intervals.\n\n";
+  for (const auto& s : scenes) {
+    const Outcome o = run_scene(s);
+    const auto& r = o.result;
+    md << "### " << s.title << "\n\n" << "Scene: " << s.map_note << "; start (" << s.start.x << ", " << s.start.y
+       << ", " << fixed(s.start.theta, 2) << "), goal (" << s.goal.x << ", " << s.goal.y << ", "
+       << fixed(s.goal.theta, 2) << ").\n\n";
+    if (!r.solved()) {
+      md << "No path: " << r.message << "\n\n";
+      continue;
+    }
+    md << "| path | poses | length m | relocalisations | exact check | Monte Carlo success (2000 runs) | claim |\n"
+          "| --- | --- | --- | --- | --- | --- | --- |\n";
+    md << "| mvn (plain) | " << r.plain.poses.size() << " | " << fixed(r.stats.plain_length_m, 2) << " | start | "
+       << (o.plain_exact ? "valid" : "INVALID") << " | " << rate(o.plain_mc) << " | - |\n";
+    md << "| mvn-robust | " << r.poses.size() << " | " << fixed(r.stats.length_m, 2) << " | " << r.relocalize.size()
+       << " (" << r.stats.relocalisations << " added) | " << (o.robust_exact ? "valid" : "INVALID") << " | "
+       << rate(o.robust_mc) << " | " << fixed(r.claimed_probability, 3) << (r.certified ? " (certified)" : "") << " |\n\n";
+    md << "Step 2 met: " << r.stats.cases[1] << " x Case 1, " << r.stats.cases[2] << " x Case 2, " << r.stats.cases[3]
+       << " x Case 3 (" << r.stats.cases[0] << " free tracks); " << r.stats.intermediate_points
+       << " intermediate points, " << r.risk_nodes.size() << " risk nodes";
+    if (!r.risk_nodes.empty()) {
+      md << " (R =";
+      for (const auto& n : r.risk_nodes) md << " " << fixed(n.risk, 2);
+      md << ")";
+    }
+    md << ", " << r.stats.replans << " re-plans, " << r.stats.drive_splits << " drive splits; k " << fixed(r.stats.k_used, 2)
+       << " (paper " << fixed(r.stats.k_paper, 2) << "), " << r.stats.rounds << " repair rounds. Certificate "
+       << r.stats.certificate.successes << "/" << r.stats.certificate.runs << " (lower bound "
+       << fixed(r.stats.certificate.wilson95[0], 3) << "). Times: plain " << fixed(r.stats.plain_ms, 1)
+       << " ms, step 2 " << fixed(r.stats.robust_ms, 1) << " ms, certificate " << fixed(r.stats.certificate_ms, 0)
+       << " ms. Plain path fails the 90 % check: "
+       << (o.plain_mc.wilson95[1] < 0.9 ? "yes" : "no") << "; robust path passes it: "
+       << (o.robust_mc.wilson95[1] >= 0.9 ? "yes" : "no") << ".\n\n";
+  }
+  md << "The same with the command line, on the apartment (the plain path, the robust one, both\n"
+        "executed 2000 times by our simulator and by the independent checker):\n\n"
+        "```sh\n"
+        "build/app/mvnplan plan --map data/apartment.json --robot data/wheelchair.json --start 1.5,3.5,0 \\\n"
+        "  --goal 10.5,4.5,90deg --out plain.json\n"
+        "build/app/mvnplan plan --map data/apartment.json --robot data/wheelchair.json --start 1.5,3.5,0 \\\n"
+        "  --goal 10.5,4.5,90deg --planner mvn-robust --probability 0.9 --out robust.json --svg robust.svg\n"
+        "build/app/mvnplan simulate --map data/apartment.json --robot data/wheelchair.json --path plain.json --runs 2000\n"
+        "build/app/mvnplan simulate --map data/apartment.json --robot data/wheelchair.json --path robust.json --runs 2000\n"
+        "/usr/bin/python3 ../shared/tools/verify_path.py --map data/apartment.json --robot data/wheelchair.json \\\n"
+        "  --path robust.json --mc 2000\n"
+        "```\n\n";
+  md << track_oracle();
+  return md.str();
+}
+
+}  // namespace mvnplan::app

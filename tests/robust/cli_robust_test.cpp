@@ -1,0 +1,81 @@
+// `mvnplan plan --planner mvn-robust` end to end: the file carries `uncertainty` and
+// `relocalize` (CONTRACT.md), `mvnplan validate` accepts the path, `mvnplan simulate` (2000 runs)
+// and the independent checker (`verify_path.py --mc`, fewer runs: it is slow) do not put the
+// success below the claim; bad input exits 2 with one line.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kBin = MVNPLAN_BINARY_DIR "/app/mvnplan";
+const std::string kData = MVNPLAN_SOURCE_DIR "/data";
+
+struct Outcome {
+  int status;
+  std::string out;
+};
+
+Outcome run(const std::string& command) {
+  const std::string file = testing::TempDir() + "/robust_cli_out.txt";
+  const int raw = std::system((command + " > " + file + " 2>&1").c_str());
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text};
+}
+
+nlohmann::json json_tail(const std::string& text) { return nlohmann::json::parse(text.substr(text.find('{'))); }
+
+TEST(RobustCli, PlanValidateSimulateVerify) {
+  const std::string path = testing::TempDir() + "/robust_cli_path.json";
+  const std::string common = " --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json";
+  const Outcome plan = run(kBin + " plan" + common + " --start 2,2,90deg --goal 10.5,4.5,90deg --planner mvn-robust " +
+                       "--probability 0.9 --out " + path + " --svg " + testing::TempDir() + "/robust_cli.svg");
+  ASSERT_EQ(plan.status, 0) << plan.out;
+  std::ifstream in(path);
+  const auto doc = nlohmann::json::parse(in);
+  ASSERT_EQ(doc["status"], "solved");
+  ASSERT_TRUE(doc.contains("uncertainty"));
+  ASSERT_TRUE(doc.contains("relocalize"));
+  const double claim = doc["uncertainty"]["probability"];
+  EXPECT_GT(claim, 0.0);
+  EXPECT_EQ(doc["relocalize"].front(), 0);
+  EXPECT_EQ(doc["relocalize"].back(), doc["poses"].size() - 1);
+  EXPECT_EQ(doc["stats"]["planner"], "mvn-robust");
+  EXPECT_TRUE(doc["stats"]["robust"].contains("certificate"));
+
+  const Outcome validate = run(kBin + " validate" + common + " --path " + path);
+  EXPECT_EQ(validate.status, 0) << validate.out;
+  const Outcome simulate = run(kBin + " simulate" + common + " --path " + path + " --runs 2000 --seed 31");
+  ASSERT_EQ(simulate.status, 0) << simulate.out;
+  const auto sim = json_tail(simulate.out);
+  EXPECT_TRUE(sim["holds"].get<bool>()) << simulate.out;
+
+  // The independent checker (Shapely), 300 runs: a claim above the truth would show.
+  if (std::system("/usr/bin/python3 -c 'import shapely, numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no shapely";
+  const Outcome verify = run("/usr/bin/python3 " MVNPLAN_SHARED_DIR "/tools/verify_path.py" + common + " --path " + path +
+                         " --mc 300 --seed 5");
+  EXPECT_EQ(verify.status, 0) << verify.out;
+  const auto v = json_tail(verify.out);
+  EXPECT_TRUE(v["valid"].get<bool>()) << verify.out;
+  EXPECT_TRUE(v["monte_carlo"]["holds"].get<bool>()) << verify.out;
+}
+
+TEST(RobustCli, BadProbabilityExits2) {
+  const Outcome r = run(kBin + " plan --map " + kData + "/apartment.json --robot " + kData +
+                    "/wheelchair.json --start 2,2,0 --goal 10,4,0 --planner mvn-robust --probability 1.5 --out " +
+                    testing::TempDir() + "/never.json");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--probability"), std::string::npos) << r.out;
+  const Outcome p = run(kBin + " plan --map " + kData + "/apartment.json --robot " + kData +
+                    "/wheelchair.json --start 2,2,0 --goal 10,4,0 --planner mvn-robust --param certificate_runs=5 --out " +
+                    testing::TempDir() + "/never.json");
+  EXPECT_EQ(p.status, 2);
+}
+
+}  // namespace

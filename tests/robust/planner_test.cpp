@@ -1,0 +1,152 @@
+// Section 8.3, the robust planner: on generated solvable queries every robust path passes the
+// model check and the exact check, and an independent Monte Carlo (2000 runs, another seed)
+// does not put its success below the claimed probability (95 % Wilson interval). The paper's
+// variant (per-pose chi-square k, no certificate) stays selectable.
+#include "mvnplan/robust/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/validation/monte_carlo.hpp"
+
+namespace mvnplan::robust {
+namespace {
+
+std::vector<geometry::Pose> to_geometry(const std::vector<planners::Pose>& poses) {
+  std::vector<geometry::Pose> out;
+  for (const auto& p : poses) out.push_back({p.x, p.y, p.theta});
+  return out;
+}
+
+validation::NoiseModel noise_model(const Noise& n) {
+  return {.sigma_d = n.sigma_d, .sigma_drift = n.sigma_drift, .sigma_rot = n.sigma_rot,
+          .initial_sigma = n.initial_sigma, .step = n.step};
+}
+
+TEST(RobustPlanner, KRules) {
+  EXPECT_NEAR(k_for(KRule::Paper, 0.9, 40), std::sqrt(-2 * std::log(0.1)), 1e-9);
+  EXPECT_GT(k_for(KRule::UnionBound, 0.9, 40), k_for(KRule::Paper, 0.9, 40));
+  EXPECT_NEAR(k_for(KRule::UnionBound, 0.9, 10), std::sqrt(-2 * std::log(0.01)), 1e-9);
+}
+
+struct Apartment {
+  geometry::Map map = geometry::Map::load(MVNPLAN_SOURCE_DIR "/data/apartment.json");
+  geometry::Robot robot = geometry::Robot::load(MVNPLAN_SOURCE_DIR "/data/wheelchair.json");
+  cspace::BuiltModel built = cspace::build_model(map, robot, cspace::ModelOptions{});
+  validation::ExactWorld world{map, robot};
+  planners::ModelCache cache{built.model, built.frame};
+};
+
+// Random queries with some clearance at start and goal (a pose touching a wall fails under any
+// initial error), kept when the plain planner solves them.
+std::vector<std::pair<planners::Pose, planners::Pose>> queries(const Apartment& a, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0.5, 11.5), uy(0.5, 8.5), ut(-std::numbers::pi, std::numbers::pi);
+  const auto roomy = [&](const planners::Pose& p) {
+    for (double dx : {-0.1, 0.0, 0.1}) {
+      for (double dy : {-0.1, 0.0, 0.1}) {
+        for (double dt : {-0.1, 0.0, 0.1}) {
+          if (!planners::pose_in_model(a.built.model, a.built.frame, {p.x + dx, p.y + dy, p.theta + dt})) return false;
+        }
+      }
+    }
+    return true;
+  };
+  std::vector<std::pair<planners::Pose, planners::Pose>> out;
+  for (int trial = 0; trial < 5000 && static_cast<int>(out.size()) < count; ++trial) {
+    const planners::Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
+    if (std::hypot(g.x - s.x, g.y - s.y) < 3 || !roomy(s) || !roomy(g)) continue;
+    if (planners::plan_mvn(a.cache, s, g).solved()) out.emplace_back(s, g);
+  }
+  return out;
+}
+
+TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
+  const Apartment a;
+  RobustOptions options;  // the wheelchair's own noise, p = 0.9, the certificate on
+  options.noise = Noise{a.robot.odometry().sigma_d, a.robot.odometry().sigma_drift, a.robot.odometry().sigma_rot,
+                        a.robot.odometry().initial_sigma, 0.05};
+  const auto qs = queries(a, 4, 3);
+  ASSERT_EQ(qs.size(), 4U);
+  int plain_below = 0;
+  for (std::size_t q = 0; q < qs.size(); ++q) {
+    const auto r = plan_robust(a.cache, a.world, qs[q].first, qs[q].second, options);
+    ASSERT_TRUE(r.solved()) << "query " << q << ": " << r.message;
+    EXPECT_EQ(r.poses.front(), qs[q].first);
+    EXPECT_EQ(r.poses.back(), qs[q].second);
+    EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses)) << "query " << q;
+    const auto exact = validation::check_path(a.world, to_geometry(r.poses));
+    EXPECT_TRUE(exact.valid) << "query " << q << ": " << exact.problem;
+    ASSERT_GE(r.relocalize.size(), 2U);
+    EXPECT_EQ(r.relocalize.front(), 0);
+    EXPECT_EQ(r.relocalize.back(), static_cast<int>(r.poses.size()) - 1);
+    EXPECT_GT(r.claimed_probability, 0.0);
+    EXPECT_LE(r.claimed_probability, options.probability);
+    if (r.certified) {
+      EXPECT_EQ(r.claimed_probability, options.probability);
+    }
+    // The claim against an independent Monte Carlo.
+    const auto mc = validation::simulate(a.world, to_geometry(r.poses), r.relocalize, noise_model(options.noise), 2000, 777);
+    EXPECT_GE(mc.wilson95[1], r.claimed_probability) << "query " << q << ": " << mc.successes << "/2000";
+    const auto plain = validation::simulate(a.world, to_geometry(r.plain.poses), {}, noise_model(options.noise), 500, 777);
+    plain_below += plain.wilson95[1] < options.probability;
+    std::printf("query %zu: plain %zu poses, MC %.3f; robust %zu poses, %zu relocalisations, %d intermediate, "
+                "%zu risk, claim %.3f, MC %.3f; cases %d/%d/%d; %.0f ms\n",
+                q, r.plain.poses.size(), plain.success_rate, r.poses.size(), r.relocalize.size(),
+                r.stats.intermediate_points, r.risk_nodes.size(), r.claimed_probability, mc.success_rate,
+                r.stats.cases[1], r.stats.cases[2], r.stats.cases[3], r.stats.time_ms);
+  }
+  std::printf("%d of %zu plain paths below 0.9\n", plain_below, qs.size());
+}
+
+// The paper's variant: per-pose chi-square k, step 2 only, no certificate; its tracks are
+// reported; the claim is the requested probability (unverified).
+TEST(RobustPlanner, PaperVariantSelectable) {
+  const Apartment a;
+  RobustOptions options;
+  options.certify = false;
+  options.k_rule = KRule::Paper;
+  const auto r = plan_robust(a.cache, a.world, {1.5, 3.5, 0.0}, {10.5, 4.5, std::numbers::pi / 2}, options);
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_FALSE(r.stats.certificate.run);
+  EXPECT_FALSE(r.certified);
+  EXPECT_DOUBLE_EQ(r.stats.k_used, k_for(KRule::Paper, 0.9, 1));
+  EXPECT_FALSE(r.tracks.empty());
+  EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses));
+  EXPECT_TRUE(validation::check_path(a.world, to_geometry(r.poses)).valid);
+}
+
+// Case 1 along a block: the intermediate point slides the path away from it (Fig. 14).
+TEST(RobustPlanner, WallFollowingGetsAnIntermediatePoint) {
+  const auto box = [](double x0, double y0, double x1, double y1) {
+    return geometry::Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  };
+  const auto map = geometry::Map::from_polygons("hall", {0, 0, 10, 4}, {box(2.5, 0.0, 7.5, 1.0), box(0.0, 3.4, 10.0, 4.0)});
+  const auto robot = geometry::Robot::from_footprint("robuter", {{-0.3, -0.35}, {0.7, -0.35}, {0.7, 0.35}, {-0.3, 0.35}});
+  const auto built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = 0.05,
+                                                                          .construction = cspace::Construction::Dilation,
+                                                                          .max_log2_side = 12});
+  const validation::ExactWorld world(map, robot);
+  const planners::ModelCache cache(built.model, built.frame);
+  RobustOptions options;
+  options.noise.initial_sigma = {0.0047, 0.0047, 0.0175};
+  const auto r = plan_robust(cache, world, {1.0, 1.6, 0.0}, {9.0, 1.6, 0.0}, options);
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_GE(r.stats.cases[1], 1);
+  EXPECT_GE(r.stats.intermediate_points, 1);
+  EXPECT_FALSE(r.intermediate_points.empty());
+  EXPECT_TRUE(validation::check_path(world, to_geometry(r.poses)).valid);
+  const auto plain = validation::simulate(world, to_geometry(r.plain.poses), {}, noise_model(options.noise), 1000, 5);
+  const auto robust = validation::simulate(world, to_geometry(r.poses), r.relocalize, noise_model(options.noise), 2000, 5);
+  EXPECT_LT(plain.wilson95[1], 0.9);
+  EXPECT_GE(robust.wilson95[1], r.claimed_probability);
+  EXPECT_TRUE(r.certified);
+}
+
+}  // namespace
+}  // namespace mvnplan::robust
