@@ -111,7 +111,8 @@ nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r) {
   j["k_paper"] = s.k_paper;
   j["k_used"] = s.k_used;
   j["certified"] = r.certified;
-  j["certificate"] = {{"runs", s.certificate.runs},
+  j["certificate"] = {{"certified", s.certificate.certified},
+                      {"runs", s.certificate.runs},
                       {"successes", s.certificate.successes},
                       {"success_rate", s.certificate.success_rate},
                       {"wilson95", {s.certificate.wilson95[0], s.certificate.wilson95[1]}},

@@ -155,17 +155,17 @@ std::string track_oracle() {
 std::string reproduce_robust_section() {
   std::vector<Scene> scenes;
   {
-    // Fig. 13: a circular robot (radius 0.25 m) through a 0.9 m doorway of a wall, entering
+    // Fig. 13: a circular robot (radius 0.25 m) through a 0.7 m doorway of a wall, entering
     // the door obliquely.
-    std::vector<geometry::Polygon> obstacles{box(4.0, 0.0, 4.2, 2.6), box(4.0, 3.5, 4.2, 6.0), box(1.4, 4.2, 2.6, 6.0),
+    std::vector<geometry::Polygon> obstacles{box(4.0, 0.0, 4.2, 2.7), box(4.0, 3.4, 4.2, 6.0), box(1.4, 4.2, 2.6, 6.0),
                                              box(6.0, 0.0, 7.2, 1.6)};
     std::vector<Vec2> circle;
     for (int i = 0; i < 16; ++i) {
       const double t = 2 * std::numbers::pi * i / 16;
       circle.push_back({0.25 * std::cos(t), 0.25 * std::sin(t)});
     }
-    scenes.push_back({"Fig. 13: a doorway (circular robot, radius 0.25 m, door 0.9 m)",
-                      "a 9 x 6 m room split by a wall at x = 4 m with a 0.9 m door (y 2.6 to 3.5 m), two boxes",
+    scenes.push_back({"Fig. 13: a doorway (circular robot, radius 0.25 m, door 0.7 m)",
+                      "a 9 x 6 m room split by a wall at x = 4 m with a 0.7 m door (y 2.7 to 3.4 m), two boxes",
                       geometry::Map::from_polygons("fig13", {0, 0, 9, 6}, obstacles),
                       geometry::Robot::from_footprint("circle", circle), planners::Pose{1.0, 1.0, 0.0},
                       planners::Pose{8.0, 5.0, std::numbers::pi / 2}});

@@ -45,6 +45,15 @@ struct Work {
   }
 };
 
+// The paper relocalises at the goal: at the first pose of the path's final stay at the goal
+// position (before the last rotation to the goal heading).
+void mark_goal_relocalisation(Work& w) {
+  if (w.poses.size() < 2) return;
+  std::size_t g = w.poses.size() - 1;
+  while (g > 0 && is_rotation(w.poses[g - 1], w.poses[g])) --g;
+  if (g > 0) w.reloc[g] = 1;
+}
+
 // One checked piece of a motion's track, with the covariances at its ends.
 struct Piece {
   double s0 = 0, s1 = 0;  // distances along the drive (0 for a rotation)
@@ -102,6 +111,16 @@ std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridF
   return out;
 }
 
+// The covariance after poses a -> b (as motion_pieces computes it, without the checks).
+Covariance propagate(const Pose& a, const Pose& b, const Covariance& c, const Noise& noise, double max_piece) {
+  if (is_rotation(a, b)) return after_rotation(c, wrap(b.theta - a.theta), noise);
+  const double dist = std::hypot(b.x - a.x, b.y - a.y);
+  const int n = std::max(1, static_cast<int>(std::ceil(dist / max_piece - 1e-9)));
+  Covariance cur = c;
+  for (int i = 0; i < n; ++i) cur = after_drive(cur, a.theta, dist * (i + 1) / n - dist * i / n, noise);
+  return cur;
+}
+
 std::size_t blocked_cells(const std::vector<Piece>& pieces) {
   std::size_t n = 0;
   for (const auto& p : pieces) n += p.check.blocked_cells.size();
@@ -152,6 +171,7 @@ class Step2 {
   // Section 8.3 step 2 over the whole path with radius k.
   void run(double k, const Pose& goal) {
     k_ = k;
+    mark_goal_relocalisation(w_);
     const Covariance initial = initial_covariance(o_.noise);
     Covariance c = initial;
     std::size_t m = 0;
@@ -180,9 +200,16 @@ class Step2 {
         }
       }
       // Case 2 still colliding: the risk coefficient and A* again from the prefix.
-      if (met == TrackCase::BothSides && drive && !risk_done) {
+      if (met == TrackCase::BothSides && !risk_done) {
         risk_done = true;
-        if (risk_and_replan(m, *first, goal)) continue;
+        if (const auto from = risk_and_replan(m, *first, goal)) {
+          m = *from;  // the replaced part is checked from its start
+          mark_goal_relocalisation(w_);
+          c = covariance_at(m);
+          tries = 0;
+          risk_done = false;
+          continue;
+        }
       }
       // Relocalisation at the track's start, else just before the blocked piece.
       if (m > 0 && !w_.reloc[m]) {
@@ -274,26 +301,50 @@ class Step2 {
 
   // Case 2: R = M*/M at the blocked piece's end (M: major axis of the ellipse there; M*: the
   // same ellipse scaled to touch T, the blocked point closest to the axis). The code holding X_i
-  // is weighed by 1/R and A* runs again from the prefix.
-  bool risk_and_replan(std::size_t m, const Piece& hit, const Pose& goal) {
+  // is weighed by 1/R and A* runs again from the prefix: from the start of the drive that leads
+  // to the blocked piece (for a rotation, the drive into its position). Returns the pose index
+  // the path was replaced from.
+  std::optional<std::size_t> risk_and_replan(std::size_t m, const Piece& hit, const Pose& goal) {
     const Pose a = w_.poses[m], b = w_.poses[m + 1];
     const auto cells = local_cells(frame_, hit, a);
-    if (cells.empty()) return false;
-    const Local* t = &cells.front();
-    for (const auto& l : cells) {
-      if (std::abs(l.lateral) < std::abs(t->lateral)) t = &l;
-    }
+    if (cells.empty()) return std::nullopt;
     const Eigen::Matrix2d cxy = hit.c1.topLeftCorner<2, 2>();
-    const Eigen::Vector2d d(t->world.x - hit.e1.centre.x, t->world.y - hit.e1.centre.y);
-    const double mahalanobis = cxy.determinant() > 0 ? std::sqrt(std::max(d.dot(cxy.inverse() * d), 0.0)) : 0.0;
-    const double risk = std::clamp(mahalanobis / k_, 1e-3, 1.0);
+    const auto mahalanobis = [&](Vec2 t) {
+      const Eigen::Vector2d d(t.x - hit.e1.centre.x, t.y - hit.e1.centre.y);
+      return cxy.determinant() > 0 ? std::sqrt(std::max(d.dot(cxy.inverse() * d), 0.0)) : 0.0;
+    };
+    // T: of each blocked cell, its point nearest the ellipse's centre (the obstacle may be
+    // anywhere in the cell).
+    double closest = 1e300;
+    const double h = 0.5 * frame_.resolution;
+    for (const auto& l : cells) {
+      const Vec2 t{std::clamp(hit.e1.centre.x, l.world.x - h, l.world.x + h),
+                   std::clamp(hit.e1.centre.y, l.world.y - h, l.world.y + h)};
+      closest = std::min(closest, mahalanobis(t));
+    }
+    const double risk = std::clamp(closest / k_, 1e-3, 1.0);
     const auto code = code_holding(b);
-    if (!code) return false;
-    risk_.push_back({*code, risk});
-    if (stats_.replans >= o_.max_replans || model_.codes.size() > o_.max_codes_for_replan) return false;
-    if (m + 2 >= w_.poses.size() || code_holding(a) == code || code_holding(goal) == code) return false;
+    if (!code) return std::nullopt;
+    const auto known = std::find_if(risk_.begin(), risk_.end(), [&](const RiskNode& r) { return r.code == *code; });
+    double weight = risk;
+    if (known == risk_.end()) {
+      risk_.push_back({*code, risk});
+    } else {
+      known->risk = weight = std::min(known->risk, risk);
+    }
+    if (stats_.replans >= o_.max_replans || model_.codes.size() > o_.max_codes_for_replan) return std::nullopt;
+    // The prefix ends where the drive toward X_i starts.
+    std::size_t from = m;
+    if (is_rotation(a, b)) {
+      while (from > 0 && is_rotation(w_.poses[from - 1], w_.poses[from])) --from;
+      if (from == 0) return std::nullopt;
+      --from;
+    }
+    if (m + 2 >= w_.poses.size() || code_holding(w_.poses[from]) == code || code_holding(goal) == code) {
+      return std::nullopt;
+    }
     // A* again from the prefix: the penalised code weighs 1/R on the cost of reaching it; the
-    // search on the model without that code finds the best way around, which replaces the
+    // search on the model without the risk codes finds the best way around, which replaces the
     // rest of the path when it costs less than the way through the code with its penalty.
     cspace::Model reduced;
     reduced.space = model_.space;
@@ -309,18 +360,31 @@ class Step2 {
     planners::PlanResult alt;
     try {
       const planners::ModelCache cache(reduced, frame_);
-      alt = planners::plan_mvn(cache, a, goal, o_.mvn);
+      alt = planners::plan_mvn(cache, w_.poses[from], goal, o_.mvn);
     } catch (const std::invalid_argument&) {
-      return false;
+      return std::nullopt;
     }
-    if (!alt.solved()) return false;
-    const double through = std::hypot(b.x - a.x, b.y - a.y) / risk + path_length(w_.poses, m + 1);
-    if (path_length(alt.poses) >= through) return false;
-    w_.poses.resize(m + 1);
-    w_.reloc.resize(m + 1);
-    w_.intermediate.resize(m + 1);
-    w_.insert(m + 1, std::vector<Pose>(alt.poses.begin() + 1, alt.poses.end()), 0);
-    return true;
+    if (!alt.solved()) return std::nullopt;
+    const double into = path_length(std::vector<Pose>(w_.poses.begin() + static_cast<std::ptrdiff_t>(from),
+                                                      w_.poses.begin() + static_cast<std::ptrdiff_t>(m + 2)));
+    const double through = into / weight + path_length(w_.poses, m + 1);
+    if (path_length(alt.poses) >= through) return std::nullopt;
+    w_.poses.resize(from + 1);
+    w_.reloc.resize(from + 1);
+    w_.intermediate.resize(from + 1);
+    w_.insert(from + 1, std::vector<Pose>(alt.poses.begin() + 1, alt.poses.end()), 0);
+    return from;
+  }
+
+  // The covariance at poses[m] under the current relocalisations.
+  Covariance covariance_at(std::size_t m) const {
+    const Covariance initial = initial_covariance(o_.noise);
+    Covariance c = initial;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (i > 0 && w_.reloc[i]) c = initial;
+      c = propagate(w_.poses[i], w_.poses[i + 1], c, o_.noise, o_.max_piece);
+    }
+    return c;
   }
 
   std::optional<std::size_t> code_holding(const Pose& p) const {
@@ -351,6 +415,24 @@ std::vector<int> reloc_indices(const Work& w) {
   return out;
 }
 
+// The Wilson score interval at z.
+std::array<double, 2> wilson(uint64_t successes, uint64_t runs, double z) {
+  if (runs == 0) return {0.0, 1.0};
+  const double n = static_cast<double>(runs), p = static_cast<double>(successes) / n;
+  const double denom = 1 + z * z / n;
+  const double centre = (p + z * z / (2 * n)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom;
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == runs ? 1.0 : std::min(1.0, centre + half)};
+}
+
+// The certificate, sequential: up to kLooks batches of certificate_runs / kLooks runs; after
+// each, the Wilson interval of all runs so far at z = 2.576 (one-sided 0.5 % per look, so at most
+// 2.5 % over the looks, as the one-sided error of a single 95 % interval). It stops as soon as
+// the lower bound reaches p (certified) or the upper bound falls below it (not certifiable).
+// The interval reported is the plain 95 % Wilson interval of all runs made.
+constexpr int kLooks = 5;
+constexpr double kLookZ = 2.5758293035489;
+
 Certificate certify(const validation::ExactWorld& world, const Work& w, const RobustOptions& o,
                     std::vector<uint64_t>* first_collisions) {
   std::vector<geometry::Pose> poses;
@@ -360,9 +442,33 @@ Certificate certify(const validation::ExactWorld& world, const Work& w, const Ro
                                      .sigma_rot = o.noise.sigma_rot,
                                      .initial_sigma = o.noise.initial_sigma,
                                      .step = o.noise.step};
-  const auto r = validation::simulate(world, poses, reloc_indices(w), noise, o.certificate_runs, o.seed);
-  if (first_collisions) *first_collisions = r.first_collision_at;
-  return Certificate{true, r.runs, r.successes, o.seed, r.success_rate, r.wilson95};
+  const auto relocalize = reloc_indices(w);
+  // Enough runs that a path never failing can be certified: n >= 2 z^2 / (1 - p).
+  const auto needed = static_cast<uint64_t>(std::ceil(2 * kLookZ * kLookZ / (1 - o.probability)));
+  const uint64_t total = std::min<uint64_t>(std::max(o.certificate_runs, needed), 200'000);
+  const uint64_t batch = std::max<uint64_t>(1, total / kLooks);
+  Certificate c;
+  c.run = true;
+  c.seed = o.seed;
+  bool certified = false;
+  first_collisions->clear();
+  for (int look = 0; look < kLooks; ++look) {
+    const auto r = validation::simulate(world, poses, relocalize, noise, batch, o.seed + 7919ULL * static_cast<uint64_t>(look));
+    c.runs += r.runs;
+    c.successes += r.successes;
+    first_collisions->resize(r.first_collision_at.size(), 0);
+    for (std::size_t i = 0; i < r.first_collision_at.size(); ++i) (*first_collisions)[i] += r.first_collision_at[i];
+    const auto bounds = wilson(c.successes, c.runs, kLookZ);
+    if (bounds[0] >= o.probability) {
+      certified = true;
+      break;
+    }
+    if (bounds[1] < o.probability) break;
+  }
+  c.success_rate = static_cast<double>(c.successes) / static_cast<double>(c.runs);
+  c.wilson95 = validation::wilson_interval(c.successes, c.runs);
+  c.certified = certified;
+  return c;
 }
 
 }  // namespace
@@ -432,7 +538,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     const auto t2 = std::chrono::steady_clock::now();
     std::vector<uint64_t> first;
     st.certificate = certify(world, w, options, &first);
-    while (st.certificate.wilson95[0] < options.probability && st.rounds < options.max_rounds) {
+    while (!st.certificate.certified && st.rounds < options.max_rounds) {
       ++st.rounds;
       // Repair where the runs fail first: relocalise at the start of that motion (or split it
       // and relocalise before its second half), then a wider k and step 2 again.
@@ -458,7 +564,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.robust_ms += ms_since(t3);
       st.certificate = certify(world, w, options, &first);
     }
-    if (st.certificate.wilson95[0] < options.probability) {
+    if (!st.certificate.certified) {
       // Last resort: relocalise at every pose.
       for (std::size_t i = 1; i + 1 < w.poses.size(); ++i) {
         if (!w.reloc[i]) w.reloc[i] = 1, ++st.relocalisations;
@@ -467,9 +573,9 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.certificate = certify(world, w, options, &first);
     }
     st.certificate_ms = ms_since(t2);
-    out.certified = st.certificate.wilson95[0] >= options.probability;
+    out.certified = st.certificate.certified;
     out.claimed_probability =
-        out.certified ? options.probability : std::floor(st.certificate.wilson95[0] * 1000.0) / 1000.0;
+        out.certified ? options.probability : std::floor(wilson(st.certificate.successes, st.certificate.runs, kLookZ)[0] * 1000.0) / 1000.0;
   } else {
     out.claimed_probability = options.probability;
   }

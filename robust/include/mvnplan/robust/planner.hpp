@@ -52,6 +52,7 @@ struct RobustOptions {
   /// The certificate: Monte Carlo runs, seed, repair rounds. certify = false skips it (the
   /// claim is then the requested probability, unverified: only for the paper variant's tests).
   bool certify = true;
+  /// At most this many runs (raised to 2 z^2 / (1 - p) when p needs more), in 5 sequential looks.
   uint64_t certificate_runs = 1000;
   uint64_t seed = 1;
   int max_rounds = 8;
@@ -76,9 +77,10 @@ struct RiskNode {
 
 struct Certificate {
   bool run = false;
+  bool certified = false;  ///< the sequential test's lower bound reached the probability
   uint64_t runs = 0, successes = 0, seed = 0;
   double success_rate = 0;
-  std::array<double, 2> wilson95{0, 0};
+  std::array<double, 2> wilson95{0, 0};  ///< 95 % Wilson interval of all runs made
 };
 
 struct RobustStats {

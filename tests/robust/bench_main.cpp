@@ -1,0 +1,164 @@
+// Not a test: the robust planner against the plain one (section 8.3 against section 7) on the
+// shared maps: planning time, Monte Carlo success of both paths, waypoints and relocalisations
+// added, length overhead (docs/robust.md, "Benchmark").
+//
+//   build/tests/robust/robust_bench [--maps tb3,depot,8room,arena2] [--queries N] [--seed S]
+//                                   [--max-distance M] [--runs R]
+//
+// Queries: random start and goal poses inside CONFIG with 0.1 m / 0.1 rad of room around them
+// (a pose touching a wall fails under any initial error), 2 m to --max-distance apart (the
+// Monte Carlo cost grows with the length), kept when the plain planner solves them.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/robust/planner.hpp"
+#include "mvnplan/validation/monte_carlo.hpp"
+
+namespace {
+
+using namespace mvnplan;
+
+struct MapSpec {
+  std::string name, file, robot_note;
+  double cell_size = 1.0;
+  std::optional<double> resolution;
+  bool small_robot = false;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
+std::vector<geometry::Pose> to_geometry(const std::vector<planners::Pose>& poses) {
+  std::vector<geometry::Pose> out;
+  for (const auto& p : poses) out.push_back({p.x, p.y, p.theta});
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string maps = "tb3,depot,8room,arena2";
+  int queries = 5;
+  unsigned seed = 1;
+  double max_distance = 12.0;
+  uint64_t runs = 1000;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const bool more = a + 1 < argc;
+    if (arg == "--maps" && more) {
+      maps = argv[++a];
+    } else if (arg == "--queries" && more) {
+      queries = std::atoi(argv[++a]);
+    } else if (arg == "--seed" && more) {
+      seed = static_cast<unsigned>(std::atoi(argv[++a]));
+    } else if (arg == "--max-distance" && more) {
+      max_distance = std::atof(argv[++a]);
+    } else if (arg == "--runs" && more) {
+      runs = static_cast<uint64_t>(std::atoll(argv[++a]));
+    } else {
+      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R]\n");
+      return 2;
+    }
+  }
+  const std::string shared = MVNPLAN_SHARED_DIR "/maps/";
+  const std::vector<MapSpec> specs{
+      {"tb3", shared + "nav2/tb3_sandbox.yaml", "0.3 x 0.3 m robot (P at its centre)", 1.0, std::nullopt, true},
+      {"depot", shared + "nav2/depot.yaml", "wheelchair", 1.0, std::nullopt, false},
+      {"8room", shared + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
+      {"arena2", shared + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
+  std::printf("| map | robot | queries | robust solved | certified | plain ms (median) | robust ms (median) | "
+              "ratio (median) | step 2 ms | certificate ms | plain MC | robust MC | claim holds | waypoints added | "
+              "relocalisations | intermediate | risk | length overhead |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const auto& spec : specs) {
+    if (("," + maps + ",").find("," + spec.name + ",") == std::string::npos) continue;
+    const auto map = geometry::Map::load(spec.file, {.cell_size = spec.cell_size});
+    const auto robot = spec.small_robot
+                           ? geometry::Robot::from_footprint("small", {{-0.15, -0.15}, {0.15, -0.15}, {0.15, 0.15}, {-0.15, 0.15}})
+                           : geometry::Robot::load(MVNPLAN_SOURCE_DIR "/data/wheelchair.json");
+    const auto built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = spec.resolution,
+                                                                            .construction = cspace::Construction::Dilation,
+                                                                            .max_log2_side = 12});
+    const validation::ExactWorld world(map, robot);
+    const planners::ModelCache cache(built.model, built.frame);
+    const auto& f = built.frame;
+    std::mt19937 rng(seed);
+    const auto b = map.bounds();
+    std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-std::numbers::pi, std::numbers::pi);
+    const auto roomy = [&](const planners::Pose& p) {
+      for (double dx : {-0.1, 0.0, 0.1}) {
+        for (double dy : {-0.1, 0.0, 0.1}) {
+          for (double dt : {-0.1, 0.0, 0.1}) {
+            if (!planners::pose_in_model(built.model, f, {p.x + dx, p.y + dy, p.theta + dt})) return false;
+          }
+        }
+      }
+      return true;
+    };
+    robust::RobustOptions options;
+    const auto& odo = robot.odometry();
+    options.noise = robust::Noise{odo.sigma_d, odo.sigma_drift, odo.sigma_rot, odo.initial_sigma, 0.05};
+    const validation::NoiseModel noise{.sigma_d = odo.sigma_d, .sigma_drift = odo.sigma_drift, .sigma_rot = odo.sigma_rot,
+                                       .initial_sigma = odo.initial_sigma, .step = 0.05};
+    std::vector<double> plain_ms, robust_ms, ratio, step2_ms, cert_ms, plain_mc, robust_mc, added, relocs, inter, risk,
+        overhead;
+    int solved = 0, certified = 0, holds = 0, made = 0;
+    for (int trial = 0; trial < 200000 && made < queries; ++trial) {
+      const planners::Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
+      const double d = std::hypot(g.x - s.x, g.y - s.y);
+      if (d < 2 || d > max_distance || !roomy(s) || !roomy(g)) continue;
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto plain = planners::plan_mvn(cache, s, g);
+      const double p_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (!plain.solved()) continue;
+      ++made;
+      const auto r = robust::plan_robust(cache, world, s, g, options);
+      if (!r.solved()) continue;
+      ++solved;
+      certified += r.certified;
+      plain_ms.push_back(p_ms);
+      robust_ms.push_back(r.stats.time_ms);
+      ratio.push_back(r.stats.time_ms / std::max(p_ms, 1e-3));
+      step2_ms.push_back(r.stats.robust_ms);
+      cert_ms.push_back(r.stats.certificate_ms);
+      const auto mc_plain = validation::simulate(world, to_geometry(r.plain.poses), {}, noise, runs, seed + 1000);
+      const auto mc_robust = validation::simulate(world, to_geometry(r.poses), r.relocalize, noise, runs, seed + 1000);
+      plain_mc.push_back(mc_plain.success_rate);
+      robust_mc.push_back(mc_robust.success_rate);
+      holds += mc_robust.wilson95[1] >= r.claimed_probability;
+      added.push_back(static_cast<double>(r.poses.size()) - static_cast<double>(r.stats.plain_poses));
+      relocs.push_back(static_cast<double>(r.relocalize.size()) - 2);
+      inter.push_back(r.stats.intermediate_points);
+      risk.push_back(static_cast<double>(r.risk_nodes.size()));
+      overhead.push_back(r.stats.plain_length_m > 0 ? r.stats.length_m / r.stats.plain_length_m - 1 : 0);
+      std::fprintf(stderr, "%s query %d: %.1f m, plain %.1f ms MC %.3f; robust %.0f ms (step 2 %.0f, certificate %.0f) "
+                   "MC %.3f claim %.3f, +%zu poses, %zu relocalisations\n",
+                   spec.name.c_str(), made, d, p_ms, mc_plain.success_rate, r.stats.time_ms, r.stats.robust_ms,
+                   r.stats.certificate_ms, mc_robust.success_rate, r.claimed_probability,
+                   r.poses.size() - r.stats.plain_poses, r.relocalize.size());
+    }
+    std::printf("| %s | %s | %d | %d | %d | %.1f | %.0f | %.0fx | %.0f | %.0f | %.3f | %.3f | %d/%d | %.1f | %.1f | %.1f | %.1f | %.1f %% |\n",
+                spec.name.c_str(), spec.robot_note.c_str(), made, solved, certified, median(plain_ms), median(robust_ms),
+                median(ratio), mean(step2_ms), mean(cert_ms), mean(plain_mc), mean(robust_mc), holds, solved, mean(added),
+                mean(relocs), mean(inter), mean(risk), 100 * mean(overhead));
+    std::fflush(stdout);
+  }
+  return 0;
+}
