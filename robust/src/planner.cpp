@@ -425,8 +425,8 @@ std::array<double, 2> wilson(uint64_t successes, uint64_t runs, double z) {
   return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == runs ? 1.0 : std::min(1.0, centre + half)};
 }
 
-// The certificate, sequential: up to kLooks batches of certificate_runs / kLooks runs; after
-// each, the Wilson interval of all runs so far at z = 2.576 (one-sided 0.5 % per look, so at most
+// The certificate, sequential: up to kLooks batches (10, 25, 50, 75, 100 % of the runs in all);
+// after each, the Wilson interval of all runs so far at z = 2.576 (one-sided 0.5 % per look, so at most
 // 2.5 % over the looks, as the one-sided error of a single 95 % interval). It stops as soon as
 // the lower bound reaches p (certified) or the upper bound falls below it (not certifiable).
 // The interval reported is the plain 95 % Wilson interval of all runs made.
@@ -446,14 +446,18 @@ Certificate certify(const validation::ExactWorld& world, const Work& w, const Ro
   // Enough runs that a path never failing can be certified: n >= 2 z^2 / (1 - p).
   const auto needed = static_cast<uint64_t>(std::ceil(2 * kLookZ * kLookZ / (1 - o.probability)));
   const uint64_t total = std::min<uint64_t>(std::max(o.certificate_runs, needed), 200'000);
-  const uint64_t batch = std::max<uint64_t>(1, total / kLooks);
+  // Cumulative runs after each look: 10, 25, 50, 75 and 100 % of the total (a clear path is
+  // certified after the first look).
+  constexpr double kShare[kLooks] = {0.10, 0.25, 0.50, 0.75, 1.0};
   Certificate c;
   c.run = true;
   c.seed = o.seed;
   bool certified = false;
   first_collisions->clear();
   for (int look = 0; look < kLooks; ++look) {
-    const auto r = validation::simulate(world, poses, relocalize, noise, batch, o.seed + 7919ULL * static_cast<uint64_t>(look));
+    const uint64_t until = std::max<uint64_t>(c.runs + 1, static_cast<uint64_t>(std::ceil(kShare[look] * static_cast<double>(total))));
+    const auto r = validation::simulate(world, poses, relocalize, noise, until - c.runs,
+                                        o.seed + 7919ULL * static_cast<uint64_t>(look));
     c.runs += r.runs;
     c.successes += r.successes;
     first_collisions->resize(r.first_collision_at.size(), 0);
