@@ -66,6 +66,31 @@ TEST(RobustCli, PlanValidateSimulateVerify) {
   EXPECT_TRUE(v["monte_carlo"]["holds"].get<bool>()) << verify.out;
 }
 
+// More queries (the wheelchair's own noise): both exact checkers accept each robust path, and
+// `mvnplan simulate` (2000 runs) holds its claim.
+TEST(RobustCli, MoreQueriesBothCheckers) {
+  const std::string common = " --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json";
+  const bool shapely = std::system("/usr/bin/python3 -c 'import shapely, numpy' > /dev/null 2>&1") == 0;
+  const char* queries[][2] = {{"1.5,3.5,0", "10.5,4.5,1.5707963267948966"}, {"3.5,1.5,0", "8.5,7.5,1.5707963267948966"}, {"6,7.5,0", "2,1.8,3.141592653589793"}};
+  int index = 0;
+  for (const auto& q : queries) {
+    const std::string path = testing::TempDir() + "/robust_cli_q" + std::to_string(index++) + ".json";
+    const Outcome plan = run(kBin + " plan" + common + " --start " + q[0] + " --goal " + q[1] +
+                             " --planner mvn-robust --out " + path);
+    if (plan.status == 3) continue;  // no path: nothing to check
+    ASSERT_EQ(plan.status, 0) << plan.out;
+    const Outcome validate = run(kBin + " validate" + common + " --path " + path);
+    EXPECT_EQ(validate.status, 0) << q[0] << " -> " << q[1] << ": " << validate.out;
+    const Outcome simulate = run(kBin + " simulate" + common + " --path " + path + " --runs 2000 --seed 11");
+    ASSERT_EQ(simulate.status, 0) << simulate.out;
+    EXPECT_TRUE(json_tail(simulate.out)["holds"].get<bool>()) << q[0] << " -> " << q[1] << ": " << simulate.out;
+    if (!shapely) continue;
+    const Outcome verify = run("/usr/bin/python3 " MVNPLAN_SHARED_DIR "/tools/verify_path.py" + common + " --path " +
+                               path + " --start " + q[0] + " --goal " + q[1]);
+    EXPECT_EQ(verify.status, 0) << q[0] << " -> " << q[1] << ": " << verify.out;
+  }
+}
+
 TEST(RobustCli, BadProbabilityExits2) {
   const Outcome r = run(kBin + " plan --map " + kData + "/apartment.json --robot " + kData +
                     "/wheelchair.json --start 2,2,0 --goal 10,4,0 --planner mvn-robust --probability 1.5 --out " +
