@@ -58,6 +58,9 @@ robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odome
     } else if (name == "max_piece") {
       if (!(value >= 0.05 && value <= 10)) throw bad("must be in 0.05:10 (m)");
       r.max_piece = value;
+    } else if (name == "prune") {
+      if (value != 0 && value != 1) throw bad("must be 0 or 1");
+      r.prune_relocalisations = value == 1;
     } else if (name == "k_growth") {
       if (!(value >= 1 && value <= 3)) throw bad("must be in 1:3");
       r.k_growth = value;
@@ -117,7 +120,9 @@ nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r) {
                       {"success_rate", s.certificate.success_rate},
                       {"wilson95", {s.certificate.wilson95[0], s.certificate.wilson95[1]}},
                       {"seed", s.certificate.seed},
-                      {"rounds", s.rounds}};
+                      {"rounds", s.rounds},
+                      {"confirmed_with_fresh_seed", s.confirmed}};
+  j["pruned_relocalisations"] = s.pruned_relocalisations;
   j["plain"] = {{"time_ms", s.plain_ms}, {"length_m", s.plain_length_m}, {"poses", s.plain_poses}};
   j["robust_length_m"] = s.length_m;
   j["length_overhead"] = s.plain_length_m > 0 ? s.length_m / s.plain_length_m - 1.0 : 0.0;

@@ -576,6 +576,33 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       ++st.rounds;
       st.certificate = certify(world, w, options, &first);
     }
+    bool selected = st.rounds > 0;
+    if (options.prune_relocalisations && st.certificate.certified) {
+      // Drop added relocalisations one by one (the latest first) while the certificate holds.
+      std::size_t arrival = w.poses.size() - 1;
+      while (arrival > 0 && is_rotation(w.poses[arrival - 1], w.poses[arrival])) --arrival;
+      for (std::size_t i = w.poses.size() - 1; i-- > 1;) {
+        if (!w.reloc[i] || i == arrival) continue;
+        w.reloc[i] = 0;
+        const Certificate c = certify(world, w, options, &first);
+        if (c.certified) {
+          st.certificate = c;
+          --st.relocalisations;
+          ++st.pruned_relocalisations;
+          selected = true;
+        } else {
+          w.reloc[i] = 1;
+        }
+      }
+    }
+    if (selected) {
+      // The path was chosen among several by their certificates: the claim rests on a fresh
+      // one, with another seed, of the path finally chosen.
+      RobustOptions fresh = options;
+      fresh.seed = options.seed + 1'000'003;
+      st.certificate = certify(world, w, fresh, &first);
+      st.confirmed = true;
+    }
     st.certificate_ms = ms_since(t2);
     out.certified = st.certificate.certified;
     out.claimed_probability =

@@ -104,6 +104,24 @@ TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
   std::printf("%d of %zu plain paths below 0.9\n", plain_below, qs.size());
 }
 
+// Pruning drops relocalisations the certificate does not need; the claim still holds.
+TEST(RobustPlanner, PruningKeepsTheClaim) {
+  const Apartment a;
+  RobustOptions options;
+  const planners::Pose s{1.5, 3.5, 0.0}, g{10.5, 4.5, std::numbers::pi / 2};
+  const auto plain = plan_robust(a.cache, a.world, s, g, options);
+  options.prune_relocalisations = true;
+  const auto pruned = plan_robust(a.cache, a.world, s, g, options);
+  ASSERT_TRUE(plain.solved() && pruned.solved());
+  EXPECT_LE(pruned.relocalize.size(), plain.relocalize.size());
+  EXPECT_EQ(pruned.stats.confirmed, pruned.stats.pruned_relocalisations > 0 || pruned.stats.rounds > 0);
+  EXPECT_TRUE(validation::check_path(a.world, to_geometry(pruned.poses)).valid);
+  const auto mc = validation::simulate(a.world, to_geometry(pruned.poses), pruned.relocalize, noise_model(options.noise), 2000, 4242);
+  EXPECT_GE(mc.wilson95[1], pruned.claimed_probability) << mc.successes << "/2000";
+  std::printf("relocalisations %zu -> %zu (pruned %d), MC %.3f, claim %.3f\n", plain.relocalize.size(),
+              pruned.relocalize.size(), pruned.stats.pruned_relocalisations, mc.success_rate, pruned.claimed_probability);
+}
+
 // The paper's variant: per-pose chi-square k, step 2 only, no certificate; its tracks are
 // reported; the claim is the requested probability (unverified).
 TEST(RobustPlanner, PaperVariantSelectable) {

@@ -58,6 +58,9 @@ struct RobustOptions {
   int max_rounds = 8;
   /// Factor on k per repair round.
   double k_growth = 1.15;
+  /// After certification, drop added relocalisations one by one while the certificate holds
+  /// (fewer sensor uses, one certificate per relocalisation tried).
+  bool prune_relocalisations = false;
   planners::MvnOptions mvn{};
 };
 
@@ -91,6 +94,8 @@ struct RobustStats {
   int relocalisations = 0;  ///< besides start and goal
   int drive_splits = 0;
   int rounds = 0;           ///< certificate rounds
+  int pruned_relocalisations = 0;
+  bool confirmed = false;   ///< the claim rests on a fresh certificate (after repairs or pruning)
   double k_paper = 0, k_used = 0;
   double plain_length_m = 0, length_m = 0;
   std::size_t plain_poses = 0;
