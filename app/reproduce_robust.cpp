@@ -201,7 +201,7 @@ std::string reproduce_robust_section() {
       md << "No path: " << r.message << "\n\n";
       continue;
     }
-    md << "| path | poses | length m | relocalisations | exact check | Monte Carlo success (2000 runs) | claim |\n"
+    md << "| path | poses | length m | `relocalize` entries (added) | exact check | Monte Carlo success (2000 runs) | claim |\n"
           "| --- | --- | --- | --- | --- | --- | --- |\n";
     md << "| mvn (plain) | " << r.plain.poses.size() << " | " << fixed(r.stats.plain_length_m, 2) << " | start | "
        << (o.plain_exact ? "valid" : "INVALID") << " | " << rate(o.plain_mc) << " | - |\n";

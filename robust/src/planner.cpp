@@ -569,7 +569,21 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.certificate = certify(world, w, options, &first);
     }
     if (!st.certificate.certified) {
-      // Last resort: relocalise at every pose.
+      // Last resort: drives split into pieces of at most max_piece, a relocalisation at every pose.
+      for (std::size_t i = 0; i + 1 < w.poses.size(); ++i) {
+        const Pose a = w.poses[i], b = w.poses[i + 1];
+        const double d = std::hypot(b.x - a.x, b.y - a.y);
+        if (is_rotation(a, b) || d <= options.max_piece) continue;
+        const int n = static_cast<int>(std::ceil(d / options.max_piece - 1e-9));
+        std::vector<Pose> splits;
+        for (int j = 1; j < n; ++j) {
+          const double t = d * j / n;
+          splits.push_back({a.x + t * std::cos(a.theta), a.y + t * std::sin(a.theta), a.theta});
+        }
+        w.insert(i + 1, splits, 0);
+        st.drive_splits += static_cast<int>(splits.size());
+        i += splits.size();
+      }
       for (std::size_t i = 1; i + 1 < w.poses.size(); ++i) {
         if (!w.reloc[i]) w.reloc[i] = 1, ++st.relocalisations;
       }
