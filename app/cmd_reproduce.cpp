@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "report.hpp"
+#include "reproduce_robust.hpp"
 
 namespace mvnplan::app {
 namespace {
@@ -253,6 +254,7 @@ int run_reproduce() {
   section_robot_model(md, times);
   section_fig2_coding(md, times);
   section_planning(md);
+  md << reproduce_robust_section();
   section_time_scaling(md, times);
   std::cout << md.str();
   return 0;
