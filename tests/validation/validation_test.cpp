@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "mvnplan/geometry/geometry.hpp"
 
@@ -121,6 +122,40 @@ TEST(ExactWorld, BoxFreeIsMonotone) {
     }
   }
   EXPECT_GT(free_boxes, 20);
+}
+
+// The clearance grid only answers "free" where the separating-axis tests do: the same answers
+// with and without it, on random poses, rotations, drives and noisy odometry steps (many near
+// the walls and the box, where it must defer), and it decides most of the queries far from them.
+TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
+  const auto robot = small_robot();
+  for (const auto& map : {room_map(), geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json")}) {
+    const ExactWorld fast(map, robot);
+    WorldOptions slow_options;
+    slow_options.clearance_fast_path = false;
+    const ExactWorld slow(map, robot, slow_options);
+    const auto& b = map.bounds();
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> ux(b.xmin - 0.2, b.xmax + 0.2), uy(b.ymin - 0.2, b.ymax + 0.2), ut(-kPi, kPi),
+        step(-0.06, 0.06), turn(-0.05, 0.05), len(0.0, 2.0);
+    int free_count = 0, checked = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const Pose p{ux(rng), uy(rng), ut(rng)};
+      const Pose q{p.x + step(rng), p.y + step(rng), p.theta + turn(rng)};
+      const double d = len(rng), dt = ut(rng);
+      const Pose far{p.x + d * std::cos(p.theta), p.y + d * std::sin(p.theta), p.theta};
+      const bool a = fast.pose_free(p), s = slow.pose_free(p);
+      ASSERT_EQ(a, s) << "pose " << i;
+      ASSERT_EQ(fast.step_free(p, q), slow.step_free(p, q)) << "step " << i;
+      ASSERT_EQ(fast.rotation_free(p.x, p.y, p.theta, dt), slow.rotation_free(p.x, p.y, p.theta, dt)) << "rotation " << i;
+      ASSERT_EQ(fast.drive_free(p, far), slow.drive_free(p, far)) << "drive " << i;
+      free_count += a ? 1 : 0;
+      ++checked;
+    }
+    // Both outcomes occur often enough for the comparison to mean something.
+    EXPECT_GT(free_count, checked / 10) << map.name();
+    EXPECT_LT(free_count, checked * 9 / 10) << map.name();
+  }
 }
 
 TEST(CheckPath, FollowsTheMotionRules) {

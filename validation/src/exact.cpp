@@ -89,6 +89,7 @@ struct ExactWorld::Impl {
   WorldOptions options;
   std::vector<Vec2> footprint;
   std::vector<double> radius, phase;  // polar form of the footprint vertices
+  double max_radius = 0;
   geometry::Bounds bounds;
   gd::ExactBox exact_bounds;
   std::vector<Piece> pieces;
@@ -98,11 +99,18 @@ struct ExactWorld::Impl {
   std::vector<std::vector<uint32_t>> bucket;
   double scale = 1;
   mutable std::atomic<uint64_t> fallbacks{0};
+  // The clearance grid, a fast path in front of the separating-axis tests: cells that an
+  // obstacle piece's bounding box (grown by the tolerance) or the outside of the bounds touches,
+  // as a summed-area table, so that "does any touched cell meet this rectangle" takes O(1).
+  double clear_h = 1, clear_x0 = 0, clear_y0 = 0;
+  int clear_nx = 0, clear_ny = 0;
+  std::vector<uint32_t> touched_sum;  // (nx + 1) x (ny + 1), row-major
 
   Impl(const geometry::Map& map, const geometry::Robot& robot, WorldOptions opts) : options(opts) {
     footprint = robot.footprint();
     for (const Vec2& v : footprint) {
       radius.push_back(std::hypot(v.x, v.y));
+      max_radius = std::max(max_radius, radius.back());
       phase.push_back(std::atan2(v.y, v.x));
     }
     const gd::MapImpl& m = map.impl();
@@ -145,6 +153,59 @@ struct ExactWorld::Impl {
         for (int k = bucket_x(p.x0); k <= bucket_x(p.x1); ++k) bucket[static_cast<size_t>(j * buckets + k)].push_back(i);
       }
     }
+    build_clearance();
+  }
+
+  void build_clearance() {
+    const double extent = std::max({bounds.width(), bounds.height(), 1e-9});
+    clear_h = extent / 512;
+    clear_x0 = bounds.xmin - clear_h;
+    clear_y0 = bounds.ymin - clear_h;
+    clear_nx = static_cast<int>(std::ceil(bounds.width() / clear_h)) + 2;
+    clear_ny = static_cast<int>(std::ceil(bounds.height() / clear_h)) + 2;
+    const auto nx = static_cast<size_t>(clear_nx), ny = static_cast<size_t>(clear_ny);
+    std::vector<uint8_t> touched(nx * ny, 0);
+    const double tol = kTolerance * scale;
+    for (const Piece& p : pieces) {
+      for (int j = clear_cell_y(p.y0 - tol); j <= clear_cell_y(p.y1 + tol); ++j) {
+        for (int i = clear_cell_x(p.x0 - tol); i <= clear_cell_x(p.x1 + tol); ++i) {
+          touched[static_cast<size_t>(j) * nx + static_cast<size_t>(i)] = 1;
+        }
+      }
+    }
+    // Cells not wholly inside the bounds (shrunk by the tolerance) count as touched.
+    for (size_t j = 0; j < ny; ++j) {
+      for (size_t i = 0; i < nx; ++i) {
+        const double x0 = clear_x0 + static_cast<double>(i) * clear_h, y0 = clear_y0 + static_cast<double>(j) * clear_h;
+        if (x0 < bounds.xmin + tol || y0 < bounds.ymin + tol || x0 + clear_h > bounds.xmax - tol ||
+            y0 + clear_h > bounds.ymax - tol) {
+          touched[j * nx + i] = 1;
+        }
+      }
+    }
+    touched_sum.assign((nx + 1) * (ny + 1), 0);
+    for (size_t j = 0; j < ny; ++j) {
+      for (size_t i = 0; i < nx; ++i) {
+        touched_sum[(j + 1) * (nx + 1) + i + 1] = touched[j * nx + i] + touched_sum[j * (nx + 1) + i + 1] +
+                                                  touched_sum[(j + 1) * (nx + 1) + i] - touched_sum[j * (nx + 1) + i];
+      }
+    }
+  }
+  int clear_cell_x(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - clear_x0) / clear_h)), 0, clear_nx - 1);
+  }
+  int clear_cell_y(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - clear_y0) / clear_h)), 0, clear_ny - 1);
+  }
+
+  // True only when no touched cell meets the box [x0, x1] x [y0, y1] grown by the tolerance:
+  // then nothing of any obstacle and nothing outside the bounds is in the box. False: undecided.
+  bool surely_clear(double x0, double y0, double x1, double y1) const {
+    const double tol = kTolerance * scale;
+    const auto i0 = static_cast<size_t>(clear_cell_x(x0 - tol)), i1 = static_cast<size_t>(clear_cell_x(x1 + tol)) + 1;
+    const auto j0 = static_cast<size_t>(clear_cell_y(y0 - tol)), j1 = static_cast<size_t>(clear_cell_y(y1 + tol)) + 1;
+    const auto w = static_cast<size_t>(clear_nx) + 1;
+    return touched_sum[j1 * w + i1] + touched_sum[j0 * w + i0] == touched_sum[j0 * w + i1] + touched_sum[j1 * w + i0];
   }
 
   int bucket_x(double x) const {
@@ -180,9 +241,10 @@ struct ExactWorld::Impl {
 
   // Is the convex region (hull of `points`) inside the bounds and off every obstacle?
   bool region_free(const std::vector<Vec2>& points) const {
-    const std::vector<Vec2> k = geometry::convex_hull(points);
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (const Vec2& v : k) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    for (const Vec2& v : points) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    if (options.clearance_fast_path && surely_clear(x0, y0, x1, y1)) return true;
+    const std::vector<Vec2> k = geometry::convex_hull(points);
     const double tol = kTolerance * scale;
     std::optional<gd::ExactPolygon> exact;
     const auto exact_region = [&]() -> const gd::ExactPolygon& {
@@ -266,6 +328,21 @@ bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
 
 bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
   const double turn = cspace::GridFrame::wrap(b.theta - a.theta);
+  if (impl_->options.clearance_fast_path) {
+    // Every point of the enclosed sweep lies within R |turn| (R: the footprint's largest
+    // radius), plus the enclosure's push, of the footprint at a.theta placed at a or at b: the
+    // box around those two, grown by that much, holds the region the exact test would check.
+    const double c = std::cos(a.theta), s = std::sin(a.theta);
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Vec2& v : impl_->footprint) {
+      const double vx = c * v.x - s * v.y, vy = s * v.x + c * v.y;
+      x0 = std::min({x0, a.x + vx, b.x + vx}), x1 = std::max({x1, a.x + vx, b.x + vx});
+      y0 = std::min({y0, a.y + vy, b.y + vy}), y1 = std::max({y1, a.y + vy, b.y + vy});
+    }
+    const double grow = impl_->max_radius * (std::abs(turn) * (1 + 1e-12) + 4 * kPushRelative) + 4 * kPushAbsolute +
+                        kTolerance * impl_->scale;
+    if (impl_->surely_clear(x0 - grow, y0 - grow, x1 + grow, y1 + grow)) return true;
+  }
   return impl_->for_pieces(a.theta, turn, [&](double lo, double hi) {
     std::vector<Vec2> pts;
     impl_->enclose_rotation(lo, hi, pts);

@@ -27,6 +27,10 @@ namespace mvnplan::validation {
 
 struct WorldOptions {
   double max_piece = 0.01;  ///< radians of rotation per enclosing piece
+  /// Accept a region at once when a clearance grid (a lower bound of the distance to every
+  /// obstacle and to the outside of the bounds) shows a disc around it free; false: always the
+  /// separating-axis tests (the answers are the same, tested).
+  bool clearance_fast_path = true;
 };
 
 /// A map and a robot, ready for exact queries. Thread-compatible (const methods only).
