@@ -1,11 +1,25 @@
 #include "commands.hpp"
 
+#include <array>
+#include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <numbers>
 
+#include "path_io.hpp"
+
 namespace mvnplan::app {
 namespace {
+
+// Shortest round-trip decimal ("0.05", "-1", "nan"), for messages.
+std::string shortest(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::array<char, 64> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), res.ptr);
+}
 
 struct Registry {
   CommonOptions cspace;
@@ -27,6 +41,7 @@ struct Registry {
   uint64_t simulate_seed = 1;
   CLI::App* simulate_cmd = nullptr;
   PlanOptions plan;
+  bool plan_reproducible = false;
   CLI::App* plan_cmd = nullptr;
 };
 
@@ -98,20 +113,52 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
                  "configuration-space construction: 'dilation' (direct) or 'paper' (section 6.2 steps 1-6)")
       ->capture_default_str()
       ->check(CLI::IsMember({"dilation", "paper"}));
+  sub.add_option("--max-memory", o.max_memory,
+                 "refuse a model estimated to need more memory than this, e.g. 800MiB or 2GiB (default: half "
+                 "the physical memory)");
+}
+
+std::uint64_t parse_memory_size(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const std::string unit = used == 0 ? std::string() : text.substr(used);
+  double scale = 0;
+  if (unit.empty() || unit == "M" || unit == "MiB" || unit == "MB") scale = 1024.0 * 1024.0;
+  if (unit == "K" || unit == "KiB" || unit == "KB") scale = 1024.0;
+  if (unit == "G" || unit == "GiB" || unit == "GB") scale = 1024.0 * 1024.0 * 1024.0;
+  if (unit == "T" || unit == "TiB" || unit == "TB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  if (used == 0 || scale == 0 || !std::isfinite(v) || !(v > 0) || v * scale >= 1.8e19 || v * scale < 1.0) {
+    throw geometry::InputError("command line", option,
+                               "expected a positive size such as 800MiB or 2GiB (a bare number is MiB), got '" +
+                                   text + "'");
+  }
+  return static_cast<std::uint64_t>(v * scale);
 }
 
 cspace::ModelOptions model_options(const CommonOptions& o) {
   return cspace::ModelOptions{.sectors = o.angles,
                       .resolution = o.resolution,
                       .construction = o.construction == "paper" ? cspace::Construction::Paper
-                                                                : cspace::Construction::Dilation};
+                                                                : cspace::Construction::Dilation,
+                      .max_memory_bytes = o.max_memory.empty() ? cspace::default_max_memory_bytes()
+                                                               : parse_memory_size(o.max_memory, "--max-memory")};
 }
 
 geometry::Map load_map(const CommonOptions& o) {
   if (!(o.cell_size > 0) || o.cell_size > 1e6) {
-    throw geometry::InputError("command line", "--cell-size", "must be a positive number of metres, got " +
-                                                                   std::to_string(o.cell_size));
+    throw geometry::InputError("command line", "--cell-size", "must be a positive number of metres up to 1e6, got " +
+                                                                   shortest(o.cell_size));
   }
+  if (o.resolution && !(std::isfinite(*o.resolution) && *o.resolution > 0)) {
+    throw geometry::InputError("command line", "--resolution",
+                               "must be a positive number of metres per cell, got " + shortest(*o.resolution));
+  }
+  if (!o.max_memory.empty()) (void)parse_memory_size(o.max_memory, "--max-memory");
   return geometry::Map::load(o.map, geometry::MapLoadOptions{.cell_size = o.cell_size});
 }
 
@@ -146,6 +193,9 @@ void register_commands(CLI::App& cli) {
   r.plan_cmd->add_option("--probability", r.plan.probability, "mvn-robust: whole-path success probability")
       ->capture_default_str();
   add_noise_flags(*r.plan_cmd, r.plan.noise);
+  r.plan_cmd->add_flag("--reproducible", r.plan_reproducible,
+                       "leave the wall-clock times (stats keys ending in _ms) out of the path file, so that the "
+                       "same inputs give a byte-identical file");
 
   r.validate_cmd = cli.add_subcommand("validate", "exact check of a path: every rotation and drive against the map");
   add_map_robot_options(*r.validate_cmd, r.validate);
@@ -159,10 +209,47 @@ void register_commands(CLI::App& cli) {
   add_noise_flags(*r.simulate_cmd, r.simulate_noise);
 }
 
+namespace {
+
+// An output file must be creatable: its folder exists (checked before any work, so a bad
+// --svg never leaves the --out file behind).
+void check_output_path(const std::string& file, const std::string& option) {
+  if (file.empty()) return;
+  const std::filesystem::path p(file);
+  std::error_code ec;
+  if (std::filesystem::is_directory(p, ec)) {
+    throw geometry::InputError(file, "output", "is a directory (" + option + " needs a file name)");
+  }
+  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw geometry::InputError(file, "output", "cannot be written: folder '" + dir.string() + "' does not exist");
+  }
+}
+
+// The plan flags that are checked before any file is read.
+void check_plan_options(const PlanOptions& o) {
+  if (!(o.probability > 0 && o.probability < 1)) {
+    throw geometry::InputError("command line", "--probability",
+                               "must be strictly between 0 and 1, got " + shortest(o.probability));
+  }
+  geometry::Odometry probe;
+  apply_noise_flags(o.noise, probe);
+  check_output_path(o.out, "--out");
+  check_output_path(o.svg, "--svg");
+  if (!o.svg.empty() && std::filesystem::path(o.svg).lexically_normal() == std::filesystem::path(o.out).lexically_normal()) {
+    throw geometry::InputError("command line", "--svg", "names the same file as --out ('" + o.out + "')");
+  }
+}
+
+}  // namespace
+
 int run_selected(CLI::App& cli) {
   Registry& r = registry();
   (void)cli;
-  if (r.cspace_cmd->parsed()) return run_cspace(r.cspace, r.cspace_dump, r.cspace_check, r.cspace_check_codes);
+  if (r.cspace_cmd->parsed()) {
+    check_output_path(r.cspace_dump, "--dump");
+    return run_cspace(r.cspace, r.cspace_dump, r.cspace_check, r.cspace_check_codes);
+  }
   if (r.demo_cmd->parsed()) return run_demo(r.demo_data, r.demo_out);
   if (r.reproduce_cmd->parsed()) return run_reproduce();
   if (r.validate_cmd->parsed()) return run_validate(r.validate, r.validate_path);
@@ -175,6 +262,8 @@ int run_selected(CLI::App& cli) {
       const auto v = split_numbers(raw.substr(eq + 1), "--param " + raw.substr(0, eq), 1);
       r.plan.params.emplace_back(raw.substr(0, eq), v[0]);
     }
+    check_plan_options(r.plan);
+    set_reproducible_output(r.plan_reproducible);
     return run_plan(r.plan);
   }
   if (r.simulate_cmd->parsed()) {

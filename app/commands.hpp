@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -25,11 +26,17 @@ struct CommonOptions {
   std::optional<double> resolution;
   double cell_size = 1.0;
   std::string construction = "dilation";
+  /// `--max-memory`: a size such as 800MiB or 2GiB (a bare number is MiB); empty: the
+  /// default, cspace::default_max_memory_bytes().
+  std::string max_memory;
 };
 void add_common_options(CLI::App& sub, CommonOptions& o);
 /// --map, --robot and --cell-size only (verbs that build no model).
 void add_map_robot_options(CLI::App& sub, CommonOptions& o);
+/// Throws InputError("command line", option, ...) for a malformed `--max-memory` value.
 [[nodiscard]] cspace::ModelOptions model_options(const CommonOptions& o);
+/// "512MiB", "2GiB", "1.5G", "800" (MiB) into bytes; throws InputError naming `option`.
+[[nodiscard]] std::uint64_t parse_memory_size(const std::string& text, const std::string& option);
 [[nodiscard]] geometry::Map load_map(const CommonOptions& o);
 
 /// Noise-model overrides from the command line (CONTRACT.md flags).

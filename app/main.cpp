@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -22,9 +23,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string what = e.what();
-    for (char& c : what) c = (c == '\n') ? ' ' : c;
-    std::fprintf(stderr, "mvnplan: command line: %s\n", what.c_str());
+    // Through InputError, which makes the message one printable line.
+    std::fprintf(stderr, "mvnplan: %s\n", geometry::InputError("command line", "", e.what()).what());
     return 2;
   }
   try {
@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   } catch (const mvn::MvnError& e) {
     std::fprintf(stderr, "mvnplan: internal error: %s\n", e.what());
     return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // e.g. `demo --out-dir` under a file: name the path and the system's reason.
+    std::fprintf(stderr, "mvnplan: %s\n", geometry::InputError(e.path1().string(), "file", e.code().message()).what());
+    return 2;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "mvnplan: out of memory (see --max-memory and the grid-size cap)\n");
     return 2;

@@ -1,45 +1,104 @@
 #include "output.hpp"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <random>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <random>
 
 #include "mvnplan/geometry/error.hpp"
 
 namespace mvnplan::app {
+namespace {
+
+// The temporary file being written, so that SIGINT, SIGTERM or SIGHUP removes it before the
+// process dies (only async-signal-safe calls in the handler). Outputs are written one at a
+// time, so one slot is enough.
+std::array<char, 4096> g_temp_name{};
+std::atomic<bool> g_temp_active{false};
+
+extern "C" void remove_temp_and_reraise(int sig) {
+  if (g_temp_active.load()) ::unlink(g_temp_name.data());
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void install_cleanup_handlers() {
+  static const bool installed = [] {
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction action {};
+      action.sa_handler = remove_temp_and_reraise;
+      sigemptyset(&action.sa_mask);
+      struct sigaction previous {};
+      // Leave a signal alone that the parent chose to ignore (nohup, a shell's background job).
+      if (::sigaction(sig, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN) continue;
+      ::sigaction(sig, &action, nullptr);
+    }
+    return true;
+  }();
+  (void)installed;
+}
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& problem) {
+  throw geometry::InputError(path.string(), "output", problem);
+}
+
+}  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+  install_cleanup_handlers();
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::random_device seed;
-  std::string name = ".";
+  std::string name = ".";  // appended piece by piece: GCC 12 misreports '"." + string' (-Wrestrict)
   name.append(path.filename().string());
   name.append(".tmp");
   name.append(std::to_string(::getpid()));
   name.push_back('-');
   name.append(std::to_string(seed()));
-  const std::filesystem::path temp = dir / name;
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw geometry::InputError(path.string(), "output", std::string("cannot be written: ") + std::strerror(errno));
-    }
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temp, ignored);
-      throw geometry::InputError(path.string(), "output", "writing failed (disk full?)");
-    }
+  const std::string temp = (dir / name).string();
+  if (temp.size() + 1 > g_temp_name.size()) fail(path, "cannot be written: the path is too long");
+
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) fail(path, std::string("cannot be written: ") + std::strerror(errno));
+  std::memcpy(g_temp_name.data(), temp.c_str(), temp.size() + 1);
+  g_temp_active = true;
+  const auto abandon = [&](const std::string& problem) {
+    const int saved = errno;
+    ::close(fd);
+    ::unlink(temp.c_str());
+    g_temp_active = false;
+    fail(path, problem + (saved != 0 ? std::string(": ") + std::strerror(saved) : std::string()));
+  };
+  const char* data = contents.data();
+  size_t left = contents.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) abandon("writing failed");
+    data += n;
+    left -= static_cast<size_t>(n);
   }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec) {
-    std::filesystem::remove(temp, ec);
-    throw geometry::InputError(path.string(), "output", "cannot be renamed into place: " + ec.message());
+  // On disk before the rename, so a crash never leaves an empty file under the final name.
+  errno = 0;
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) abandon("writing failed");
+  if (::close(fd) != 0) {
+    const int saved = errno;
+    ::unlink(temp.c_str());
+    g_temp_active = false;
+    fail(path, std::string("writing failed: ") + std::strerror(saved));
   }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    ::unlink(temp.c_str());
+    g_temp_active = false;
+    fail(path, std::string("cannot be renamed into place: ") + std::strerror(saved));
+  }
+  g_temp_active = false;
 }
 
 }  // namespace mvnplan::app

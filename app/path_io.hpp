@@ -27,8 +27,16 @@ struct PathDoc {
   nlohmann::ordered_json stats = nlohmann::ordered_json::object();
 };
 
-/// Throws geometry::InputError(file, place, problem) on anything malformed.
+/// Throws geometry::InputError(file, place, problem) on anything malformed, including a step
+/// between consecutive poses that is neither a rotation in place nor a straight forward
+/// drive (CONTRACT.md "Paths").
 [[nodiscard]] PathDoc read_path(const std::string& file);
+/// The path as "mvnplan-path/1" JSON. In reproducible mode (set_reproducible_output, the
+/// `--reproducible` flag) every stats entry whose key ends in "_ms" (wall-clock times, e.g.
+/// time_ms, model_ms, stages_ms) is left out, so equal inputs give byte-identical files.
 [[nodiscard]] std::string path_json(const PathDoc& path);
+/// The stats without their "_ms" entries (recursively).
+[[nodiscard]] nlohmann::ordered_json without_timings(const nlohmann::ordered_json& stats);
+void set_reproducible_output(bool on);
 
 }  // namespace mvnplan::app

@@ -1,6 +1,35 @@
 #!/usr/bin/env bash
 # Set up, build, and run the whole test suite (CTest over every GoogleTest binary).
+# With CI=true it then also (docs/errors.md "Sanitizers and fuzzing"):
+#  - configures build-sanitize/ with AddressSanitizer + UndefinedBehaviorSanitizer
+#    (MVNPLAN_SANITIZE=ON, no benchmarks), builds it and runs the same suite there;
+#  - builds the libFuzzer targets with clang (build-fuzz/), runs every regression input of
+#    tests/corpus/fuzz/ and fuzzes each parser for MVNPLAN_FUZZ_SECONDS (default 15) s.
+# MVNPLAN_SANITIZE_RUN=0 or MVNPLAN_FUZZ_RUN=0 skips a stage; =1 runs it outside CI too.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
-cd "$MVNPLAN_BUILD"
-ctest --output-on-failure --parallel "$(nproc)" "$@"
+ci="${CI:-}"
+sanitize="${MVNPLAN_SANITIZE_RUN:-$([ "$ci" = "true" ] && echo 1 || echo 0)}"
+fuzz="${MVNPLAN_FUZZ_RUN:-$([ "$ci" = "true" ] && echo 1 || echo 0)}"
+stamp() { echo "test.sh: $1 at $(date -u +%H:%M:%S), ${SECONDS} s since start" >&2; }
+
+(cd "$MVNPLAN_BUILD" && ctest --output-on-failure --parallel "$(nproc)" "$@")
+stamp "Release suite done"
+
+if [ "$sanitize" = "1" ]; then
+  san_build="${MVNPLAN_SANITIZE_BUILD:-$MVNPLAN_ROOT/build-sanitize}"
+  cmake -S "$MVNPLAN_ROOT" -B "$san_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 \
+    -DMVNPLAN_SANITIZE=ON -DMVNPLAN_BUILD_BENCH=OFF -DMVNPLAN_WERROR="${MVNPLAN_WERROR:-$werror}" >/dev/null
+  cmake --build "$san_build" --parallel "$(nproc)"
+  stamp "sanitizer build done"
+  # Any report fails the test (the build uses -fno-sanitize-recover=all).
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+  (cd "$san_build" && ctest --output-on-failure --parallel "$(nproc)" "$@")
+  stamp "sanitizer suite done"
+fi
+
+if [ "$fuzz" = "1" ]; then
+  bash "$MVNPLAN_ROOT/scripts/fuzz.sh" "${MVNPLAN_FUZZ_SECONDS:-15}"
+  stamp "fuzzing done"
+fi

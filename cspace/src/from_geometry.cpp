@@ -1,8 +1,12 @@
 #include "mvnplan/cspace/from_geometry.hpp"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <thread>
 
 namespace mvnplan::cspace {
 namespace {
@@ -18,6 +22,21 @@ BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, c
   geometry::check_robot_fits(robot, map);
   BuiltModel out;
   out.grid = geometry::choose_grid(map, options.resolution, options.max_log2_side);
+  if (options.max_memory_bytes > 0) {
+    const double reach = std::ceil(robot.radius() / out.grid.resolution) + 1.0;
+    const int reach_cells = static_cast<int>(std::min(reach, 1e9));
+    const std::uint64_t need =
+        estimate_model_bytes(out.grid.log2_side, options.sectors, options.construction, reach_cells);
+    if (need > options.max_memory_bytes) {
+      const auto mib = [](std::uint64_t b) { return std::to_string((b + (1U << 20) - 1) >> 20); };
+      throw geometry::InputError(
+          map.source(), "model size",
+          "a " + std::to_string(out.grid.side()) + " x " + std::to_string(out.grid.side()) + " grid with " +
+              std::to_string(options.sectors) + " sectors needs an estimated " + mib(need) +
+              " MiB, more than the --max-memory limit of " + mib(options.max_memory_bytes) +
+              " MiB; choose a coarser --resolution, fewer --angles or a larger --max-memory");
+    }
+  }
   auto t0 = std::chrono::steady_clock::now();
   out.blocked = geometry::rasterize(map, out.grid);
   out.rasterize_ms = ms_since(t0);
@@ -45,6 +64,35 @@ BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, c
                                 .log2_side = out.grid.log2_side,
                                 .sectors = options.sectors};
   return out;
+}
+
+std::uint64_t estimate_model_bytes(int log2_side, int sectors, Construction construction, int reach_cells) {
+  const auto side = static_cast<std::uint64_t>(1) << std::clamp(log2_side, 0, 16);
+  const auto cells = side * side;
+  const auto voxel_bytes = cells * static_cast<std::uint64_t>(std::max(sectors, 1)) / 8 + 8;
+  const auto workers = static_cast<std::uint64_t>(std::clamp(std::thread::hardware_concurrency(), 1U, 8U));
+  const auto row_bytes = (side + 2 * static_cast<std::uint64_t>(std::max(reach_cells, 0)) + 2) / 8 + 8;
+  std::uint64_t bytes = std::uint64_t{16} << 20;           // the program itself (libraries, map, robot)
+  bytes += 3 * cells;                                      // blocked grid: rasterised, copied, padded rows
+  bytes += (side + 2 * row_bytes * 8) * row_bytes;         // padded source rows
+  bytes += workers * side * row_bytes;                     // each worker's dilated rows
+  bytes += voxel_bytes * (construction == Construction::Paper ? 2 : 1);
+  bytes += 2 * voxel_bytes;                                // codes and tree (see docs/errors.md)
+  return bytes;
+}
+
+std::uint64_t default_max_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  std::uint64_t limit = pages > 0 && page > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) / 2
+                                              : std::uint64_t{4} << 30;
+  for (const int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    rlimit rl{};
+    if (::getrlimit(resource, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY) {
+      limit = std::min<std::uint64_t>(limit, static_cast<std::uint64_t>(rl.rlim_cur));
+    }
+  }
+  return limit;
 }
 
 double peak_memory_mib() {

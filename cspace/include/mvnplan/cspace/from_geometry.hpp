@@ -3,6 +3,7 @@
 // mvnplan::cspace_geometry, so cspace/ itself stays free of geometry).
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -17,7 +18,22 @@ struct ModelOptions {
   std::optional<double> resolution;
   Construction construction = Construction::Dilation;
   int max_log2_side = 12;
+  /// Refuse (InputError) a model whose estimated memory (estimate_model_bytes) exceeds this
+  /// many bytes, before anything large is allocated; 0: no limit.
+  std::uint64_t max_memory_bytes = 0;
 };
+
+/// An estimate, in bytes, of the peak memory build_model needs for a 2^log2_side grid with
+/// `sectors` orientation sectors and a robot reaching `reach_cells` cells from P: 16 MiB for
+/// the program itself, the blocked grid (one byte per cell, three copies), the voxel bitmap (one bit per voxel;
+/// twice for the paper construction, which also holds its TRACK bitmap), each worker's
+/// dilated rows, and the codes (bounded by a multiple of the voxel bitmap, as measured
+/// in docs/errors.md "Resource limits").
+[[nodiscard]] std::uint64_t estimate_model_bytes(int log2_side, int sectors, Construction construction,
+                                                 int reach_cells);
+/// The default limit: half the physical memory, or the address-space or data-segment
+/// limit (ulimit -v, -d) when that is lower.
+[[nodiscard]] std::uint64_t default_max_memory_bytes();
 
 struct BuiltModel {
   geometry::GridSpec grid;

@@ -1,0 +1,5 @@
+image: ok.pgm
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+free_thresh: 0.196
