@@ -18,14 +18,23 @@ stamp "Release suite done"
 
 if [ "$sanitize" = "1" ]; then
   san_build="${MVNPLAN_SANITIZE_BUILD:-$MVNPLAN_ROOT/build-sanitize}"
+  # Without -Werror: GCC's warnings are false positives under sanitizer instrumentation (e.g.
+  # -Warray-bounds inside std::sort of a std::array), and the Release build above already
+  # holds the code to zero warnings.
   cmake -S "$MVNPLAN_ROOT" -B "$san_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 \
-    -DMVNPLAN_SANITIZE=ON -DMVNPLAN_BUILD_BENCH=OFF -DMVNPLAN_WERROR="${MVNPLAN_WERROR:-$werror}" >/dev/null
+    -DMVNPLAN_SANITIZE=ON -DMVNPLAN_BUILD_BENCH=OFF -DMVNPLAN_WERROR=OFF >/dev/null
   cmake --build "$san_build" --parallel "$(nproc)"
   stamp "sanitizer build done"
-  # Any report fails the test (the build uses -fno-sanitize-recover=all).
-  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1}"
+  # Any report fails the test (the build uses -fno-sanitize-recover=all). handle_segv=0: a
+  # segfault stays a SIGSEGV (the isolation tests of baselines/ check that a crashing child
+  # is reported as signal 11; ASan would turn it into exit 1); it still fails any test.
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:handle_segv=0}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-  (cd "$san_build" && ctest --output-on-failure --parallel "$(nproc)" "$@")
+  # Left out: the OMPL planning tests (Apartment.* in tests/baselines/ompl_test.cpp). They
+  # give OMPL's planners wall-clock budgets (0.2 to 2 s) and expect exact solutions within
+  # them; at the sanitizers' 2-5x slowdown they return "approximate" instead. OMPL itself
+  # is not instrumented; the project code they call is covered by the other baselines tests.
+  (cd "$san_build" && ctest --output-on-failure --parallel "$(nproc)" -E '^Apartment\.' "$@")
   stamp "sanitizer suite done"
 fi
 

@@ -10,6 +10,18 @@
 namespace mvnplan::geometry {
 namespace {
 
+// A footprint is a handful of vertices; the sector masks cost time linear in the vertex
+// count per sector, so a footprint of 10^5 vertices would take minutes. Refused at once.
+constexpr std::size_t kMaxFootprintVertices = 1024;
+
+void check_footprint_size(std::size_t n, const std::string& src) {
+  if (n > kMaxFootprintVertices) {
+    throw InputError(src, "footprint",
+                     "has " + std::to_string(n) + " vertices, more than the limit of " +
+                         std::to_string(kMaxFootprintVertices));
+  }
+}
+
 double nonnegative(const detail::Json& obj, const std::string& key, double fallback, const std::string& src) {
   const auto it = obj.find(key);
   if (it == obj.end()) return fallback;
@@ -35,6 +47,7 @@ Robot Robot::load(const std::filesystem::path& path) {
 
   const Polygon footprint =
       detail::json_polygon(detail::json_required(root, "footprint", src), src, "footprint");
+  check_footprint_size(footprint.size(), src);
   robot.footprint_ = detail::normalise_footprint(footprint, src, "footprint");
 
   if (const auto it = root.find("kinematics"); it != root.end()) {
@@ -83,6 +96,7 @@ Robot Robot::from_footprint(std::string name, std::vector<Vec2> footprint, Kinem
   Robot robot;
   robot.source_ = name;
   robot.name_ = std::move(name);
+  check_footprint_size(footprint.size(), robot.source_);
   robot.footprint_ = detail::normalise_footprint(footprint, robot.source_, "footprint");
   robot.kinematics_ = kinematics;
   for (const double v : {odometry.sigma_d, odometry.sigma_drift, odometry.sigma_rot,

@@ -10,3 +10,5 @@ add_dependencies(determinism_test mvnplan)
 # The atomic writer of every output file.
 mvnplan_add_test(NAME output_test SOURCES output_test.cpp ${PROJECT_SOURCE_DIR}/app/output.cpp LIBS mvnplan::geometry)
 target_include_directories(output_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
+# The cases are listed at build time (gtest_discover_tests): relink when the manifest changes.
+set_property(TARGET corpus_test APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/tests/corpus/manifest.txt)

@@ -94,11 +94,12 @@ inline cspace::BlockedGrid rooms_grid(std::mt19937& rng, int log2_side, int room
     const int at = k * room;
     for (int r = 0; r < rooms; ++r) {
       const int d1 = r * room + offset(rng), d2 = r * room + offset(rng);
-      for (int j = d1; j < d1 + door; ++j) {
-        for (int i = at; i < at + wall; ++i) g.blocked[static_cast<size_t>(j * side + i)] = 0;
+      // A door may reach past the last room when rooms are small: keep it inside the grid.
+      for (int j = d1; j < std::min(d1 + door, side); ++j) {
+        for (int i = at; i < std::min(at + wall, side); ++i) g.blocked[static_cast<size_t>(j * side + i)] = 0;
       }
-      for (int i = d2; i < d2 + door; ++i) {
-        for (int j = at; j < at + wall; ++j) g.blocked[static_cast<size_t>(j * side + i)] = 0;
+      for (int i = d2; i < std::min(d2 + door, side); ++i) {
+        for (int j = at; j < std::min(at + wall, side); ++j) g.blocked[static_cast<size_t>(j * side + i)] = 0;
       }
     }
   }
