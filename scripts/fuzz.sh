@@ -22,6 +22,19 @@ if [ -z "${MVNPLAN_FUZZ_NO_BUILD:-}" ]; then
   cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/fuzz_}"
 fi
 
+# The malformed-input corpus's files, by the parser that reads them: run through the fuzz
+# targets too, so they are also checked under clang's sanitizers.
+corpus_inputs() {
+  local c="$root/tests/corpus"
+  case "$1" in
+    map_json) ls "$c"/maps/json/*.json ;;
+    image) ls "$c"/maps/ros/*.pgm "$c"/maps/ros/*.png "$c"/maps/ros/*.img ;;
+    movingai_map) ls "$c"/maps/movingai/*.map ;;
+    robot) ls "$c"/robots/*.json ;;
+    path) ls "$c"/paths/*.json ;;
+  esac 2>/dev/null || true
+}
+
 status=0
 for t in "${targets[@]}"; do
   bin="$build/fuzz/fuzz_$t"
@@ -29,10 +42,13 @@ for t in "${targets[@]}"; do
   findings="$build/findings/$t"
   scratch="$(mktemp -d)"
   mkdir -p "$findings"
-  if [ -d "$regress" ] && [ -n "$(ls -A "$regress")" ]; then
-    echo "fuzz_$t: regression inputs in tests/corpus/fuzz/$t" >&2
-    "$bin" -rss_limit_mb=2048 -timeout=30 "$regress"/* >"$findings/regress.log" 2>&1 ||
-      { echo "fuzz_$t: a regression input fails, see $findings/regress.log" >&2; status=1; }
+  inputs=()
+  [ -d "$regress" ] && for f in "$regress"/*; do [ -f "$f" ] && inputs+=("$f"); done
+  while IFS= read -r f; do [ -n "$f" ] && inputs+=("$f"); done < <(corpus_inputs "$t")
+  if ((${#inputs[@]})); then
+    echo "fuzz_$t: ${#inputs[@]} regression and corpus inputs, one by one" >&2
+    "$bin" -rss_limit_mb=2048 -timeout=30 "${inputs[@]}" >"$findings/regress.log" 2>&1 ||
+      { echo "fuzz_$t: an input fails, see $findings/regress.log" >&2; tail -n 30 "$findings/regress.log" >&2; status=1; }
   fi
   dirs=("$root/fuzz/seeds/$t")
   [ -d "$regress" ] && dirs+=("$regress")

@@ -21,7 +21,10 @@ if [ "$sanitize" = "1" ]; then
   # Without -Werror: GCC's warnings are false positives under sanitizer instrumentation (e.g.
   # -Warray-bounds inside std::sort of a std::array), and the Release build above already
   # holds the code to zero warnings.
+  # -O1 (as the sanitizers' documentation advises): compiles about twice as fast as -O3
+  # (37 s -> 20 s of CPU for a CGAL translation unit), -g1 for line numbers in reports.
   cmake -S "$MVNPLAN_ROOT" -B "$san_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 \
+    -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
     -DMVNPLAN_SANITIZE=ON -DMVNPLAN_BUILD_BENCH=OFF -DMVNPLAN_WERROR=OFF >/dev/null
   cmake --build "$san_build" --parallel "$(nproc)"
   stamp "sanitizer build done"
