@@ -151,6 +151,7 @@ Json parse(const std::string& text, const std::string& file) {
 }  // namespace
 
 void set_reproducible_output(bool on) { g_reproducible = on; }
+bool reproducible_output() { return g_reproducible; }
 
 PathDoc read_path(const std::string& file) {
   const Json j = parse(read_text(file), file);

@@ -38,5 +38,7 @@ struct PathDoc {
 /// The stats without their "_ms" entries (recursively).
 [[nodiscard]] nlohmann::ordered_json without_timings(const nlohmann::ordered_json& stats);
 void set_reproducible_output(bool on);
+/// True under `plan --reproducible` (e.g. for leaving times out of a picture's caption).
+[[nodiscard]] bool reproducible_output();
 
 }  // namespace mvnplan::app
