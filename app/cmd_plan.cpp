@@ -160,8 +160,10 @@ int run_plan(const PlanOptions& o) {
     svg.end_group();
     svg.caption(map.name() + ", " + robot.name() + ", planner " + o.planner + ": " + doc.status + ", " +
                 std::to_string(result.stats.rotations) + " rotations, " + std::to_string(result.stats.length_m).substr(0, 5) +
-                " m, " + std::to_string(result.stats.time_ms).substr(0, 6) + " ms (model " +
-                std::to_string(model_ms).substr(0, 6) + " ms)");
+                " m" +
+                (reproducible_output() ? std::string()
+                                       : ", " + std::to_string(result.stats.time_ms).substr(0, 6) + " ms (model " +
+                                             std::to_string(model_ms).substr(0, 6) + " ms)"));
     write_file_atomically(o.svg, svg.str());
   }
   std::cout << "mvnplan plan: " << doc.status << " with " << o.planner << ", " << poses.size() << " poses, "

@@ -242,11 +242,17 @@ PathDoc read_path(const std::string& file) {
 }
 
 nlohmann::ordered_json without_timings(const nlohmann::ordered_json& stats) {
+  if (stats.is_array()) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const auto& item : stats) out.push_back(without_timings(item));
+    return out;
+  }
+  if (!stats.is_object()) return stats;
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (auto it = stats.begin(); it != stats.end(); ++it) {
     const std::string& key = it.key();
     if (key.size() >= 3 && key.compare(key.size() - 3, 3, "_ms") == 0) continue;
-    out[key] = it->is_object() ? without_timings(*it) : *it;
+    out[key] = without_timings(*it);
   }
   return out;
 }

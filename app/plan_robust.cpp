@@ -187,7 +187,7 @@ int run_plan_robust(const PlanOptions& o, const geometry::Map& map, const geomet
                 std::to_string(r.stats.cases[3]) + ", intermediate points " +
                 std::to_string(r.stats.intermediate_points) + ", risk nodes " + std::to_string(r.risk_nodes.size()) +
                 ", relocalisations " + std::to_string(r.relocalize.size()) + ", k " + short_number(r.stats.k_used, 2) +
-                ", " + short_number(r.stats.time_ms, 1) + " ms");
+                (reproducible_output() ? std::string() : ", " + short_number(r.stats.time_ms, 1) + " ms"));
     write_file_atomically(o.svg, svg.str());
   }
   std::cout << "mvnplan plan: " << doc.status << " with mvn-robust, " << r.poses.size() << " poses, "

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -58,6 +57,11 @@ Outcome run(const std::string& args) {
 }
 
 nlohmann::json strip_ms(nlohmann::json j) {
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& item : j) out.push_back(strip_ms(item));
+    return out;
+  }
   if (!j.is_object()) return j;
   nlohmann::json out = nlohmann::json::object();
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -83,7 +87,7 @@ std::vector<Query> queries() {
 }
 
 TEST(Determinism, ReproduciblePlanFilesAreByteIdentical) {
-  for (const std::string planner : {"mvn", "mvn-holonomic"}) {
+  for (const std::string planner : {"mvn", "mvn-holonomic", "mvn-robust"}) {
     for (const Query& q : queries()) {
       if (q.start.empty()) continue;  // the depot map is used by the cspace test
       SCOPED_TRACE(planner + " " + q.start + " -> " + q.goal + " " + q.extra);
@@ -109,9 +113,8 @@ TEST(Determinism, ReproduciblePlanFilesAreByteIdentical) {
       EXPECT_TRUE(a["stats"].contains("time_ms"));
       EXPECT_EQ(strip_ms(a), strip_ms(b));
       EXPECT_EQ(strip_ms(a), nlohmann::json::parse(files[0]));
-      // The picture's caption prints the planning time; everything else is identical.
-      const std::regex caption("<text[^>]*>[^<]*</text>");
-      EXPECT_EQ(std::regex_replace(svgs[0], caption, ""), std::regex_replace(svgs[1], caption, ""));
+      // The picture too (its caption leaves the times out under --reproducible).
+      EXPECT_EQ(svgs[0], svgs[1]);
     }
   }
 }
