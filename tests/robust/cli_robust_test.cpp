@@ -4,7 +4,10 @@
 // success below the claim; bad input exits 2 with one line.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -21,8 +24,18 @@ struct Outcome {
   std::string out;
 };
 
+/// A folder of this process's own: ctest runs the tests of this file in parallel processes.
+std::string scratch() {
+  static const std::string dir = [] {
+    const std::string d = testing::TempDir() + "/mvnplan-robust-cli-" + std::to_string(::getpid());
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
 Outcome run(const std::string& command) {
-  const std::string file = testing::TempDir() + "/robust_cli_out.txt";
+  const std::string file = scratch() + "/robust_cli_out.txt";
   const int raw = std::system((command + " > " + file + " 2>&1").c_str());
   std::ifstream in(file);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -32,10 +45,10 @@ Outcome run(const std::string& command) {
 nlohmann::json json_tail(const std::string& text) { return nlohmann::json::parse(text.substr(text.find('{'))); }
 
 TEST(RobustCli, PlanValidateSimulateVerify) {
-  const std::string path = testing::TempDir() + "/robust_cli_path.json";
+  const std::string path = scratch() + "/robust_cli_path.json";
   const std::string common = " --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json";
   const Outcome plan = run(kBin + " plan" + common + " --start 2,2,90deg --goal 10.5,4.5,90deg --planner mvn-robust " +
-                       "--probability 0.9 --out " + path + " --svg " + testing::TempDir() + "/robust_cli.svg");
+                       "--probability 0.9 --out " + path + " --svg " + scratch() + "/robust_cli.svg");
   ASSERT_EQ(plan.status, 0) << plan.out;
   std::ifstream in(path);
   const auto doc = nlohmann::json::parse(in);
@@ -74,7 +87,7 @@ TEST(RobustCli, MoreQueriesBothCheckers) {
   const char* queries[][2] = {{"1.5,3.5,0", "10.5,4.5,1.5707963267948966"}, {"3.5,1.5,0", "8.5,7.5,1.5707963267948966"}, {"6,7.5,0", "2,1.8,3.141592653589793"}};
   int index = 0;
   for (const auto& q : queries) {
-    const std::string path = testing::TempDir() + "/robust_cli_q" + std::to_string(index++) + ".json";
+    const std::string path = scratch() + "/robust_cli_q" + std::to_string(index++) + ".json";
     const Outcome plan = run(kBin + " plan" + common + " --start " + q[0] + " --goal " + q[1] +
                              " --planner mvn-robust --out " + path);
     if (plan.status == 3) continue;  // no path: nothing to check
@@ -94,12 +107,12 @@ TEST(RobustCli, MoreQueriesBothCheckers) {
 TEST(RobustCli, BadProbabilityExits2) {
   const Outcome r = run(kBin + " plan --map " + kData + "/apartment.json --robot " + kData +
                     "/wheelchair.json --start 2,2,0 --goal 10,4,0 --planner mvn-robust --probability 1.5 --out " +
-                    testing::TempDir() + "/never.json");
+                    scratch() + "/never.json");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("--probability"), std::string::npos) << r.out;
   const Outcome p = run(kBin + " plan --map " + kData + "/apartment.json --robot " + kData +
                     "/wheelchair.json --start 2,2,0 --goal 10,4,0 --planner mvn-robust --param certificate_runs=5 --out " +
-                    testing::TempDir() + "/never.json");
+                    scratch() + "/never.json");
   EXPECT_EQ(p.status, 2);
 }
 
