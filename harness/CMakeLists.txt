@@ -1,5 +1,5 @@
 # mvnplan::harness - the planner comparison behind `mvnplan bench` (docs/bench.md): suites, the
-# planner registry (MVN planners, OMPL baselines, the grid lower bound), worker processes, path
+# planner registry (MVN planners, the robust planner, OMPL baselines, the grid lower bound), worker processes, path
 # metrics with exact clearance and Monte Carlo, results as CSV, SQLite (OMPL's benchmark
 # database layout) and OMPL benchmark logs, and the report (docs/results/).
 find_package(nlohmann_json REQUIRED)
@@ -20,6 +20,6 @@ target_include_directories(mvnplan_harness PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(mvnplan_harness PUBLIC cxx_std_20)
 target_link_libraries(mvnplan_harness
-  PUBLIC mvnplan::baselines mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
+  PUBLIC mvnplan::baselines mvnplan::planners mvnplan::robust mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
          nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::SQLITE3 mvnplan_warnings)

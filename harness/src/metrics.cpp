@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 namespace mvnplan::harness {
 namespace {
@@ -263,6 +264,14 @@ validation::MonteCarloReport simulate_curve(const validation::ExactWorld& world,
   report.success_rate = runs ? static_cast<double>(report.successes) / static_cast<double>(runs) : 0.0;
   report.wilson95 = validation::wilson_interval(report.successes, runs);
   return report;
+}
+
+validation::MonteCarloReport path_monte_carlo(const validation::ExactWorld& world, const std::vector<geometry::Pose>& poses,
+                                              const std::vector<int>& relocalize, bool contract,
+                                              const validation::NoiseModel& noise, uint64_t runs, uint64_t seed) {
+  if (contract) return validation::simulate(world, poses, relocalize, noise, runs, seed, 1);
+  if (!relocalize.empty()) throw std::invalid_argument("path_monte_carlo: curve samples cannot relocalise");
+  return simulate_curve(world, poses, noise, runs, seed);
 }
 
 }  // namespace mvnplan::harness

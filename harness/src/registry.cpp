@@ -9,6 +9,7 @@
 #include "mvnplan/baselines/lower_bound.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/planners/planners.hpp"
+#include "mvnplan/robust/planner.hpp"
 
 namespace mvnplan::harness {
 namespace {
@@ -25,7 +26,9 @@ std::string format_number(double v) {
 }
 
 /// Keys a configuration may carry besides its own.
-bool common_key(const std::string& key) { return key == "id" || key == "planner" || key == "comment"; }
+bool common_key(const std::string& key) {
+  return key == "id" || key == "planner" || key == "comment" || key == "maps" || key == "queries";
+}
 
 void reject_unknown_keys(const SuitePlanner& config, const std::vector<std::string>& known, const std::string& file,
                          const std::string& place) {
@@ -98,6 +101,142 @@ class MvnFamily final : public BenchPlanner {
  private:
   planners::PlannerKind kind_;
   Options options_{};
+  std::vector<std::pair<std::string, std::string>> settings_;
+};
+
+// ---- mvn-robust (paper section 8.3, docs/robust.md) ----
+
+/// The robust planner on the worker's model cache and the map's exact world (for its
+/// certificate, whose seed stays the planner's own fixed one). Parameters by the names of
+/// `mvnplan plan --planner mvn-robust --param`: the robust ones below and every mvn parameter.
+class RobustPlanner final : public BenchPlanner {
+ public:
+  RobustPlanner(const SuitePlanner& config, const std::string& file, const std::string& place) {
+    const json& j = config.settings;
+    reject_unknown_keys(config, {"probability", "timeout_s", "params"}, file, place);
+    if (j.contains("probability")) {
+      const json& v = j.at("probability");
+      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() < 1)) {
+        throw geometry::InputError(file, place + ".probability", "must be a number strictly between 0 and 1");
+      }
+      options_.probability = v.get<double>();
+    }
+    if (j.contains("timeout_s")) {
+      const json& v = j.at("timeout_s");
+      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
+        throw geometry::InputError(file, place + ".timeout_s", "must be a number of seconds in (0, 86400]");
+      }
+      timeout_s_ = v.get<double>();
+    }
+    settings_.emplace_back("probability", format_number(options_.probability));
+    settings_.emplace_back("timeout_s", format_number(timeout_s_));
+    if (!j.contains("params")) return;
+    const json& params = j.at("params");
+    if (!params.is_object()) throw geometry::InputError(file, place + ".params", "must be an object of numbers");
+    for (const auto& [name, value] : params.items()) {
+      const std::string where = place + ".params." + name;
+      if (!value.is_number()) throw geometry::InputError(file, where, "must be a number");
+      set(name, value.get<double>(), file, where);
+      settings_.emplace_back(name, format_number(value.get<double>()));
+    }
+  }
+  [[nodiscard]] PlannerTraits traits() const override {
+    // Isolated with its own timeout: the certificate's cost grows with the route's length.
+    return {.isolate = true, .deterministic = true, .reference = false, .uses_model = true, .timeout_s = timeout_s_};
+  }
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
+  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings&) const override {
+    RunOutcome out;
+    const planners::ModelCache& cache = context.cache();
+    out.model_ms = context.model_ms();
+    robust::RobustOptions options = options_;
+    const auto& odometry = context.robot().odometry();
+    options.noise.sigma_d = odometry.sigma_d;
+    options.noise.sigma_drift = odometry.sigma_drift;
+    options.noise.sigma_rot = odometry.sigma_rot;
+    options.noise.initial_sigma = odometry.initial_sigma;
+    const auto t0 = Clock::now();
+    const robust::RobustResult r =
+        robust::plan_robust(cache, context.world().exact(), {query.start.x, query.start.y, query.start.theta},
+                            {query.goal.x, query.goal.y, query.goal.theta}, options);
+    out.time_total_s = seconds_since(t0);
+    // As `mvnplan plan`: a claim below 0.001 is no claim.
+    const bool solved = r.solved() && r.claimed_probability >= 0.001;
+    switch (r.status) {
+      case planners::PlanStatus::Solved: out.status = solved ? "solved" : "no_path"; break;
+      case planners::PlanStatus::NoPath: out.status = "no_path"; break;
+      case planners::PlanStatus::StartInvalid: out.status = "invalid_start"; break;
+      case planners::PlanStatus::GoalInvalid: out.status = "invalid_goal"; break;
+    }
+    out.detail = r.message.empty() ? (r.certified ? "certified" : "not certified") : r.message;
+    RobustOutcome info;
+    info.requested_probability = options.probability;
+    info.claimed_probability = r.claimed_probability;
+    info.certified = r.certified;
+    info.relocalisations_added = r.stats.relocalisations;
+    info.intermediate_points = r.stats.intermediate_points;
+    info.waypoints_added = static_cast<int>(r.poses.size()) - static_cast<int>(r.stats.plain_poses);
+    info.drive_splits = r.stats.drive_splits;
+    info.replans = r.stats.replans;
+    info.risk_nodes = static_cast<int>(r.risk_nodes.size());
+    info.rounds = r.stats.rounds;
+    info.unresolved_tracks = r.stats.unresolved_tracks;
+    info.certificate_runs = r.stats.certificate.runs;
+    info.certificate_successes = r.stats.certificate.successes;
+    info.plain_time_s = r.stats.plain_ms / 1000;
+    info.plain_length_m = r.stats.plain_length_m;
+    info.certificate_s = r.stats.certificate_ms / 1000;
+    out.robust = info;
+    if (solved) {
+      for (const auto& p : r.poses) out.poses.push_back({p.x, p.y, p.theta});
+      out.relocalize = r.relocalize;
+      out.time_first_s = out.time_final_s = out.time_total_s;
+      out.cost = r.stats.length_m;
+      out.progress.emplace_back(out.time_total_s, r.stats.length_m);
+    }
+    return out;
+  }
+
+ private:
+  /// The names and ranges of `mvnplan plan --planner mvn-robust --param` (docs/robust.md).
+  void set(const std::string& name, double value, const std::string& file, const std::string& where) {
+    const auto bad = [&](const std::string& what) { return geometry::InputError(file, where, what); };
+    const bool integer = value == std::floor(value);
+    if (name == "k_rule") {
+      if (value != 0 && value != 1) throw bad("must be 0 (paper: per-pose chi-square) or 1 (union bound)");
+      options_.k_rule = value == 0 ? robust::KRule::Paper : robust::KRule::UnionBound;
+    } else if (name == "certify") {
+      if (value != 0 && value != 1) throw bad("must be 0 or 1");
+      options_.certify = value == 1;
+    } else if (name == "certificate_runs") {
+      if (!(value >= 100 && value <= 100000) || !integer) throw bad("must be an integer in 100:100000");
+      options_.certificate_runs = static_cast<uint64_t>(value);
+    } else if (name == "seed") {
+      if (!(value >= 0 && value <= 1e15) || !integer) throw bad("must be a non-negative integer");
+      options_.seed = static_cast<uint64_t>(value);
+    } else if (name == "max_rounds") {
+      if (!(value >= 0 && value <= 100) || !integer) throw bad("must be an integer in 0:100");
+      options_.max_rounds = static_cast<int>(value);
+    } else if (name == "max_piece") {
+      if (!(value >= 0.05 && value <= 10)) throw bad("must be in 0.05:10 (m)");
+      options_.max_piece = value;
+    } else if (name == "prune") {
+      if (value != 0 && value != 1) throw bad("must be 0 or 1");
+      options_.prune_relocalisations = value == 1;
+    } else if (name == "k_growth") {
+      if (!(value >= 1 && value <= 3)) throw bad("must be in 1:3");
+      options_.k_growth = value;
+    } else {
+      try {
+        if (!planners::set_parameter(options_.mvn, name, value)) throw bad("unknown parameter of mvn-robust");
+      } catch (const std::invalid_argument& e) {
+        throw bad(e.what());
+      }
+    }
+  }
+
+  robust::RobustOptions options_{};
+  double timeout_s_ = 300;
   std::vector<std::pair<std::string, std::string>> settings_;
 };
 
@@ -289,7 +428,7 @@ const planners::ModelCache& MapContext::cache() {
 }
 
 const std::vector<PlannerEntry>& planner_table() {
-  // One row per planner a suite can name. A new planner (e.g. "mvn-robust") is one more row.
+  // One row per planner a suite can name; a new planner is one more row.
   static const std::vector<PlannerEntry> table = {
       {"mvn", "paper 7.2-7.4 on the MVN model (params: planners::parameters(Mvn))",
        [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
@@ -299,6 +438,9 @@ const std::vector<PlannerEntry>& planner_table() {
        [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
          return std::make_unique<MvnFamily<planners::HolonomicOptions>>(planners::PlannerKind::MvnHolonomic, c, f, p);
        }},
+      {"mvn-robust",
+       "paper 8.3: the mvn path made robust to odometry noise, its claim certified (probability, timeout_s, params)",
+       make<RobustPlanner>()},
       {"ompl", "an OMPL baseline: space (reeds_shepp, dubins, turn_in_place), algorithm (RRTConnect, ...), params",
        make<OmplPlanner>()},
       {"grid-lower-bound", "8-connected grid A* of a point: a length no path can beat", make<LowerBoundPlanner>()},

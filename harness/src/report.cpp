@@ -378,6 +378,100 @@ std::string targets(const Data& d) {
   return s.str();
 }
 
+// ---- the robust planner (paper section 8.3): its claim against the harness's Monte Carlo ----
+
+const RunRecord* record_of(const Data& d, const std::string& planner, const std::string& map, int query) {
+  for (const auto& r : d.records) {
+    if (r.planner == planner && r.map == map && r.query == query) return &r;
+  }
+  return nullptr;
+}
+
+std::string robust_section(const Data& d) {
+  std::vector<std::string> robust_ids;
+  for (const auto& p : d.planners) {
+    if (d.kind_of.at(p) == "mvn-robust") robust_ids.push_back(p);
+  }
+  if (robust_ids.empty()) return "";
+  const bool have_mvn = std::find(d.planners.begin(), d.planners.end(), "mvn") != d.planners.end();
+  std::ostringstream s;
+  s << "Per robust run: its query time against the plain `mvn` run of the same query (the target: within\n"
+       "3x), the probability it claims (certified by its own Monte Carlo, fixed seed) against the harness's\n"
+       "Monte Carlo (the suite's runs and seed, relocalising where the path says: `relocalize`), the best\n"
+       "Monte Carlo rate of the other planners on the query, and what it added to the plain path.\n\n";
+  s << "| planner | map | query | status | robust ms | mvn ms | ratio | claimed p | certified | certificate | "
+       "Monte Carlo (95 % interval) | mvn Monte Carlo | best other Monte Carlo (who) | relocalisations added | "
+       "intermediate points | waypoints added | length / mvn length |\n";
+  s << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& id : robust_ids) {
+    for (const auto& r : d.records) {
+      if (r.planner != id) continue;
+      const RunRecord* plain = have_mvn ? record_of(d, "mvn", r.map, r.query) : nullptr;
+      const bool plain_ok = plain && plain->success;
+      double best_mc = kNaN;
+      std::string who;
+      for (const auto& o : d.records) {
+        if (o.map != r.map || o.query != r.query || o.planner == id || o.reference || !o.success) continue;
+        if (!std::isfinite(o.mc_rate)) continue;
+        if (std::isnan(best_mc) || o.mc_rate > best_mc) best_mc = o.mc_rate, who = o.planner;
+      }
+      const double ms = r.time_total_s * 1000;
+      s << "| " << id << " | " << r.map << " | " << r.query << " | " << r.status << " | " << fmt(ms) << " | "
+        << (plain_ok ? fmt(plain->time_total_s * 1000) : "-") << " | "
+        << (plain_ok && r.success ? fmt(ms / (plain->time_total_s * 1000), "%.1fx") : "-") << " | "
+        << (r.robust ? fmt(r.claimed_probability, "%.3f") : "-") << " | "
+        << (r.robust ? (r.certified ? "yes" : "no") : "-") << " | "
+        << (r.robust && r.certificate_runs > 0
+                ? std::to_string(r.certificate_successes) + "/" + std::to_string(r.certificate_runs)
+                : "-")
+        << " | "
+        << (r.mc_runs > 0 ? fmt(r.mc_rate, "%.2f") + " [" + fmt(r.mc_lo, "%.2f") + ", " + fmt(r.mc_hi, "%.2f") + "]"
+                          : "-")
+        << " | " << (plain_ok ? fmt(plain->mc_rate, "%.2f") : "-") << " | "
+        << (who.empty() ? "-" : fmt(best_mc, "%.2f") + " (" + who + ")") << " | "
+        << (r.robust && r.success ? std::to_string(r.relocalisations_added) : "-") << " | "
+        << (r.robust && r.success ? std::to_string(r.intermediate_points) : "-") << " | "
+        << (r.robust && r.success ? std::to_string(r.waypoints_added) : "-") << " | "
+        << (plain_ok && r.success ? fmt(r.length_m / plain->length_m, "%.3f") : "-") << " |\n";
+    }
+  }
+  // Per map: medians, and how often the measured rate is compatible with the claim.
+  s << "\nPer map (medians over the solved robust runs; \"claim holds\": the harness's 95 % interval reaches\n"
+       "the claim):\n\n| planner | map | solved | certified | ratio to mvn | claimed p | Monte Carlo | mvn Monte "
+       "Carlo | claim holds | relocalisations added | waypoints added | length / mvn |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& id : robust_ids) {
+    for (const auto& map : d.maps) {
+      int total = 0, solved = 0, certified = 0, holds = 0;
+      std::vector<double> ratio, claim, mc, plain_mc, reloc, added, length;
+      for (const auto* r : runs_of(d, map, id)) {
+        ++total;
+        if (!r->success) continue;
+        ++solved;
+        certified += r->certified;
+        claim.push_back(r->claimed_probability);
+        mc.push_back(r->mc_rate);
+        holds += r->mc_runs > 0 && r->mc_hi >= r->claimed_probability;
+        reloc.push_back(r->relocalisations_added);
+        added.push_back(r->waypoints_added);
+        const RunRecord* plain = have_mvn ? record_of(d, "mvn", r->map, r->query) : nullptr;
+        if (plain && plain->success) {
+          ratio.push_back(r->time_total_s / plain->time_total_s);
+          plain_mc.push_back(plain->mc_rate);
+          length.push_back(r->length_m / plain->length_m);
+        }
+      }
+      if (total == 0) continue;
+      s << "| " << id << " | " << map << " | " << solved << "/" << total << " | " << certified << " | "
+        << fmt(median(ratio), "%.1fx") << " | " << fmt(median(claim), "%.3f") << " | " << fmt(median(mc), "%.2f")
+        << " | " << fmt(median(plain_mc), "%.2f") << " | " << holds << "/" << solved << " | "
+        << fmt(median(reloc), "%.0f") << " | " << fmt(median(added), "%.0f") << " | " << fmt(median(length), "%.3f")
+        << " |\n";
+    }
+  }
+  return s.str();
+}
+
 std::string header(const Data& d, const ReportOptions& o) {
   std::ostringstream s;
   const auto& m = d.meta;
@@ -385,7 +479,7 @@ std::string header(const Data& d, const ReportOptions& o) {
     << " worker processes; " << m.tasks << " runs in " << fmt(m.total_s, "%.0f") << " s"
     << (m.shards.size() > 1 ? " (summed over " + std::to_string(m.shards.size()) + " shards)" : "") << ". Time limit "
     << m.time_limit_s << " s per run, " << m.runs << " runs (seeds " << m.seed << " to " << m.seed + m.runs - 1
-    << ") of every randomised planner, one of the deterministic ones (mvn, mvn-holonomic, the bound); Monte Carlo "
+    << ") of every randomised planner, one of the deterministic ones (mvn, mvn-holonomic, mvn-robust, the bound); Monte Carlo "
     << m.mc_runs << " executions per valid path (seed " << m.mc_seed << ", the robot's odometry noise).\n";
   if (!o.command.empty()) s << "\nReproduce: `" << o.command << "`.\n";
   return s.str();
@@ -443,6 +537,7 @@ void write_report(const ReportOptions& o) {
   md << "## Plots\n\n![time to first solution](time_first.svg)\n\n![length](length.svg)\n\n"
         "![rotations](rotations.svg)\n\n![Monte Carlo success](mc_success.svg)\n\n";
   md << "## Against the targets\n\n" << targets(d) << "\n";
+  if (const std::string rs = robust_section(d); !rs.empty()) md << "## The robust planner\n\n" << rs << "\n";
   md << "## Per map\n\nMedians over successful runs (times, lengths, counts, clearance, Monte Carlo), over all runs\n"
         "(memory). \"success\": reached the goal with a path the exact check accepts. The bound row is the grid\n"
         "lower bound (not a path; its ratio is bound / best).\n\n";
@@ -481,6 +576,7 @@ void write_report(const ReportOptions& o) {
   std::ostringstream section;
   section << begin << "\n\n(Generated by `mvnplan bench-report`; details and plots in docs/results/README.md.)\n\n"
           << header(d, o) << "\n" << maps_table(d) << "\n### Against the targets\n\n" << targets(d) << "\n";
+  if (const std::string rs = robust_section(d); !rs.empty()) section << "### The robust planner\n\n" << rs << "\n";
   for (const auto& map : d.maps) section << "### " << map << "\n\n" << summary_table(d, map) << "\n";
   section << end;
   const auto a = text.find(begin), b = text.find(end);

@@ -65,6 +65,10 @@ const std::vector<Property>& properties() {
       {"model time", "REAL"},
       {"seed", "INTEGER"},
       {"run status", "VARCHAR(32)"},
+      {"claimed probability", "REAL"},
+      {"certified", "BOOLEAN"},
+      {"relocalisations", "INTEGER"},
+      {"intermediate points", "INTEGER"},
   };
   return p;
 }
@@ -98,7 +102,11 @@ std::vector<std::string> property_values(const RunRecord& r) {
           std::to_string(r.mc_runs),
           format(r.model_ms / 1000),
           std::to_string(r.seed),
-          r.status};
+          r.status,
+          format(r.claimed_probability),
+          r.certified ? "1" : "0",
+          std::to_string(r.relocalisations_added),
+          std::to_string(r.intermediate_points)};
 }
 
 const char* kStatusNames[] = {"Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout",
@@ -204,7 +212,7 @@ void check(int rc, sqlite3* db, const std::string& what) {
 json to_json(const RunRecord& r) {
   json progress = json::array();
   for (const auto& [t, c] : r.progress) progress.push_back({number(t), number(c)});
-  return {{"task", r.task},
+  json j = {{"task", r.task},
           {"map", r.map},
           {"query", r.query},
           {"query_label", r.query_label},
@@ -239,6 +247,26 @@ json to_json(const RunRecord& r) {
           {"memory_mib", number(r.memory_mib)},
           {"cost", number(r.cost)},
           {"progress", progress}};
+  if (!r.relocalize.empty()) j["relocalize"] = r.relocalize;
+  if (r.robust) {
+    j["robust"] = {{"requested_probability", number(r.requested_probability)},
+                   {"claimed_probability", number(r.claimed_probability)},
+                   {"certified", r.certified},
+                   {"relocalisations_added", r.relocalisations_added},
+                   {"intermediate_points", r.intermediate_points},
+                   {"waypoints_added", r.waypoints_added},
+                   {"drive_splits", r.drive_splits},
+                   {"replans", r.replans},
+                   {"risk_nodes", r.risk_nodes},
+                   {"certificate_rounds", r.certificate_rounds},
+                   {"unresolved_tracks", r.unresolved_tracks},
+                   {"certificate_runs", r.certificate_runs},
+                   {"certificate_successes", r.certificate_successes},
+                   {"plain_time_s", number(r.plain_time_s)},
+                   {"plain_length_m", number(r.plain_length_m)},
+                   {"certificate_s", number(r.certificate_s)}};
+  }
+  return j;
 }
 
 RunRecord record_from_json(const json& j) {
@@ -279,6 +307,27 @@ RunRecord record_from_json(const json& j) {
   r.mc_hi = read_number(j, "mc_hi");
   r.memory_mib = read_number(j, "memory_mib");
   r.cost = read_number(j, "cost");
+  if (j.contains("relocalize")) r.relocalize = j.at("relocalize").get<std::vector<int>>();
+  if (j.contains("robust")) {
+    const json& b = j.at("robust");
+    r.robust = true;
+    r.requested_probability = read_number(b, "requested_probability");
+    r.claimed_probability = read_number(b, "claimed_probability");
+    r.certified = b.value("certified", false);
+    r.relocalisations_added = b.value("relocalisations_added", 0);
+    r.intermediate_points = b.value("intermediate_points", 0);
+    r.waypoints_added = b.value("waypoints_added", 0);
+    r.drive_splits = b.value("drive_splits", 0);
+    r.replans = b.value("replans", 0);
+    r.risk_nodes = b.value("risk_nodes", 0);
+    r.certificate_rounds = b.value("certificate_rounds", 0);
+    r.unresolved_tracks = b.value("unresolved_tracks", 0);
+    r.certificate_runs = b.value("certificate_runs", uint64_t{0});
+    r.certificate_successes = b.value("certificate_successes", uint64_t{0});
+    r.plain_time_s = read_number(b, "plain_time_s");
+    r.plain_length_m = read_number(b, "plain_length_m");
+    r.certificate_s = read_number(b, "certificate_s");
+  }
   if (j.contains("progress")) {
     for (const auto& p : j.at("progress")) {
       r.progress.emplace_back(p[0].is_null() ? kNaN : p[0].get<double>(), p[1].is_null() ? kNaN : p[1].get<double>());
@@ -350,12 +399,23 @@ void write_atomically(const fs::path& path, const std::string& contents) {
   }
 }
 
+/// Pose indices separated by spaces ("0 4 9").
+static std::string relocalize_text(const std::vector<int>& relocalize) {
+  std::string s;
+  for (int i : relocalize) {
+    if (!s.empty()) s.push_back(' ');
+    s.append(std::to_string(i));
+  }
+  return s;
+}
+
 std::string csv(const std::vector<RunRecord>& records) {
   std::ostringstream s;
   s << "task,map,query,query_label,planner,kind,run,seed,status,success,valid_exact,reference,time_first_s,"
        "time_final_s,time_total_s,model_ms,length_m,rotations,turned_rad,cusps,poses,clearance_min_m,"
        "clearance_mean_m,mc_runs,mc_successes,mc_rate,mc_lo,mc_hi,memory_mib,cost,start_x,start_y,start_theta,"
-       "goal_x,goal_y,goal_theta,detail\n";
+       "goal_x,goal_y,goal_theta,claimed_probability,certified,relocalize,relocalisations_added,intermediate_points,"
+       "waypoints_added,plain_time_s,plain_length_m,detail\n";
   for (const auto& r : records) {
     s << r.task << "," << csv_field(r.map) << "," << r.query << "," << csv_field(r.query_label) << ","
       << csv_field(r.planner) << "," << r.kind << "," << r.run << "," << r.seed << "," << r.status << ","
@@ -366,7 +426,10 @@ std::string csv(const std::vector<RunRecord>& records) {
       << r.mc_successes << "," << format(r.mc_rate) << "," << format(r.mc_lo) << "," << format(r.mc_hi) << ","
       << format(r.memory_mib) << "," << format(r.cost) << "," << format(r.start[0]) << "," << format(r.start[1])
       << "," << format(r.start[2]) << "," << format(r.goal[0]) << "," << format(r.goal[1]) << ","
-      << format(r.goal[2]) << "," << csv_field(r.detail) << "\n";
+      << format(r.goal[2]) << "," << format(r.claimed_probability) << "," << (r.robust ? (r.certified ? "1" : "0") : "")
+      << "," << csv_field(relocalize_text(r.relocalize)) << "," << r.relocalisations_added << ","
+      << r.intermediate_points << "," << r.waypoints_added << "," << format(r.plain_time_s) << ","
+      << format(r.plain_length_m) << "," << csv_field(r.detail) << "\n";
   }
   return s.str();
 }

@@ -45,6 +45,46 @@ double read_number(const json& j, const char* key) {
 
 // ---- a RunOutcome through the isolated child's pipe ----
 
+json robust_to_json(const RobustOutcome& r) {
+  return {{"requested", number(r.requested_probability)},
+          {"claimed", number(r.claimed_probability)},
+          {"certified", r.certified},
+          {"relocalisations_added", r.relocalisations_added},
+          {"intermediate_points", r.intermediate_points},
+          {"waypoints_added", r.waypoints_added},
+          {"drive_splits", r.drive_splits},
+          {"replans", r.replans},
+          {"risk_nodes", r.risk_nodes},
+          {"rounds", r.rounds},
+          {"unresolved_tracks", r.unresolved_tracks},
+          {"certificate_runs", r.certificate_runs},
+          {"certificate_successes", r.certificate_successes},
+          {"plain_time_s", number(r.plain_time_s)},
+          {"plain_length_m", number(r.plain_length_m)},
+          {"certificate_s", number(r.certificate_s)}};
+}
+
+RobustOutcome robust_from_json(const json& j) {
+  RobustOutcome r;
+  r.requested_probability = read_number(j, "requested");
+  r.claimed_probability = read_number(j, "claimed");
+  r.certified = j.at("certified").get<bool>();
+  r.relocalisations_added = j.at("relocalisations_added").get<int>();
+  r.intermediate_points = j.at("intermediate_points").get<int>();
+  r.waypoints_added = j.at("waypoints_added").get<int>();
+  r.drive_splits = j.at("drive_splits").get<int>();
+  r.replans = j.at("replans").get<int>();
+  r.risk_nodes = j.at("risk_nodes").get<int>();
+  r.rounds = j.at("rounds").get<int>();
+  r.unresolved_tracks = j.at("unresolved_tracks").get<int>();
+  r.certificate_runs = j.at("certificate_runs").get<uint64_t>();
+  r.certificate_successes = j.at("certificate_successes").get<uint64_t>();
+  r.plain_time_s = read_number(j, "plain_time_s");
+  r.plain_length_m = read_number(j, "plain_length_m");
+  r.certificate_s = read_number(j, "certificate_s");
+  return r;
+}
+
 std::string outcome_to_text(const RunOutcome& o, double memory_mib) {
   json j;
   j["status"] = o.status;
@@ -52,6 +92,8 @@ std::string outcome_to_text(const RunOutcome& o, double memory_mib) {
   json poses = json::array();
   for (const auto& p : o.poses) poses.push_back({p.x, p.y, p.theta});
   j["poses"] = poses;
+  j["relocalize"] = o.relocalize;
+  if (o.robust) j["robust"] = robust_to_json(*o.robust);
   j["contract"] = o.contract_path;
   j["valid"] = o.valid_exact_claimed;
   j["first"] = number(o.time_first_s);
@@ -77,6 +119,8 @@ RunOutcome outcome_from_text(const std::string& text, double& memory_mib) {
   o.status = j.at("status").get<std::string>();
   o.detail = j.at("detail").get<std::string>();
   for (const auto& p : j.at("poses")) o.poses.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
+  o.relocalize = j.at("relocalize").get<std::vector<int>>();
+  if (j.contains("robust")) o.robust = robust_from_json(j.at("robust"));
   o.contract_path = j.at("contract").get<bool>();
   o.valid_exact_claimed = j.at("valid").get<bool>();
   o.time_first_s = read_number(j, "first");
@@ -249,7 +293,7 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
             const RunOutcome o = planner.run(context, query, settings);
             return outcome_to_text(o, reset ? detail::peak_rss_mib() - before : std::nan(""));
           },
-          suite.time_limit_s + 6.0);
+          traits.timeout_s > 0 ? traits.timeout_s : suite.time_limit_s + 6.0);
       if (child.status == "ok") {
         outcome = outcome_from_text(child.payload, rec.memory_mib);
       } else {
@@ -278,6 +322,27 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
   rec.progress = outcome.progress;
   rec.cost = outcome.cost;
   rec.poses = static_cast<int>(outcome.poses.size());
+  rec.relocalize = outcome.relocalize;
+  if (outcome.robust) {
+    const RobustOutcome& r = *outcome.robust;
+    rec.robust = true;
+    rec.requested_probability = r.requested_probability;
+    rec.claimed_probability = r.claimed_probability;
+    rec.certified = r.certified;
+    rec.relocalisations_added = r.relocalisations_added;
+    rec.intermediate_points = r.intermediate_points;
+    rec.waypoints_added = r.waypoints_added;
+    rec.drive_splits = r.drive_splits;
+    rec.replans = r.replans;
+    rec.risk_nodes = r.risk_nodes;
+    rec.certificate_rounds = r.rounds;
+    rec.unresolved_tracks = r.unresolved_tracks;
+    rec.certificate_runs = r.certificate_runs;
+    rec.certificate_successes = r.certificate_successes;
+    rec.plain_time_s = r.plain_time_s;
+    rec.plain_length_m = r.plain_length_m;
+    rec.certificate_s = r.certificate_s;
+  }
 
   const bool solved = outcome.status == "solved";
   if (traits.reference) {
@@ -320,9 +385,9 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
   rec.clearance_mean_m = m.clearance_mean_m;
   if (rec.success && suite.mc_runs > 0) {
     const auto noise = noise_of(context.robot());
-    const auto mc = outcome.contract_path
-                        ? validation::simulate(world.exact(), outcome.poses, {}, noise, suite.mc_runs, suite.mc_seed, 1)
-                        : simulate_curve(world.exact(), outcome.poses, noise, suite.mc_runs, suite.mc_seed);
+    // Relocalisations (CONTRACT.md `relocalize`) re-draw the pose error from initial_sigma there.
+    const auto mc = path_monte_carlo(world.exact(), outcome.poses, outcome.relocalize, outcome.contract_path, noise,
+                                     suite.mc_runs, suite.mc_seed);
     rec.mc_runs = mc.runs;
     rec.mc_successes = mc.successes;
     rec.mc_rate = mc.success_rate;
@@ -543,6 +608,7 @@ std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options
   for (size_t m = 0; m < suite.maps.size(); ++m) {
     for (size_t q = 0; q < plan.queries[m].size(); ++q) {
       for (size_t p = 0; p < suite.planners.size(); ++p) {
+        if (!suite.planners[p].runs_on(suite.maps[m].name, q)) continue;
         const int runs = plan.planners[p]->traits().deterministic ? 1 : suite.runs;
         for (int r = 0; r < runs; ++r, ++index) {
           if (static_cast<int>(index % static_cast<uint64_t>(options.shard_count)) == options.shard_index - 1) {

@@ -141,6 +141,17 @@ Suite load_suite(const fs::path& file) {
       r.fail(place + ".id", "must be a non-empty name without spaces, ';', ',' or quotes");
     }
     if (!ids.insert(sp.id).second) r.fail(place + ".id", "duplicate planner id '" + sp.id + "'");
+    if (p.contains("maps")) {
+      const json& only = p.at("maps");
+      if (!only.is_array() || only.empty()) r.fail(place + ".maps", "must be a non-empty array of map names");
+      for (const auto& name : only) {
+        if (!name.is_string() || !names.count(name.get<std::string>())) {
+          r.fail(place + ".maps", "must name maps of this suite, got " + name.dump());
+        }
+        sp.only_maps.push_back(name.get<std::string>());
+      }
+    }
+    sp.max_queries = static_cast<int>(r.number(p, "queries", place, 0, 1, 100000));
     sp.settings = p;
     (void)entry->make(sp, s.file, place);  // checks the settings now
     s.planners.push_back(std::move(sp));

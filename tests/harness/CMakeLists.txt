@@ -6,3 +6,4 @@ mvnplan_add_test(NAME harness_test SOURCES harness_test.cpp LIBS mvnplan::harnes
 mvnplan_add_test(NAME harness_smoke_test SOURCES smoke_test.cpp LIBS mvnplan::harness PkgConfig::SQLITE3_TEST
                  LABELS harness)
 add_dependencies(harness_smoke_test mvnplan)
+mvnplan_add_test(NAME harness_robust_test SOURCES robust_adapter_test.cpp LIBS mvnplan::harness LABELS harness)

@@ -1,10 +1,12 @@
 // The smoke suite (harness/suites/smoke.json) through the program, as CI runs it: every planner
-// has rows, the MVN paths pass the exact check, the result files are complete, shards merge into
-// the same records, the report is written, bad input exits 2 with one line.
+// has rows, the MVN paths pass the exact check, the robust one carries its relocalisations and
+// claim, the result files are complete, shards merge into the same records, the report is
+// written, bad input exits 2 with one line.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -57,7 +59,7 @@ TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
   mvnplan::harness::read_results(whole_, meta, records);
   EXPECT_EQ(records.size(), meta.tasks);
   std::set<std::string> planners;
-  int mvn_solved = 0;
+  int mvn_solved = 0, robust_runs = 0;
   for (const auto& r : records) {
     planners.insert(r.planner);
     EXPECT_NE(r.status, "error") << r.planner << ": " << r.detail;
@@ -70,6 +72,26 @@ TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
       EXPECT_GE(r.mc_rate, 0);
       EXPECT_EQ(r.cusps, 0);
     }
+    if (r.kind == "mvn-robust") {
+      // One query (the suite's "maps" and "queries"): solved, exact, with its relocalisations
+      // and claim in the record, measured by the Monte Carlo that honours them.
+      ++robust_runs;
+      EXPECT_EQ(r.map, "apartment");
+      EXPECT_EQ(r.query, 0);
+      EXPECT_EQ(r.status, "solved") << r.detail;
+      EXPECT_TRUE(r.valid_exact);
+      EXPECT_TRUE(r.success);
+      ASSERT_TRUE(r.robust);
+      ASSERT_GE(r.relocalize.size(), 2u);
+      EXPECT_EQ(r.relocalize.front(), 0);
+      EXPECT_LT(r.relocalize.back(), r.poses);
+      EXPECT_GT(r.claimed_probability, 0);
+      EXPECT_LE(r.claimed_probability, r.requested_probability);
+      EXPECT_GT(r.certificate_runs, 0u);
+      EXPECT_EQ(r.mc_runs, meta.mc_runs);
+      EXPECT_TRUE(std::isfinite(r.plain_length_m));
+      EXPECT_GE(r.length_m, r.plain_length_m - 1e-6);
+    }
     if (r.success && !r.reference) {
       // No path is shorter than the grid lower bound of its query where the bound is proven.
       for (const auto& b : records) {
@@ -81,6 +103,7 @@ TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
   }
   EXPECT_EQ(planners.size(), meta.planners.size());
   EXPECT_GE(mvn_solved, 2);
+  EXPECT_EQ(robust_runs, 1);
 }
 
 TEST_F(Smoke, ResultFilesAreComplete) {

@@ -67,6 +67,16 @@ void measure_clearance(const ClearanceIndex& index, const std::vector<geometry::
                                                           const validation::NoiseModel& noise, uint64_t runs,
                                                           uint64_t seed);
 
+/// The Monte Carlo rate of a returned path, as the harness records it: CONTRACT paths through
+/// validation::simulate, which re-draws the pose error from initial_sigma at the `relocalize`
+/// indices (CONTRACT.md, as `mvnplan simulate`); curve samples through simulate_curve (they
+/// have no relocalisations: a non-empty `relocalize` is std::invalid_argument).
+[[nodiscard]] validation::MonteCarloReport path_monte_carlo(const validation::ExactWorld& world,
+                                                            const std::vector<geometry::Pose>& poses,
+                                                            const std::vector<int>& relocalize, bool contract,
+                                                            const validation::NoiseModel& noise, uint64_t runs,
+                                                            uint64_t seed);
+
 /// The noise model of a robot (its odometry).
 [[nodiscard]] validation::NoiseModel noise_of(const geometry::Robot& robot);
 

@@ -15,6 +15,7 @@
 #include "mvnplan/baselines/baselines.hpp"
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/harness/results.hpp"
 #include "mvnplan/harness/suite.hpp"
 #include "mvnplan/planners/cache.hpp"
 
@@ -56,6 +57,21 @@ class MapContext {
   double model_ms_ = 0;
 };
 
+/// What a robust planner (paper section 8.3) reports besides its path: its claim and how it
+/// changed the plain path (the harness records it next to the Monte Carlo rate it measures).
+struct RobustOutcome {
+  double requested_probability = kNaN;
+  double claimed_probability = kNaN;  ///< the requested one when certified, else the certified lower bound
+  bool certified = false;
+  int relocalisations_added = 0;  ///< relocalisation points besides start and goal
+  int intermediate_points = 0;    ///< Case 1/2/3 intermediate points (section 8.3)
+  int waypoints_added = 0;        ///< poses beyond the plain (step 1) path's
+  int drive_splits = 0, replans = 0, risk_nodes = 0, rounds = 0, unresolved_tracks = 0;
+  uint64_t certificate_runs = 0, certificate_successes = 0;
+  double plain_time_s = kNaN, plain_length_m = kNaN;  ///< step 1 (plan_mvn) inside the robust call
+  double certificate_s = kNaN;
+};
+
 /// What one planner run returns to the harness.
 struct RunOutcome {
   /// "solved", "no_path", "invalid_start", "invalid_goal", "approximate", "timeout", "crashed",
@@ -64,6 +80,10 @@ struct RunOutcome {
   std::string detail;
   /// The path: CONTRACT poses when contract_path, else dense samples along curves.
   std::vector<geometry::Pose> poses;
+  /// CONTRACT `relocalize`: pose indices where the pose error returns to initial_sigma (the
+  /// Monte Carlo honours them); empty for planners that do not relocalise.
+  std::vector<int> relocalize;
+  std::optional<RobustOutcome> robust;
   bool contract_path = true;
   /// For non-CONTRACT paths, the planner's own exact post-check (baselines::valid_exact).
   bool valid_exact_claimed = false;
@@ -92,6 +112,8 @@ struct PlannerTraits {
   bool deterministic = false;  ///< same inputs, same path: one run per query is enough
   bool reference = false;      ///< not a path (the lower bound): left out of best-length and success
   bool uses_model = false;     ///< needs the MVN model (MapContext::model)
+  /// Isolated runs: the child is killed after this many seconds (0: the suite's time limit + 6 s).
+  double timeout_s = 0;
 };
 
 class BenchPlanner {

@@ -46,6 +46,17 @@ struct RunRecord {
   double memory_mib = kNaN;  ///< peak resident memory added by the run
   double cost = kNaN;
   std::vector<std::pair<double, double>> progress;  ///< (s, best cost)
+  /// CONTRACT `relocalize` of the path (robust planners; the Monte Carlo honoured it).
+  std::vector<int> relocalize;
+  /// Robust planners (paper section 8.3): the claim, whether it was certified, what was added to
+  /// the plain path, and step 1's time and length inside the robust call.
+  bool robust = false;
+  double requested_probability = kNaN, claimed_probability = kNaN;
+  bool certified = false;
+  int relocalisations_added = 0, intermediate_points = 0, waypoints_added = 0, drive_splits = 0, replans = 0,
+      risk_nodes = 0, certificate_rounds = 0, unresolved_tracks = 0;
+  uint64_t certificate_runs = 0, certificate_successes = 0;
+  double plain_time_s = kNaN, plain_length_m = kNaN, certificate_s = kNaN;
 };
 
 [[nodiscard]] nlohmann::json to_json(const RunRecord& r);

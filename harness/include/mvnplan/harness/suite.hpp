@@ -41,6 +41,15 @@ struct SuitePlanner {
   std::string id;
   std::string planner;
   nlohmann::json settings = nlohmann::json::object();
+  /// "maps": run only on these maps (by name; empty: every map); "queries": only the first N
+  /// queries of each map (0: all). For planners too slow for the whole suite.
+  std::vector<std::string> only_maps;
+  int max_queries = 0;
+  [[nodiscard]] bool runs_on(const std::string& map, size_t query) const {
+    bool map_ok = only_maps.empty();
+    for (const auto& m : only_maps) map_ok = map_ok || m == map;
+    return map_ok && (max_queries <= 0 || query < static_cast<size_t>(max_queries));
+  }
 };
 
 struct Suite {
