@@ -395,6 +395,23 @@ std::string robust_section(const Data& d) {
   if (robust_ids.empty()) return "";
   const bool have_mvn = std::find(d.planners.begin(), d.planners.end(), "mvn") != d.planners.end();
   std::ostringstream s;
+  // The certificate's seeds (robust/src/planner.cpp: seed + 7919 k per look, a fresh confirmation
+  // at seed + 1000003 + 7919 k): a suite Monte Carlo seed among them replays certificate runs.
+  for (const auto& p : d.meta.planners) {
+    if (p.at("kind") != "mvn-robust") continue;
+    uint64_t seed = 1;
+    for (const auto& kv : p.at("settings")) {
+      if (kv[0] == "seed") seed = static_cast<uint64_t>(std::stod(kv[1].get<std::string>()));
+    }
+    for (uint64_t k = 0; k < 5; ++k) {
+      if (d.meta.mc_seed == seed + 7919 * k || d.meta.mc_seed == seed + 1000003 + 7919 * k) {
+        s << "**Warning**: the Monte Carlo seed " << d.meta.mc_seed << " is one of " << p.at("id").get<std::string>()
+          << "'s certificate seeds, so its measured rates replay certificate runs and are not independent of "
+             "its claim.\n\n";
+        k = 5;
+      }
+    }
+  }
   s << "Per robust run: its query time against the plain `mvn` run of the same query (the target: within\n"
        "3x), the probability it claims (certified by its own Monte Carlo, fixed seed) against the harness's\n"
        "Monte Carlo (the suite's runs and seed, relocalising where the path says: `relocalize`), the best\n"

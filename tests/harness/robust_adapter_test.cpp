@@ -1,16 +1,20 @@
 // The mvn-robust registry entry (paper section 8.3 through the harness): a solved path joins the
 // query, passes the exact check and carries its relocalisations and claim; the harness's Monte
-// Carlo honours the relocalisations; bad settings name the suite's place.
+// Carlo honours the relocalisations; bad settings name the suite's place; the report shows the
+// claim beside the measured rate and warns when the Monte Carlo seed replays the certificate.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/harness/metrics.hpp"
 #include "mvnplan/harness/registry.hpp"
+#include "mvnplan/harness/report.hpp"
+#include "mvnplan/harness/results.hpp"
 #include "mvnplan/harness/suite.hpp"
 #include "mvnplan/validation/exact.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
@@ -173,6 +177,55 @@ TEST(RobustAdapterSettings, PlannerMapsAndQueriesRestrictTheTasks) {
   EXPECT_THROW((void)harness::load_suite(write({{"id", "r"}, {"planner", "mvn-robust"}, {"queries", 0}})),
                geometry::InputError);
   fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+// A results folder with one robust run, its Monte Carlo seeded by `mc_seed`.
+std::string robust_report(uint64_t mc_seed) {
+  const fs::path dir = fs::temp_directory_path() / ("mvnplan-robust-report-" + std::to_string(::getpid()) + "-" +
+                                                     std::to_string(mc_seed));
+  harness::RunMeta meta;
+  meta.suite_name = "s";
+  meta.mc_runs = 100;
+  meta.mc_seed = mc_seed;
+  meta.tasks = 1;
+  meta.planners = json::array({{{"id", "mvn-robust"}, {"kind", "mvn-robust"},
+                                {"settings", json::array({json::array({"probability", "0.9"})})}, {"reference", false}}});
+  meta.maps = json::array({{{"name", "m"}, {"file", "m.json"}, {"robot", "r"}, {"robot_file", "r.json"}, {"cell_size", 1.0},
+                            {"resolution", 0.05}, {"side", 64},
+                            {"angles", 64}, {"world_ms", 1.0},
+                            {"queries", json::array({{{"label", "q"}, {"start", {0, 0, 0}}, {"goal", {1, 0, 0}}}})}}});
+  harness::RunRecord r;
+  r.map = "m";
+  r.planner = r.kind = "mvn-robust";
+  r.status = "solved";
+  r.success = r.valid_exact = r.robust = r.certified = true;
+  r.time_first_s = r.time_final_s = r.time_total_s = 0.5;
+  r.length_m = 1;
+  r.relocalize = {0, 1};
+  r.requested_probability = r.claimed_probability = 0.9;
+  r.mc_runs = 100, r.mc_successes = 95, r.mc_rate = 0.95, r.mc_lo = 0.89, r.mc_hi = 0.98;
+  harness::write_results(dir / "data", meta, {r});
+  harness::write_report({.results = dir / "data", .out_dir = dir / "report", .performance_md = {}, .command = {}});
+  std::ifstream in(dir / "report" / "README.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::remove_all(dir);
+  return text.str();
+}
+
+TEST(RobustReport, ShowsTheClaimAndWarnsWhenTheSeedReplaysTheCertificate) {
+  const std::string independent = robust_report(2000003);
+  EXPECT_NE(independent.find("## The robust planner"), std::string::npos);
+  EXPECT_NE(independent.find("| 0.900 | yes |"), std::string::npos);
+  EXPECT_NE(independent.find("0.95 [0.89, 0.98]"), std::string::npos);
+  EXPECT_EQ(independent.find("**Warning**"), std::string::npos);
+  EXPECT_NE(robust_report(1).find("**Warning**"), std::string::npos);           // the first look's seed
+  EXPECT_NE(robust_report(1 + 7919).find("**Warning**"), std::string::npos);    // the second look's
+  EXPECT_NE(robust_report(1000004).find("**Warning**"), std::string::npos);     // the fresh confirmation's
 }
 
 }  // namespace
