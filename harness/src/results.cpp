@@ -490,8 +490,10 @@ std::string ompl_log(const RunMeta& meta, const std::vector<RunRecord>& records)
   return all.str();
 }
 
-void write_sqlite(const fs::path& file, const RunMeta& meta, const std::vector<RunRecord>& records) {
+void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector<RunRecord>& records) {
+  // Written under a temporary name and renamed at the end, like every other output file.
   std::error_code ec;
+  const fs::path file = target.string() + ".tmp" + std::to_string(::getpid());
   fs::remove(file, ec);
   sqlite3* db = nullptr;
   if (sqlite3_open(file.string().c_str(), &db) != SQLITE_OK) {
@@ -618,6 +620,11 @@ void write_sqlite(const fs::path& file, const RunMeta& meta, const std::vector<R
     throw;
   }
   sqlite3_close(db);
+  fs::rename(file, target, ec);
+  if (ec) {
+    fs::remove(file, ec);
+    throw geometry::InputError(target.string(), "file", "cannot be written (rename failed)");
+  }
 }
 
 void write_results(const fs::path& dir, const RunMeta& meta, std::vector<RunRecord> records) {
