@@ -63,10 +63,16 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   const std::string temp = (dir / name).string();
   if (temp.size() + 1 > g_temp_name.size()) fail(path, "cannot be written: the path is too long");
 
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) fail(path, std::string("cannot be written: ") + std::strerror(errno));
+  // Registered before the file exists, so that a signal arriving just after open() finds it
+  // (unlinking a name not created yet is harmless: O_EXCL makes the name ours alone).
   std::memcpy(g_temp_name.data(), temp.c_str(), temp.size() + 1);
   g_temp_active = true;
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    const int saved = errno;
+    g_temp_active = false;
+    fail(path, std::string("cannot be written: ") + std::strerror(saved));
+  }
   const auto abandon = [&](const std::string& problem) {
     const int saved = errno;
     ::close(fd);
