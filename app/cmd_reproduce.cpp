@@ -216,7 +216,7 @@ void section_planning(std::ostream& md) {
   row("mvn with the turn-point layer, jumps and smoothing (defaults)", planners::plan_mvn(cache, s, g));
   md << "\nModel build " << fmt(model_ms, 0) << " ms, " << built.model.codes.size()
      << " codes. The ordering of the turn counts is the paper's claim; the accelerations (docs/planners.md)\n"
-        "are ours. Planner comparisons with OMPL on the shared maps: docs/results/README.md.\n\n";
+        "are ours. Planner comparisons with OMPL on the public maps: docs/results/README.md.\n\n";
 }
 
 // Times against the PC-486. The paper names no clock rate; a 486DX2-66 of 1995 runs about 50

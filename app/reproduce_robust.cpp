@@ -234,7 +234,7 @@ std::string reproduce_robust_section() {
         "  --goal 10.5,4.5,90deg --planner mvn-robust --probability 0.9 --out robust.json --svg robust.svg\n"
         "build/app/mvnplan simulate --map data/apartment.json --robot data/wheelchair.json --path plain.json --runs 2000\n"
         "build/app/mvnplan simulate --map data/apartment.json --robot data/wheelchair.json --path robust.json --runs 2000\n"
-        "/usr/bin/python3 ../shared/tools/verify_path.py --map data/apartment.json --robot data/wheelchair.json \\\n"
+        "tools/check_path.py --map data/apartment.json --robot data/wheelchair.json \\\n"
         "  --path robust.json --mc 2000\n"
         "```\n\n";
   md << track_oracle();

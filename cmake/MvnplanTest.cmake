@@ -12,7 +12,8 @@ function(mvnplan_add_test)
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main mvnplan_warnings)
   target_compile_definitions(${ARG_NAME} PRIVATE
     MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MVNPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    MVNPLAN_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps"
+    MVNPLAN_CHECKER="${PROJECT_SOURCE_DIR}/tools/check_path.py"
     MVNPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   # A test that loops forever fails after 10 minutes instead of hanging the suite.
   set(properties TIMEOUT 600)

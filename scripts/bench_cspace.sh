@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Configuration-space benchmarks (docs/performance.md, "Configuration space"): build time,
-# memory, codes against octree leaves on the shared maps, scaling with the grid side and the
+# memory, codes against octree leaves on the public maps of data/maps, scaling with the grid side and the
 # sector count, and the exact oracle on every map the loaders read. Prints Markdown.
 #   bash scripts/bench_cspace.sh [--quick]   (after scripts/setup.sh has built build/)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${MVNPLAN_BUILD:-$root/build}/app/mvnplan"
-maps="$root/../shared/maps"
+maps="$root/data/maps"
 robot="$root/data/wheelchair.json"
 quick="${1:-}"
 
@@ -18,7 +18,7 @@ row() {  # label, then mvnplan cspace arguments
 header="| map | side | m/cell | sectors | codes | tree nodes | octree leaves | leaves/codes | free % | build ms | peak MiB |"
 rule="| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 
-echo "### Shared maps (64 sectors, wheelchair)"
+echo "### Public maps (64 sectors, wheelchair)"
 echo
 echo "$header"; echo "$rule"
 row "apartment (shipped)" --map "$root/data/apartment.json"

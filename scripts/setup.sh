@@ -27,9 +27,11 @@ if ((${#missing[@]})); then
   "${sudo_cmd[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+echo "setup: packages ready at $(date -u +%H:%M:%S), ${SECONDS} s since start" >&2
 
 werror=OFF
 [ "${CI:-}" = "true" ] && werror=ON
 cmake -S "$MVNPLAN_ROOT" -B "$MVNPLAN_BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DMVNPLAN_WERROR="${MVNPLAN_WERROR:-$werror}" ${MVNPLAN_CMAKE_ARGS:-} >/dev/null
 cmake --build "$MVNPLAN_BUILD" --parallel "$(nproc)" ${MVNPLAN_TARGETS:+--target $MVNPLAN_TARGETS}
+echo "setup: build done at $(date -u +%H:%M:%S), ${SECONDS} s since start" >&2

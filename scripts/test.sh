@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Set up, build, and run the whole test suite (CTest over every GoogleTest binary).
+# First it checks that no file of the repository points outside it (scripts/check_standalone.sh).
 # With CI=true it then also (docs/errors.md "Sanitizers and fuzzing"):
 #  - configures build-sanitize/ with AddressSanitizer + UndefinedBehaviorSanitizer
 #    (MVNPLAN_SANITIZE=ON, no benchmarks), builds it and runs the same suite there;
@@ -7,6 +8,8 @@
 #    tests/corpus/fuzz/ and fuzzes each parser for MVNPLAN_FUZZ_SECONDS (default 15) s.
 # MVNPLAN_SANITIZE_RUN=0 or MVNPLAN_FUZZ_RUN=0 skips a stage; =1 runs it outside CI too.
 set -euo pipefail
+# The clone is the whole project: no file may refer to a folder beside the repository.
+bash "$(dirname "${BASH_SOURCE[0]}")/check_standalone.sh"
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 ci="${CI:-}"
 sanitize="${MVNPLAN_SANITIZE_RUN:-$([ "$ci" = "true" ] && echo 1 || echo 0)}"

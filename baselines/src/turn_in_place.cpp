@@ -15,7 +15,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 // A turn this close to a half turn may be read as going either way round by another wrap
-// function (validation::check_path, verify_path.py): such a turn is checked both ways.
+// function (validation::check_path, tools/check_path.py): such a turn is checked both ways.
 constexpr double kNearHalfTurn = 1e-6;
 
 bool turn_free(const FootprintChecker& checker, double x, double y, double theta, double turn) {

@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
 const std::string kData = MVNPLAN_SOURCE_DIR "/data";
-const std::string kShared = MVNPLAN_SHARED_DIR;
+const std::string kChecker = MVNPLAN_CHECKER;  // the project's independent checker (tools/)
 
 struct Outcome {
   int status = -1;
@@ -115,7 +115,7 @@ TEST(Cli, DumpedBoxesAreFreeForTheIndependentChecker) {
     nlohmann::json path = {{"format", "mvnplan-path/1"}, {"status", "solved"}, {"poses", {{x, y, t}, {x, y, t + dt}}}};
     const fs::path p = temp_dir() / "probe.json";
     write(p, path.dump());
-    const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+    const std::string cmd = kChecker + " --map " + kData + "/apartment.json --robot " + kData +
                             "/wheelchair.json --path " + p.string() + " > " + (temp_dir() / "verify.txt").string();
     const int raw = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(raw));
@@ -234,7 +234,7 @@ TEST(Cli, ValidateAgreesWithTheIndependentChecker) {
     const Outcome ours = run("validate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
                              p.string());
     ASSERT_TRUE(ours.status == 0 || ours.status == 1) << ours.err;
-    const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+    const std::string cmd = kChecker + " --map " + kData + "/apartment.json --robot " + kData +
                             "/wheelchair.json --path " + p.string() + " > " + (temp_dir() / "verify.txt").string();
     const int raw = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(raw));
@@ -288,7 +288,7 @@ TEST(Cli, PlanWritesAPathBothCheckersAccept) {
     const Outcome ours = run("validate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
                              out.string());
     EXPECT_EQ(ours.status, 0) << ours.out;
-    const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+    const std::string cmd = kChecker + " --map " + kData + "/apartment.json --robot " + kData +
                             "/wheelchair.json --path " + out.string() +
                             " --start 1.5,3.5,0 --goal 3.5,7.0,3.141592653589793 --goal-tol 1e-6 > " +
                             (temp_dir() / "verify.txt").string();
@@ -404,7 +404,7 @@ TEST(Cli, GeneratedFlatsArePlannedAndBothCheckersAccept) {
       const Outcome ours = run("validate --map " + map.string() + " --robot " + kData + "/wheelchair.json --path " +
                                out.string());
       EXPECT_EQ(ours.status, 0) << ours.out;
-      const std::string cmd = kShared + "/tools/verify_path.py --map " + map.string() + " --robot " + kData +
+      const std::string cmd = kChecker + " --map " + map.string() + " --robot " + kData +
                               "/wheelchair.json --path " + out.string() + " --start " + start + " --goal " + goal +
                               " --goal-tol 1e-5 > " + (temp_dir() / "verify.txt").string();
       const int raw = std::system(cmd.c_str());
@@ -429,7 +429,7 @@ TEST(Cli, SimulateAgreesWithTheIndependentMonteCarlo) {
                            p.string() + " --runs 1000 --seed 3");
   ASSERT_EQ(ours.status, 0) << ours.err;
   const auto j = nlohmann::json::parse(ours.out);
-  const std::string cmd = kShared + "/tools/verify_path.py --map " + kData + "/apartment.json --robot " + kData +
+  const std::string cmd = kChecker + " --map " + kData + "/apartment.json --robot " + kData +
                           "/wheelchair.json --path " + p.string() + " --mc 400 --seed 5 > " +
                           (temp_dir() / "verify_mc.txt").string();
   const int raw = std::system(cmd.c_str());

@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
 const std::string kData = MVNPLAN_SOURCE_DIR "/data";
-const std::string kShared = MVNPLAN_SHARED_DIR;
+const std::string kMaps = MVNPLAN_MAPS_DIR;
 
 fs::path temp_dir() {
   static const fs::path dir = [] {
@@ -81,7 +81,7 @@ std::vector<Query> queries() {
       {kData + "/apartment.json", kData + "/wheelchair.json", "1.5,3.5,0", "3.5,7,180deg", "--angles 32"},
       {kData + "/apartment.json", kData + "/wheelchair.json", "1.5,3.5,0", "10,2,90deg", "--angles 16 --shortcut"},
   };
-  const std::string depot = kShared + "/maps/nav2/depot.yaml";
+  const std::string depot = kMaps + "/nav2/depot.yaml";
   if (fs::exists(depot)) q.push_back({depot, kData + "/wheelchair.json", "", "", ""});
   return q;
 }

@@ -1,5 +1,5 @@
 // The OMPL baselines on the apartment with the wheelchair: paths pass the exact checker and the
-// independent one (verify_path.py), the lower bound holds, runs are reproducible and isolated.
+// independent one (tools/check_path.py), the lower bound holds, runs are reproducible and isolated.
 // Fixed seeds, short time limits.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -122,7 +122,7 @@ TEST_F(Apartment, TurnInPlaceRRTConnectPassesBothCheckers) {
     // The independent checker (Shapely), on the CONTRACT.md path file.
     const fs::path file = temp_file(std::string(q.name) + ".json");
     std::ofstream(file) << contract_path_json(r);
-    const std::string cmd = std::string(MVNPLAN_SHARED_DIR) + "/tools/verify_path.py --map " + kMap +
+    const std::string cmd = std::string(MVNPLAN_CHECKER) + " --map " + kMap +
                             " --robot " + kRobot + " --path " + file.string() + " --start " +
                             pose_arg(q.start) + " --goal " + pose_arg(q.goal) + " > " + file.string() +
                             ".out 2>&1";

@@ -1,4 +1,4 @@
-# mvnplan::geometry: loaders on the shared maps, ROS/MovingAI semantics, malformed input
+# mvnplan::geometry: loaders on the public maps (data/maps/), ROS/MovingAI semantics, malformed input
 # (CGAL-free binary), and differential tests against brute-force exact CGAL checks.
 mvnplan_add_test(NAME geometry_io_test
   SOURCES loaders_test.cpp malformed_test.cpp model_test.cpp test_util.hpp

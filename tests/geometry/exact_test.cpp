@@ -449,7 +449,7 @@ TEST(geometry_exact, RasterizeSharedMapsAtOtherResolutions) {
   // 0.08 / 0.05 = 1.6 / 1 = 8/5 exactly in decimal (0.05 * 1.6 in double is not 0.08).
   for (const auto& [name, r] :
        {std::pair{"nav2/depot.yaml", 0.08}, std::pair{"movingai/8room_000.map", 1.6}}) {
-    const Map map = Map::load(test::shared_map(name));
+    const Map map = Map::load(test::public_map(name));
     const GridSpec spec = choose_grid(map, r);
     const auto t0 = std::chrono::steady_clock::now();
     const BlockedGrid g = rasterize(map, spec);

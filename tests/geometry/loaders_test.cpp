@@ -1,4 +1,4 @@
-// Loaders on the shared maps (checked against independent reads of the raw files) and the
+// Loaders on the public maps (data/maps/) (checked against independent reads of the raw files) and the
 // ROS / MovingAI / polygon-map semantics on small files the tests write.
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 namespace mvnplan::geometry {
 namespace {
 
-using test::shared_map;
+using test::public_map;
 using test::TempDir;
 
 // ---- Independent readers of the raw files ------------------------------------------------
@@ -71,8 +71,8 @@ class geometry_nav2 : public ::testing::TestWithParam<Nav2Case> {};
 
 TEST_P(geometry_nav2, MatchesIndependentReadOfThePgm) {
   const Nav2Case c = GetParam();
-  const Map map = Map::load(shared_map(std::string("nav2/") + c.name + ".yaml"));
-  const RawPgm raw = read_raw_pgm(shared_map(std::string("nav2/") + c.name + ".pgm"));
+  const Map map = Map::load(public_map(std::string("nav2/") + c.name + ".yaml"));
+  const RawPgm raw = read_raw_pgm(public_map(std::string("nav2/") + c.name + ".pgm"));
   ASSERT_NE(map.raster(), nullptr);
   const Raster& r = *map.raster();
   EXPECT_EQ(map.name(), c.name);
@@ -107,7 +107,7 @@ TEST_P(geometry_nav2, MatchesIndependentReadOfThePgm) {
   EXPECT_LT(map.obstacles().size(), blocked);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedMaps, geometry_nav2,
+INSTANTIATE_TEST_SUITE_P(PublicMaps, geometry_nav2,
                          ::testing::Values(Nav2Case{"depot", 0.25, 0.0, 0.0},
                                            Nav2Case{"tb3_sandbox", 0.196, -10.0, -10.0},
                                            Nav2Case{"map_circular", 0.196, -10.0, -10.0},
@@ -119,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(SharedMaps, geometry_nav2,
 class geometry_movingai : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(geometry_movingai, MatchesIndependentReadOfTheMap) {
-  const auto path = shared_map(GetParam());
+  const auto path = public_map(GetParam());
   const RawMovingAi raw = read_raw_movingai(path);
   for (const double s : {1.0, 0.5}) {
     const Map map = Map::load(path, {.cell_size = s});
@@ -147,7 +147,7 @@ TEST_P(geometry_movingai, MatchesIndependentReadOfTheMap) {
 
 TEST_P(geometry_movingai, CrlfFileReadsTheSame) {
   TempDir dir;
-  std::string text = test::read_bytes(shared_map(GetParam()));
+  std::string text = test::read_bytes(public_map(GetParam()));
   std::string crlf;
   for (const char c : text) {
     if (c == '\n')
@@ -155,13 +155,13 @@ TEST_P(geometry_movingai, CrlfFileReadsTheSame) {
     else
       crlf += c;
   }
-  const Map a = Map::load(shared_map(GetParam()));
+  const Map a = Map::load(public_map(GetParam()));
   const Map b = Map::load(dir.write("crlf.map", crlf));
   EXPECT_EQ(a.raster()->blocked, b.raster()->blocked);
 }
 
 TEST_P(geometry_movingai, ScenarioPointsFollowTheContract) {
-  const auto map_path = shared_map(GetParam());
+  const auto map_path = public_map(GetParam());
   const auto scen_path = std::filesystem::path(map_path.string() + ".scen");
   for (const double s : {1.0, 0.25}) {
     const Map map = Map::load(map_path, {.cell_size = s});
@@ -204,7 +204,7 @@ TEST_P(geometry_movingai, ScenarioPointsFollowTheContract) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedMaps, geometry_movingai,
+INSTANTIATE_TEST_SUITE_P(PublicMaps, geometry_movingai,
                          ::testing::Values("movingai/arena2.map", "movingai/8room_000.map",
                                            "bench-mr/moving_ai_scenarios/Berlin_0_256.map",
                                            "bench-mr/moving_ai_scenarios/Denver_1_256.map"),

@@ -16,7 +16,7 @@
 namespace mvnplan::geometry {
 namespace {
 
-using test::shared_map;
+using test::public_map;
 using test::TempDir;
 constexpr double kPi = std::numbers::pi;
 
@@ -115,9 +115,9 @@ TEST(geometry_grid, ChoosesOriginResolutionAndPowerOfTwoSide) {
   EXPECT_EQ(choose_grid(poly, 0.6).log2_side, 5);    // 17 cells
   EXPECT_EQ(choose_grid(poly, 100.0).log2_side, 0);
   EXPECT_EQ(choose_grid(poly, 0.1).log2_side, 7);  // 10 / 0.1 = 100 exactly (decimal)
-  const Map depot = Map::load(shared_map("nav2/depot.yaml"));
+  const Map depot = Map::load(public_map("nav2/depot.yaml"));
   EXPECT_EQ(choose_grid(depot), (GridSpec{0, 0, 0.05, 10}));  // 604 x 307 -> 1024
-  const Map arena = Map::load(shared_map("movingai/arena2.map"), {.cell_size = 0.5});
+  const Map arena = Map::load(public_map("movingai/arena2.map"), {.cell_size = 0.5});
   EXPECT_EQ(choose_grid(arena), (GridSpec{0, 0, 0.5, 9}));  // 281 x 209 -> 512
   EXPECT_EQ(choose_grid(arena, 0.25).log2_side, 10);
   EXPECT_THROW((void)choose_grid(arena, 0.25, 9), InputError);
@@ -128,7 +128,7 @@ TEST(geometry_grid, ChoosesOriginResolutionAndPowerOfTwoSide) {
 class geometry_native_raster : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(geometry_native_raster, IsExactlyTheBlockedCells) {
-  const Map map = Map::load(shared_map(GetParam()));
+  const Map map = Map::load(public_map(GetParam()));
   const Raster& r = *map.raster();
   const GridSpec spec = choose_grid(map);
   const auto t0 = std::chrono::steady_clock::now();
@@ -159,7 +159,7 @@ TEST_P(geometry_native_raster, IsExactlyTheBlockedCells) {
   EXPECT_LT(ms, 1000.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedMaps, geometry_native_raster,
+INSTANTIATE_TEST_SUITE_P(PublicMaps, geometry_native_raster,
                          ::testing::Values("nav2/depot.yaml", "nav2/tb3_sandbox.yaml",
                                            "nav2/map_circular.yaml", "nav2/smoothers_world.yaml",
                                            "movingai/arena2.map", "movingai/8room_000.map",

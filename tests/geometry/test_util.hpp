@@ -1,4 +1,4 @@
-// Helpers shared by the geometry tests: temporary files, the shared maps, error checks.
+// Helpers shared by the geometry tests: temporary files, the public maps, error checks.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -16,9 +16,9 @@
 
 namespace mvnplan::geometry::test {
 
-/// A path under /work/shared/maps (never copied into the project).
-inline std::filesystem::path shared_map(const std::string& relative) {
-  return std::filesystem::path(MVNPLAN_SHARED_DIR "/maps") / relative;
+/// A public map shipped with the project, under data/maps/ (data/maps/MANIFEST.md).
+inline std::filesystem::path public_map(const std::string& relative) {
+  return std::filesystem::path(MVNPLAN_MAPS_DIR) / relative;
 }
 
 /// A fresh directory per test, removed at the end.

@@ -45,13 +45,20 @@ int run(const std::string& args, std::string* err = nullptr) {
 
 class Smoke : public ::testing::Test {
  protected:
+  // The suite runs once for all the tests; a failed run fails each of them (an assertion in
+  // SetUpTestSuite itself would only mark them skipped).
   static void SetUpTestSuite() {
     whole_ = temp_dir() / "whole";
-    ASSERT_EQ(run("bench --suite " + kSuite + " --out " + whole_.string() + " --jobs 2"), 0);
+    whole_status_ = run("bench --suite " + kSuite + " --out " + whole_.string() + " --jobs 2", &whole_err_);
   }
+  void SetUp() override { ASSERT_EQ(whole_status_, 0) << "mvnplan bench on the smoke suite: " << whole_err_; }
   static fs::path whole_;
+  static int whole_status_;
+  static std::string whole_err_;
 };
 fs::path Smoke::whole_;
+int Smoke::whole_status_ = -1;
+std::string Smoke::whole_err_;
 
 TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
   mvnplan::harness::RunMeta meta;

@@ -8,6 +8,6 @@ target_link_libraries(planners_perf PRIVATE mvnplan::planners mvnplan::cspace_ge
                       GTest::gtest mvnplan_warnings)
 target_compile_definitions(planners_perf PRIVATE
   MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MVNPLAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  MVNPLAN_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps")
 mvnplan_add_test(NAME planners_refine_test SOURCES refine_test.cpp
                  LIBS mvnplan::planners_refine mvnplan::validation mvnplan::geometry LABELS planners)

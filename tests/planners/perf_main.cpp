@@ -1,5 +1,5 @@
 // planners_perf: query time, expanded nodes, rotations and length of mvn and mvn-holonomic on
-// a generated 512 x 512 rooms map and on the shared maps (issue 7, item 11; docs/planners.md
+// a generated 512 x 512 rooms map and on the public maps (data/maps/) (issue 7, item 11; docs/planners.md
 // "Measurements"). Not a test: built on demand (`--target planners_perf`).
 //
 // Usage: planners_perf [--suite NAME[,NAME...]] [--queries N] [--seed S] [--planners LIST]
@@ -129,7 +129,7 @@ Scene from_map(const std::string& name, const std::string& what, const std::stri
 }
 
 Scene scenario_scene(const std::string& name, const std::string& map_file, int queries, double cell, double res) {
-  const std::string dir = std::string(MVNPLAN_SHARED_DIR) + "/maps/movingai/";
+  const std::string dir = std::string(MVNPLAN_MAPS_DIR) + "/movingai/";
   char what[200];
   std::snprintf(what, sizeof what, "MovingAI %s, cell size %.2f m, grid %.2f m", map_file.c_str(), cell, res);
   Scene sc = from_map(name, what, dir + map_file, res, cell);
@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> notes;
   for (const std::string& suite : suites) {
     Scene sc;
-    const std::string nav2 = std::string(MVNPLAN_SHARED_DIR) + "/maps/nav2/";
+    const std::string nav2 = std::string(MVNPLAN_MAPS_DIR) + "/nav2/";
     if (suite == "rooms512") {
       sc = rooms512(queries, seed);
     } else if (suite == "apartment") {

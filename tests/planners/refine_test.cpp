@@ -30,7 +30,7 @@ using geometry::Vec2;
 using Polygon = std::vector<Vec2>;
 
 const std::string kData = std::string(MVNPLAN_SOURCE_DIR) + "/data";
-const std::string kShared = MVNPLAN_SHARED_DIR;
+const std::string kChecker = MVNPLAN_CHECKER;  // the project's independent checker (tools/)
 
 Polygon rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
@@ -94,7 +94,7 @@ bool independent_check(const geometry::Map& map, const std::vector<planners::Pos
     }
     p << "]}\n";
   }
-  const std::string cmd = kShared + "/tools/verify_path.py --map " + map_file.string() + " --robot " + kData +
+  const std::string cmd = kChecker + " --map " + map_file.string() + " --robot " + kData +
                           "/wheelchair.json --path " + path_file.string() + " > " + report.string() + " 2>&1";
   const int raw = std::system(cmd.c_str());
   output = slurp(report);

@@ -77,12 +77,12 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::string shared = MVNPLAN_SHARED_DIR "/maps/";
+  const std::string maps = MVNPLAN_MAPS_DIR "/";
   const std::vector<MapSpec> specs{
-      {"tb3", shared + "nav2/tb3_sandbox.yaml", "0.3 x 0.3 m robot (P at its centre)", 1.0, std::nullopt, true},
-      {"depot", shared + "nav2/depot.yaml", "wheelchair", 1.0, std::nullopt, false},
-      {"8room", shared + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
-      {"arena2", shared + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
+      {"tb3", maps + "nav2/tb3_sandbox.yaml", "0.3 x 0.3 m robot (P at its centre)", 1.0, std::nullopt, true},
+      {"depot", maps + "nav2/depot.yaml", "wheelchair", 1.0, std::nullopt, false},
+      {"8room", maps + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
+      {"arena2", maps + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
   std::printf("| map | robot | queries | robust solved | certified | plain ms (median) | robust ms (median) | "
               "ratio (median) | step 2 ms | certificate ms | plain MC | robust MC | claim holds | waypoints added | "
               "relocalisations | intermediate | risk | length overhead |\n");

@@ -1,6 +1,6 @@
 // `mvnplan plan --planner mvn-robust` end to end: the file carries `uncertainty` and
 // `relocalize` (CONTRACT.md), `mvnplan validate` accepts the path, `mvnplan simulate` (2000 runs)
-// and the independent checker (`verify_path.py --mc`, fewer runs: it is slow) do not put the
+// and the independent checker (`tools/check_path.py --mc`, fewer runs: it is slower) do not put the
 // success below the claim; bad input exits 2 with one line.
 #include <gtest/gtest.h>
 
@@ -71,7 +71,7 @@ TEST(RobustCli, PlanValidateSimulateVerify) {
 
   // The independent checker (Shapely), 300 runs: a claim above the truth would show.
   if (std::system("/usr/bin/python3 -c 'import shapely, numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no shapely";
-  const Outcome verify = run("/usr/bin/python3 " MVNPLAN_SHARED_DIR "/tools/verify_path.py" + common + " --path " + path +
+  const Outcome verify = run("/usr/bin/python3 " MVNPLAN_CHECKER + common + " --path " + path +
                          " --mc 300 --seed 5");
   EXPECT_EQ(verify.status, 0) << verify.out;
   const auto v = json_tail(verify.out);
@@ -98,7 +98,7 @@ TEST(RobustCli, MoreQueriesBothCheckers) {
     ASSERT_EQ(simulate.status, 0) << simulate.out;
     EXPECT_TRUE(json_tail(simulate.out)["holds"].get<bool>()) << q[0] << " -> " << q[1] << ": " << simulate.out;
     if (!shapely) continue;
-    const Outcome verify = run("/usr/bin/python3 " MVNPLAN_SHARED_DIR "/tools/verify_path.py" + common + " --path " +
+    const Outcome verify = run("/usr/bin/python3 " MVNPLAN_CHECKER + common + " --path " +
                                path + " --start " + q[0] + " --goal " + q[1]);
     EXPECT_EQ(verify.status, 0) << q[0] << " -> " << q[1] << ": " << verify.out;
   }
