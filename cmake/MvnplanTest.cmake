@@ -20,5 +20,7 @@ function(mvnplan_add_test)
   if(ARG_LABELS)
     list(APPEND properties LABELS ${ARG_LABELS})
   endif()
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  # NO_PRETTY_VALUES: a parametrised test is named by its name generator (PublicMaps/
+  # geometry_nav2.MatchesIndependentReadOfThePgm/depot), not by a dump of its parameter.
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES NO_PRETTY_TYPES PROPERTIES ${properties})
 endfunction()

@@ -15,8 +15,36 @@ ci="${CI:-}"
 sanitize="${MVNPLAN_SANITIZE_RUN:-$([ "$ci" = "true" ] && echo 1 || echo 0)}"
 fuzz="${MVNPLAN_FUZZ_RUN:-$([ "$ci" = "true" ] && echo 1 || echo 0)}"
 stamp() { echo "test.sh: $1 at $(date -u +%H:%M:%S), ${SECONDS} s since start" >&2; }
+# Each suite's CTest summary is kept and repeated at the end, so the counts stay the last lines.
+summaries="$(mktemp)"
+trap 'rm -f "$summaries"' EXIT
+run_suite() {  # label, build folder, ctest arguments...
+  local label="$1" dir="$2" log
+  shift 2
+  log="$(mktemp)"
+  local rc=0
+  (cd "$dir" && ctest --output-on-failure --parallel "$(nproc)" "$@") 2>&1 | tee "$log" || rc=$?
+  local line skipped
+  line="$(grep -E '^[0-9]+% tests passed' "$log" | tail -n 1)"
+  skipped="$(grep -cE '^[[:space:]]+[0-9]+ - .*\(Skipped\)' "$log" || true)"
+  echo "$label: ${line:-no CTest summary (exit $rc)}${skipped:+, $skipped skipped}" >>"$summaries"
+  rm -f "$log"
+  return "$rc"
+}
+recap() {  # every suite's line, then one closing line over all of them
+  local passed=0 failed=0 skipped=0 f t k l
+  while IFS= read -r l; do
+    if [[ "$l" =~ ([0-9]+)\ tests\ failed\ out\ of\ ([0-9]+)(,\ ([0-9]+)\ skipped)? ]]; then
+      f="${BASH_REMATCH[1]}" t="${BASH_REMATCH[2]}" k="${BASH_REMATCH[4]:-0}"
+      failed=$((failed + f)) skipped=$((skipped + k)) passed=$((passed + t - f - k))
+    fi
+  done <"$summaries"
+  echo "test.sh: summary"
+  cat "$summaries"
+  echo "tests: $passed passed, $failed failed, $skipped skipped"
+}
 
-(cd "$MVNPLAN_BUILD" && ctest --output-on-failure --parallel "$(nproc)" "$@")
+run_suite "Release suite" "$MVNPLAN_BUILD" "$@" || { recap; exit 1; }
 stamp "Release suite done"
 
 if [ "$sanitize" = "1" ]; then
@@ -40,11 +68,13 @@ if [ "$sanitize" = "1" ]; then
   # give OMPL's planners wall-clock budgets (0.2 to 2 s) and expect exact solutions within
   # them; at the sanitizers' 2-5x slowdown they return "approximate" instead. OMPL itself
   # is not instrumented; the project code they call is covered by the other baselines tests.
-  (cd "$san_build" && ctest --output-on-failure --parallel "$(nproc)" -E '^Apartment\.' "$@")
+  run_suite "Sanitizer suite" "$san_build" -E '^Apartment\.' "$@" || { recap; exit 1; }
   stamp "sanitizer suite done"
 fi
 
 if [ "$fuzz" = "1" ]; then
-  bash "$MVNPLAN_ROOT/scripts/fuzz.sh" "${MVNPLAN_FUZZ_SECONDS:-15}"
+  bash "$MVNPLAN_ROOT/scripts/fuzz.sh" "${MVNPLAN_FUZZ_SECONDS:-15}" || { echo "Fuzzing: a target found a problem" >>"$summaries"; recap; exit 1; }
+  echo "Fuzzing: no target found anything" >>"$summaries"
   stamp "fuzzing done"
 fi
+recap
