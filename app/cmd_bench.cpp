@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/harness/report.hpp"
+#include "mvnplan/harness/verify.hpp"
 #include "mvnplan/harness/runner.hpp"
 #include "mvnplan/harness/suite.hpp"
 
@@ -24,7 +25,8 @@ struct BenchVerbs {
   std::vector<std::string> parts;
   std::string merge_out;
   bool allow_partial = false;
-  std::string results, report_out = "docs/results", performance, command;
+  std::string results, report_out = "docs/results", performance, command, checker;
+  bool verify = false;
 };
 
 BenchVerbs& verbs() {
@@ -68,6 +70,9 @@ void register_bench(CLI::App& cli) {
   v.report->add_option("--out", v.report_out, "report folder")->capture_default_str();
   v.report->add_option("--performance", v.performance, "docs/performance.md to update (its generated section)");
   v.report->add_option("--command", v.command, "the command line that produced the results (stated in the report)");
+  v.report->add_flag("--verify", v.verify,
+                     "run every path of the results through the independent checker and report disagreements");
+  v.report->add_option("--checker", v.checker, "the independent checker (default: tools/check_path.py of this source tree)");
 }
 
 std::optional<int> run_bench_if_selected() {
@@ -92,7 +97,8 @@ std::optional<int> run_bench_if_selected() {
   }
   if (v.report && v.report->parsed()) {
     harness::write_report({.results = v.results, .out_dir = v.report_out, .performance_md = v.performance,
-                           .command = v.command});
+                           .command = v.command, .verify = v.verify,
+                           .checker = v.checker.empty() ? harness::default_checker() : std::filesystem::path(v.checker)});
     std::printf("mvnplan bench-report: %s\n", v.report_out.c_str());
     return 0;
   }

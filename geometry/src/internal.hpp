@@ -40,15 +40,21 @@ Map load_json_map(const std::filesystem::path& path);
 Map load_ros_map(const std::filesystem::path& path);
 Map load_movingai_map(const std::filesystem::path& path, double cell_size);
 
-/// An image as gray levels: value v of pixel (col, row), row 0 at the top, 0 <= v <= maxval.
+/// An image as gray levels at the file's full precision: value v of pixel (col, row), row 0 at
+/// the top, 0 <= v <= maxval; the brightness is v / maxval. A colour pixel's v is R + G + B
+/// (maxval three times the channel's), so v / maxval is map_server's mean of the channels.
+/// `alpha` (0 transparent .. alpha_max opaque) is there when the image has an alpha channel
+/// or a tRNS chunk, else empty.
 struct GrayImage {
   int width = 0;
   int height = 0;
   int maxval = 255;
-  std::vector<uint16_t> pixels;  // row-major, row 0 first
+  std::vector<uint32_t> pixels;  // row-major, row 0 first
+  int alpha_max = 0;
+  std::vector<uint16_t> alpha;
 };
-/// PGM (P5 binary, P2 ASCII; maxval up to 65535) or PNG (libpng; colour is averaged over
-/// R, G, B as map_server does, alpha ignored, 16-bit scaled to 8-bit), chosen by magic bytes.
+/// PGM (P5 binary, P2 ASCII; maxval up to 65535) or PNG (libpng; 1, 2, 4, 8 or 16 bits, gray,
+/// gray + alpha, palette, RGB, RGBA; 16 bits kept), chosen by magic bytes.
 GrayImage read_gray_image(const std::filesystem::path& path, const std::string& source);
 GrayImage parse_pgm(const std::string& bytes, const std::string& source);
 

@@ -27,6 +27,8 @@ struct PngState {
   png_uint_32 width;
   png_uint_32 height;
   int channels;
+  int bit_depth;
+  int color_type;
   std::size_t rowbytes;
 };
 
@@ -51,13 +53,14 @@ bool png_read_header(png_structp png, png_infop info, PngState& state) {
   if (setjmp(png_jmpbuf(png))) return false;
   png_set_user_limits(png, static_cast<png_uint_32>(kMaxImageSide), static_cast<png_uint_32>(kMaxImageSide));
   png_read_info(png, info);
-  png_set_expand(png);
-  png_set_scale_16(png);
+  png_set_expand(png);  // palette -> RGB, gray below 8 bits -> 8, tRNS -> alpha; 16 bits stay 16
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
   state.width = png_get_image_width(png, info);
   state.height = png_get_image_height(png, info);
   state.channels = png_get_channels(png, info);
+  state.bit_depth = png_get_bit_depth(png, info);
+  state.color_type = png_get_color_type(png, info);
   state.rowbytes = png_get_rowbytes(png, info);
   return true;
 }
@@ -89,8 +92,9 @@ GrayImage parse_png(const std::string& bytes, const std::string& source) {
 
   if (!png_read_header(png, info, state)) throw InputError(source, "PNG header", state.message);
   check_grid_size(source, "PNG header", state.width, state.height);
-  if (state.channels < 1 || state.channels > 4 ||
-      state.rowbytes != state.width * static_cast<std::size_t>(state.channels)) {
+  const std::size_t bytes_per_sample = state.bit_depth == 16 ? 2 : 1;
+  if (state.channels < 1 || state.channels > 4 || (state.bit_depth != 8 && state.bit_depth != 16) ||
+      state.rowbytes != state.width * static_cast<std::size_t>(state.channels) * bytes_per_sample) {
     throw InputError(source, "PNG header", "unsupported pixel layout");
   }
   std::vector<unsigned char> data(state.rowbytes * state.height);
@@ -101,14 +105,26 @@ GrayImage parse_png(const std::string& bytes, const std::string& source) {
   GrayImage img;
   img.width = static_cast<int>(state.width);
   img.height = static_cast<int>(state.height);
-  const bool colour = state.channels >= 3;
-  // map_server averages the colour channels; we keep the sum, so maxval is 3*255.
-  img.maxval = colour ? 3 * 255 : 255;
-  img.pixels.resize(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+  const bool colour = (state.color_type & PNG_COLOR_MASK_COLOR) != 0;
+  const bool has_alpha = (state.color_type & PNG_COLOR_MASK_ALPHA) != 0;
+  const int sample_max = state.bit_depth == 16 ? 65535 : 255;
+  // map_server averages R, G and B (a gray pixel is R = G = B); we keep the sum at full
+  // precision, so maxval is three times the channel's.
+  img.maxval = 3 * sample_max;
+  const std::size_t count = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
+  img.pixels.resize(count);
+  if (has_alpha) {
+    img.alpha_max = sample_max;
+    img.alpha.resize(count);
+  }
   const auto ch = static_cast<std::size_t>(state.channels);
-  for (std::size_t k = 0; k < img.pixels.size(); ++k) {
-    const unsigned char* p = data.data() + k * ch;
-    img.pixels[k] = colour ? static_cast<uint16_t>(p[0] + p[1] + p[2]) : p[0];
+  const auto sample = [&](std::size_t k, std::size_t c) -> uint32_t {
+    const unsigned char* p = data.data() + (k * ch + c) * bytes_per_sample;
+    return bytes_per_sample == 2 ? (uint32_t{p[0]} << 8U) | p[1] : p[0];  // PNG samples are big-endian
+  };
+  for (std::size_t k = 0; k < count; ++k) {
+    img.pixels[k] = colour ? sample(k, 0) + sample(k, 1) + sample(k, 2) : 3 * sample(k, 0);
+    if (has_alpha) img.alpha[k] = static_cast<uint16_t>(sample(k, ch - 1));
   }
   return img;
 }
@@ -233,7 +249,7 @@ GrayImage parse_pgm(const std::string& bytes, const std::string& source) {
         throw InputError(source, "pixel " + std::to_string(k),
                          "value " + std::to_string(v) + " exceeds maxval " + std::to_string(img.maxval));
       }
-      img.pixels[k] = static_cast<uint16_t>(v);
+      img.pixels[k] = v;
     }
   } else {
     img.pixels.reserve(count);
@@ -248,7 +264,7 @@ GrayImage parse_pgm(const std::string& bytes, const std::string& source) {
         throw InputError(source, "pixel " + std::to_string(k),
                          "expected a value in [0, " + std::to_string(img.maxval) + "]");
       }
-      img.pixels.push_back(static_cast<uint16_t>(v));
+      img.pixels.push_back(static_cast<uint32_t>(v));
     }
   }
   return img;
@@ -311,6 +327,7 @@ Map load_ros_map(const std::filesystem::path& path) {
   const double occupied_thresh = yaml_fraction(root, "occupied_thresh", src);
   const double free_thresh = yaml_fraction(root, "free_thresh", src);
   (void)occupied_thresh;  // occupied and unknown both block, so only free_thresh decides
+  bool scale_mode = false;  // map_server's default mode is trinary
   if (const YAML::Node mode = root["mode"]; mode.IsDefined() && !mode.IsNull()) {
     const std::string m = mode.IsScalar() ? mode.Scalar() : std::string();
     if (m == "raw") {
@@ -319,6 +336,7 @@ Map load_ros_map(const std::filesystem::path& path) {
     if (m != "trinary" && m != "scale") {
       throw InputError(src, key_place("mode"), "expected trinary or scale, got " + yaml_kind(mode));
     }
+    scale_mode = m == "scale";
   }
 
   std::filesystem::path image_path(image_node.Scalar());
@@ -331,15 +349,25 @@ Map load_ros_map(const std::filesystem::path& path) {
   raster.resolution = resolution;
   raster.origin = {ox, oy};
   raster.blocked.resize(img.pixels.size());
-  const double maxval = img.maxval;
+  // As map_server (nav2_map_server loadMapFromFile): the brightness is the mean of R, G and B,
+  // and in trinary mode of the alpha channel too; occupancy p = 1 - brightness (brightness when
+  // negate); free only when p < free_thresh. In scale mode a pixel that is not fully opaque
+  // is unknown. Occupied, unknown and (scale) in-between pixels all block.
   const auto w = static_cast<std::size_t>(img.width);
   const auto h = static_cast<std::size_t>(img.height);
+  const bool alpha = !img.alpha.empty();
   for (std::size_t row = 0; row < h; ++row) {
     const std::size_t j = h - 1 - row;  // image row 0 is the top of the map
     for (std::size_t i = 0; i < w; ++i) {
-      const double v = img.pixels[row * w + i];
+      const std::size_t k = row * w + i;
+      double v = img.pixels[k], maxval = img.maxval;
+      if (alpha && !scale_mode) {
+        v += img.alpha[k];
+        maxval += img.alpha_max;
+      }
       const double p = negate ? v / maxval : (maxval - v) / maxval;
-      raster.blocked[j * w + i] = p < free_thresh ? 0 : 1;
+      const bool transparent = alpha && scale_mode && img.alpha[k] != img.alpha_max;
+      raster.blocked[j * w + i] = !transparent && p < free_thresh ? 0 : 1;
     }
   }
   return build_grid_map(src, path.stem().string(), std::move(raster));

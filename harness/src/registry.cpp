@@ -9,6 +9,7 @@
 #include "mvnplan/baselines/lower_bound.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/planners/planners.hpp"
+#include "mvnplan/planners/refine.hpp"
 #include "mvnplan/robust/planner.hpp"
 
 namespace mvnplan::harness {
@@ -40,6 +41,18 @@ void reject_unknown_keys(const SuitePlanner& config, const std::vector<std::stri
   }
 }
 
+/// The harness's status word of a planner outcome.
+const char* status_word(planners::PlanStatus status) {
+  switch (status) {
+    case planners::PlanStatus::Solved: return "solved";
+    case planners::PlanStatus::NoPath: return "no_path";
+    case planners::PlanStatus::StartInvalid: return "invalid_start";
+    case planners::PlanStatus::GoalInvalid: return "invalid_goal";
+    case planners::PlanStatus::Timeout: return "timeout";
+  }
+  return "error";
+}
+
 // ---- mvn, mvn-holonomic (paper 7.2-7.4 and 7.1) ----
 
 template <class Options>
@@ -47,7 +60,30 @@ class MvnFamily final : public BenchPlanner {
  public:
   MvnFamily(planners::PlannerKind kind, const SuitePlanner& config, const std::string& file, const std::string& place)
       : kind_(kind) {
-    reject_unknown_keys(config, {"params"}, file, place);
+    const bool mvn = kind == planners::PlannerKind::Mvn;
+    reject_unknown_keys(config, mvn ? std::vector<std::string>{"params", "refine", "time_limit_s"}
+                                    : std::vector<std::string>{"params", "time_limit_s"},
+                        file, place);
+    const json& j = config.settings;
+    if (j.contains("time_limit_s")) {
+      const json& v = j.at("time_limit_s");
+      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
+        throw geometry::InputError(file, place + ".time_limit_s", "must be a number of seconds in (0, 86400]");
+      }
+      time_limit_s_ = v.get<double>();
+      settings_.emplace_back("time_limit_s", format_number(*time_limit_s_));
+    }
+    if (mvn) {
+      // As `mvnplan plan --refine L` (default 2): local refinement near tight spots.
+      if (j.contains("refine")) {
+        const json& v = j.at("refine");
+        if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() > 4) {
+          throw geometry::InputError(file, place + ".refine", "must be an integer level in 0:4 (0: off)");
+        }
+        refine_levels_ = v.get<int>();
+      }
+      settings_.emplace_back("refine", std::to_string(refine_levels_));
+    }
     if (!config.settings.contains("params")) return;
     const json& params = config.settings.at("params");
     if (!params.is_object()) throw geometry::InputError(file, place + ".params", "must be an object of numbers");
@@ -68,27 +104,34 @@ class MvnFamily final : public BenchPlanner {
     return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
   }
   [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
-  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings&) const override {
+  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const override {
     RunOutcome out;
     const planners::ModelCache& cache = context.cache();
     out.model_ms = context.model_ms();
     const planners::Pose s{query.start.x, query.start.y, query.start.theta};
     const planners::Pose g{query.goal.x, query.goal.y, query.goal.theta};
+    Options options = options_;
+    // The suite's time limit (as every planner's), or the configuration's own.
+    options.limits.stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
     const auto t0 = Clock::now();
     planners::PlanResult result;
+    std::string refinement;
     if constexpr (std::is_same_v<Options, planners::MvnOptions>) {
-      result = planners::plan_mvn(cache, s, g, options_);
+      if (refine_levels_ > 0) {
+        const planners::RefinedPlan refined =
+            planners::plan_refined(context.map(), context.robot(), context.model(), context.model_options(), cache, s, g,
+                                   options, {.levels = refine_levels_});
+        result = refined.result;
+        refinement = refined.message;
+      } else {
+        result = planners::plan_mvn(cache, s, g, options);
+      }
     } else {
-      result = planners::plan_holonomic(cache, s, g, options_);
+      result = planners::plan_holonomic(cache, s, g, options);
     }
     out.time_total_s = seconds_since(t0);
-    switch (result.status) {
-      case planners::PlanStatus::Solved: out.status = "solved"; break;
-      case planners::PlanStatus::NoPath: out.status = "no_path"; break;
-      case planners::PlanStatus::StartInvalid: out.status = "invalid_start"; break;
-      case planners::PlanStatus::GoalInvalid: out.status = "invalid_goal"; break;
-    }
-    out.detail = result.message.empty() ? result.stats.method : result.message;
+    out.status = status_word(result.status);
+    out.detail = !refinement.empty() ? refinement : result.message.empty() ? result.stats.method : result.message;
     for (const auto& p : result.poses) out.poses.push_back({p.x, p.y, p.theta});
     if (result.solved()) {
       out.time_first_s = out.time_final_s = out.time_total_s;
@@ -101,6 +144,8 @@ class MvnFamily final : public BenchPlanner {
  private:
   planners::PlannerKind kind_;
   Options options_{};
+  int refine_levels_ = 2;
+  std::optional<double> time_limit_s_;
   std::vector<std::pair<std::string, std::string>> settings_;
 };
 
@@ -142,7 +187,8 @@ class RobustPlanner final : public BenchPlanner {
   }
   [[nodiscard]] PlannerTraits traits() const override {
     // Isolated with its own timeout: the certificate's cost grows with the route's length.
-    return {.isolate = true, .deterministic = true, .reference = false, .uses_model = true, .timeout_s = timeout_s_};
+    // timeout_s is the planner's own time limit; the child is killed only 10 s after it.
+    return {.isolate = true, .deterministic = true, .reference = false, .uses_model = true, .timeout_s = timeout_s_ + 10};
   }
   [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
   [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings&) const override {
@@ -155,19 +201,17 @@ class RobustPlanner final : public BenchPlanner {
     options.noise.sigma_drift = odometry.sigma_drift;
     options.noise.sigma_rot = odometry.sigma_rot;
     options.noise.initial_sigma = odometry.initial_sigma;
+    options.mvn.limits.stop = planners::StopCondition::after_seconds(timeout_s_);
     const auto t0 = Clock::now();
     const robust::RobustResult r =
         robust::plan_robust(cache, context.world().exact(), {query.start.x, query.start.y, query.start.theta},
                             {query.goal.x, query.goal.y, query.goal.theta}, options);
     out.time_total_s = seconds_since(t0);
     // As `mvnplan plan`: a claim below 0.001 is no claim.
-    const bool solved = r.solved() && r.claimed_probability >= 0.001;
-    switch (r.status) {
-      case planners::PlanStatus::Solved: out.status = solved ? "solved" : "no_path"; break;
-      case planners::PlanStatus::NoPath: out.status = "no_path"; break;
-      case planners::PlanStatus::StartInvalid: out.status = "invalid_start"; break;
-      case planners::PlanStatus::GoalInvalid: out.status = "invalid_goal"; break;
-    }
+    const bool timed_out = r.status == planners::PlanStatus::Timeout;
+    const bool solved = (r.solved() || timed_out) && r.claimed_probability >= 0.001 && !r.poses.empty();
+    out.status = status_word(r.status);
+    if (r.solved() && !solved) out.status = "no_path";
     out.detail = r.message.empty() ? (r.certified ? "certified" : "not certified") : r.message;
     RobustOutcome info;
     info.requested_probability = options.probability;
@@ -414,8 +458,7 @@ MapContext::~MapContext() = default;
 const cspace::BuiltModel& MapContext::model() {
   if (!built_) {
     const auto t0 = Clock::now();
-    built_ = std::make_unique<cspace::BuiltModel>(cspace::build_model(
-        map_, robot_, cspace::ModelOptions{.sectors = spec_.angles, .resolution = spec_.resolution}));
+    built_ = std::make_unique<cspace::BuiltModel>(cspace::build_model(map_, robot_, model_options()));
     cache_ = std::make_unique<planners::ModelCache>(built_->model, built_->frame);
     model_ms_ = seconds_since(t0) * 1000;
   }

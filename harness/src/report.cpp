@@ -13,6 +13,7 @@
 
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/harness/results.hpp"
+#include "mvnplan/harness/verify.hpp"
 
 namespace mvnplan::harness {
 namespace {
@@ -502,6 +503,14 @@ std::string header(const Data& d, const ReportOptions& o) {
   return s.str();
 }
 
+/// "yes" only when a reference (bound) planner ran on the map and its bound applies there.
+std::string bound_proven(const Data& d, const std::string& map, bool applies) {
+  bool ran = false;
+  for (const auto& r : d.records) ran = ran || (r.map == map && r.reference && r.success);
+  if (!ran) return "no bound planner ran";
+  return applies ? "yes" : "no";
+}
+
 std::string maps_table(const Data& d) {
   std::ostringstream s;
   s << "| map | file | robot | grid side | m/cell | sectors | queries | world build ms | MVN model + cache ms | "
@@ -515,7 +524,7 @@ std::string maps_table(const Data& d) {
     s << "| " << name << " | `" << fs::path(m.at("file").get<std::string>()).filename().string() << "` | "
       << m.at("robot").get<std::string>() << " | " << m.at("side") << " | " << m.at("resolution") << " | "
       << m.at("angles") << " | " << m.at("queries").size() << " | " << fmt(m.at("world_ms").get<double>(), "%.0f")
-      << " | " << fmt(model, "%.0f") << " | " << (m.value("lower_bound_applies", false) ? "yes" : "no") << " |\n";
+      << " | " << fmt(model, "%.0f") << " | " << bound_proven(d, name, m.value("lower_bound_applies", false)) << " |\n";
   }
   return s.str();
 }
@@ -569,7 +578,16 @@ void write_report(const ReportOptions& o) {
       }
       std::string who;
       for (const auto& p : d.planners) {
-        if (solved.count(p)) who += (who.empty() ? "" : ", ") + p;
+        if (!solved.count(p)) continue;
+        // The planner's first successful run of the query, linked to its path file.
+        std::string link;
+        for (const auto& r : d.records) {
+          if (r.map == map && r.query == static_cast<int>(q) && r.planner == p && r.success && link.empty()) {
+            const std::string file = path_file_name(r);
+            if (!file.empty()) link = fs::relative(o.results / file, o.out_dir).generic_string();
+          }
+        }
+        who += (who.empty() ? "" : ", ") + (link.empty() ? p : "[" + p + "](" + link + ")");
       }
       const auto b = d.best.find({map, static_cast<int>(q)});
       const auto lb = d.bound.find({map, static_cast<int>(q)});
@@ -577,6 +595,16 @@ void write_report(const ReportOptions& o) {
          << (b == d.best.end() ? "-" : fmt(b->second, "%.2f")) << " | "
          << (lb == d.bound.end() ? "-" : fmt(lb->second, "%.2f")) << " | " << (who.empty() ? "none" : who) << " |\n";
     }
+  }
+  md << "\n## Paths\n\nEvery run's path is kept in the results folder under `paths/MAP/PLANNER/qQUERY-rRUN.json` "
+        "(mvnplan-path/1, the file `mvnplan plan` writes; curve planners' paths as mvnplan-curve/1, densely "
+        "sampled); the planners in the table above link their first successful run. Any checker can read them, "
+        "for example `tools/check_path.py --map MAP --robot ROBOT --path FILE` (docs/checker.md).\n\n";
+  if (o.verify) {
+    const VerifySummary s = verify_results({.results = o.results, .checker = o.checker, .mc_runs = 0});
+    md << "### The independent check\n\n" << verify_markdown(s, o.checker.filename().string()) << "\n";
+    std::printf("bench-report --verify: %zu paths checked, %zu agree, %zu disagree\n", s.checked, s.agreed,
+                s.disagreements.size());
   }
   write_text(o.out_dir / "README.md", md.str());
 

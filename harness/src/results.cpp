@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -248,6 +249,10 @@ json to_json(const RunRecord& r) {
           {"cost", number(r.cost)},
           {"progress", progress}};
   if (!r.relocalize.empty()) j["relocalize"] = r.relocalize;
+  if (!r.path.empty()) {
+    j["path"] = r.path;
+    j["contract"] = r.contract_path;
+  }
   if (r.robust) {
     j["robust"] = {{"requested_probability", number(r.requested_probability)},
                    {"claimed_probability", number(r.claimed_probability)},
@@ -308,6 +313,8 @@ RunRecord record_from_json(const json& j) {
   r.memory_mib = read_number(j, "memory_mib");
   r.cost = read_number(j, "cost");
   if (j.contains("relocalize")) r.relocalize = j.at("relocalize").get<std::vector<int>>();
+  if (j.contains("path")) r.path = j.at("path").get<std::vector<std::array<double, 3>>>();
+  r.contract_path = j.value("contract", true);
   if (j.contains("robust")) {
     const json& b = j.at("robust");
     r.robust = true;
@@ -627,11 +634,90 @@ void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector
   }
 }
 
+namespace {
+std::string file_safe(const std::string& name) {
+  std::string s = name.empty() ? "_" : name;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
+  }
+  return s;
+}
+
+/// The robot's odometry block of each map (for the uncertainty of robust path files).
+std::map<std::string, json> odometry_by_map(const RunMeta& meta) {
+  std::map<std::string, json> out;
+  for (const auto& m : meta.maps) {
+    if (!m.is_object() || !m.contains("name") || !m.contains("robot_file")) continue;
+    std::ifstream in(m.at("robot_file").get<std::string>());
+    if (!in) continue;
+    try {
+      const json robot = json::parse(in);
+      if (robot.contains("odometry")) out[m.at("name").get<std::string>()] = robot.at("odometry");
+    } catch (const json::exception&) {
+      // The robot file changed since the run: its path files carry no noise model.
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::string path_file_name(const RunRecord& r) {
+  if (r.path.empty()) return {};
+  return "paths/" + file_safe(r.map) + "/" + file_safe(r.planner) + "/q" + std::to_string(r.query) + "-r" +
+         std::to_string(r.run) + ".json";
+}
+
+std::string path_file_text(const RunRecord& r, const json& noise) {
+  json doc = json::object();
+  doc["format"] = r.contract_path ? "mvnplan-path/1" : "mvnplan-curve/1";
+  doc["status"] = r.success || r.status == "solved" || r.status == "invalid" ? "solved" : "no_path";
+  doc["poses"] = r.path;
+  if (!r.relocalize.empty()) doc["relocalize"] = r.relocalize;
+  if (r.robust && std::isfinite(r.claimed_probability)) {
+    json u = {{"probability", r.claimed_probability}};
+    if (noise.is_object()) {
+      for (const char* key : {"sigma_d", "sigma_drift", "sigma_rot", "initial_sigma"}) {
+        if (noise.contains(key)) u[key] = noise.at(key);
+      }
+    }
+    doc["uncertainty"] = u;
+  }
+  doc["stats"] = {{"planner", r.kind},
+                  {"id", r.planner},
+                  {"map", r.map},
+                  {"query", r.query},
+                  {"query_label", r.query_label},
+                  {"run", r.run},
+                  {"seed", r.seed},
+                  {"bench_status", r.status},
+                  {"valid_exact", r.valid_exact},
+                  {"time_ms", number(r.time_total_s * 1000)},
+                  {"length_m", number(r.length_m)},
+                  {"rotations", r.rotations}};
+  if (!r.contract_path) {
+    doc["stats"]["motion"] = "curves sampled densely; not a CONTRACT path (no checker reads it as one)";
+  }
+  return doc.dump(1) + "\n";
+}
+
 void write_results(const fs::path& dir, const RunMeta& meta, std::vector<RunRecord> records) {
   std::sort(records.begin(), records.end(), [](const RunRecord& a, const RunRecord& b) { return a.task < b.task; });
   std::error_code ec;
   fs::create_directories(dir / "logs", ec);
   if (ec) throw geometry::InputError(dir.string(), "folder", "cannot be created: " + ec.message());
+  // Every run's path, as its own file (the same file `mvnplan plan` would write); the paths of
+  // an earlier run into the same folder go first.
+  fs::remove_all(dir / "paths", ec);
+  const auto noise = odometry_by_map(meta);
+  for (const auto& r : records) {
+    const std::string name = path_file_name(r);
+    if (name.empty()) continue;
+    const fs::path file = dir / name;
+    fs::create_directories(file.parent_path(), ec);
+    if (ec) throw geometry::InputError(file.parent_path().string(), "folder", "cannot be created: " + ec.message());
+    const auto it = noise.find(r.map);
+    write_atomically(file, path_file_text(r, it == noise.end() ? json() : it->second));
+  }
   std::string lines;
   for (const auto& r : records) lines += to_json(r).dump() + "\n";
   write_atomically(dir / "runs.jsonl", lines);

@@ -175,6 +175,7 @@ struct Worker {
   int to = -1, from = -1;  // pipes: tasks to the worker, records from it
   std::string buffer;
   std::optional<size_t> busy;  // task position being run
+  std::chrono::steady_clock::time_point given{};  // when it was handed the task
 };
 
 std::string describe_duration(double s) {
@@ -191,14 +192,35 @@ std::string describe_duration(double s) {
   return buf;
 }
 
+/// The progress line. Its estimate of the time left sums, over the runs not done yet, the mean
+/// time of the runs of the same planner done so far (planners differ by orders of magnitude),
+/// divided by the workers; a planner with no run done yet counts with the suite's time limit.
 class ProgressBar {
  public:
-  ProgressBar(size_t total, bool enabled)
-      : total_(total), enabled_(enabled), tty_(::isatty(2) != 0), every_(std::max<size_t>(1, total / 20)) {}
+  ProgressBar(const std::vector<size_t>& planner_of_task, size_t planners, int jobs, double time_limit_s, bool enabled)
+      : total_(planner_of_task.size()), enabled_(enabled), tty_(::isatty(2) != 0),
+        every_(std::max<size_t>(1, planner_of_task.size() / 20)), jobs_(std::max(1, jobs)),
+        time_limit_s_(time_limit_s), todo_(planners, 0), sum_s_(planners, 0.0), done_of_(planners, 0) {
+    for (size_t p : planner_of_task) ++todo_[p];
+  }
+  /// A run of planner `planner` finished after `seconds`.
+  void record(size_t planner, double seconds) {
+    if (planner >= todo_.size()) return;
+    if (todo_[planner] > 0) --todo_[planner];
+    if (std::isfinite(seconds) && seconds >= 0) {
+      sum_s_[planner] += seconds;
+      ++done_of_[planner];
+    }
+  }
   void update(size_t done, const std::string& last) {
     if (!enabled_) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double left = done ? elapsed / static_cast<double>(done) * static_cast<double>(total_ - done) : std::nan("");
+    double work_s = 0;
+    for (size_t p = 0; p < todo_.size(); ++p) {
+      const double mean = done_of_[p] ? sum_s_[p] / static_cast<double>(done_of_[p]) : time_limit_s_;
+      work_s += mean * static_cast<double>(todo_[p]);
+    }
+    const double left = done ? work_s / jobs_ : std::nan("");
     if (tty_) {
       constexpr int kWidth = 30;
       const int filled = total_ ? static_cast<int>(kWidth * done / total_) : kWidth;
@@ -219,6 +241,11 @@ class ProgressBar {
   size_t total_;
   bool enabled_, tty_;
   size_t every_;
+  int jobs_;
+  double time_limit_s_;
+  std::vector<size_t> todo_;
+  std::vector<double> sum_s_;
+  std::vector<size_t> done_of_;
   Clock::time_point start_ = Clock::now();
 };
 
@@ -323,6 +350,8 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
   rec.cost = outcome.cost;
   rec.poses = static_cast<int>(outcome.poses.size());
   rec.relocalize = outcome.relocalize;
+  rec.contract_path = outcome.contract_path;
+  for (const auto& p : outcome.poses) rec.path.push_back({p.x, p.y, p.theta});
   if (outcome.robust) {
     const RobustOutcome& r = *outcome.robust;
     rec.robust = true;
@@ -626,7 +655,9 @@ std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options
   std::vector<RunRecord> records;
   std::vector<Worker> workers;
   size_t next = 0, done = 0;
-  ProgressBar bar(plan.tasks.size(), options.progress);
+  std::vector<size_t> planner_of_task;
+  for (const auto& t : plan.tasks) planner_of_task.push_back(t.planner);
+  ProgressBar bar(planner_of_task, suite.planners.size(), jobs, suite.time_limit_s, options.progress);
   bar.update(0, "");
   const auto give = [&](Worker& w) {
     if (next >= plan.tasks.size()) {
@@ -634,6 +665,7 @@ std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options
       return;
     }
     w.busy = next;
+    w.given = Clock::now();
     write_text(w.to, std::to_string(next++) + "\n");
   };
   for (int i = 0; i < jobs && static_cast<size_t>(i) < plan.tasks.size(); ++i) {
@@ -658,6 +690,8 @@ std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options
           const size_t space = line.find(' ');
           records.push_back(record_from_json(json::parse(line.substr(space + 1))));
           ++done;
+          // The whole task's wall time (planning, checks, Monte Carlo) counts for the estimate.
+          if (w.busy) bar.record(plan.tasks[*w.busy].planner, std::chrono::duration<double>(Clock::now() - w.given).count());
           bar.update(done, records.back().map + " " + records.back().planner + " " + records.back().status);
           give(w);
         }
@@ -672,6 +706,7 @@ std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options
       if (w.busy) {
         records.push_back(placeholder(plan, plan.tasks[*w.busy], "crashed", "the worker process died"));
         ++done;
+        bar.record(plan.tasks[*w.busy].planner, std::chrono::duration<double>(Clock::now() - w.given).count());
         bar.update(done, "worker died");
       }
       std::vector<Worker> others;

@@ -206,6 +206,7 @@ struct Found {
   uint32_t vertex;
 };
 struct OutOfBudget {};
+struct OutOfTime {};
 
 class Heuristic : public boost::astar_heuristic<WindowGraph, double> {
  public:
@@ -227,6 +228,7 @@ class GoalVisitor : public boost::default_astar_visitor {
     const Node& n = graph_->node(v);
     if (engine_->meets_goal(n.code, n.image)) throw Found{v};
     if (stats_->expanded >= limits_.max_expansions) throw OutOfBudget{};
+    if ((stats_->expanded & 63) == 1 && limits_.stop.reached()) throw OutOfTime{};
   }
 
  private:
@@ -286,7 +288,7 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
   graph.node(0).g = 0;
   graph.node(0).f = 0;
   std::optional<uint32_t> found;
-  bool budget = false;
+  bool budget = false, timed_out = false;
   try {
     boost::astar_search_no_init_tree(graph, uint32_t{0}, Heuristic(graph, options.limits.heuristic_weight),
                                      GoalVisitor(engine, graph, options.limits, result.stats), ParentMap{&graph},
@@ -296,11 +298,15 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
     found = f.vertex;
   } catch (const OutOfBudget&) {
     budget = true;
+  } catch (const OutOfTime&) {
+    timed_out = true;
   }
   clock.lap("search");
   if (!found) {
-    result.status = PlanStatus::NoPath;
-    result.message = budget ? "no path found within max_expansions" : "no path: the search space is exhausted";
+    result.status = timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
+    result.message = timed_out ? "timeout: the time limit ended the search"
+                     : budget  ? "no path found within max_expansions"
+                               : "no path: the search space is exhausted";
     clock.total();
     return result;
   }

@@ -133,6 +133,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     to.rotation_weight = options.rotation_weight;
     to.turn_cost = options.turn_cost;
     to.heuristic_weight = options.limits.heuristic_weight;
+    to.stop = options.limits.stop;
     TurnLayerStats ts;
     auto stations = plan_turn_points(data, start, goal, to, field, ts);
     stats.turn_layer_expanded = ts.expanded;
@@ -254,6 +255,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   }
   // "C = {∅}; /* Initialize a Closed list C including no element */" (Node::closed)
   std::optional<uint32_t> success;
+  bool timed_out = false;
   std::vector<Candidate> children;
   // "WHILE O ≠ ∅ DO"
   while (!open.empty()) {
@@ -268,6 +270,10 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
       break;
     }
     if (stats.expanded >= options.limits.max_expansions) break;
+    if ((stats.expanded & 63) == 1 && options.limits.stop.reached()) {
+      timed_out = true;
+      break;
+    }
     // "ELSE { Put n in C;"
     nodes[n_id].closed = true;
     // "FOR Each neighbour n' of n DO": n' is the code the window n enters (nodes[n_id].code).
@@ -414,9 +420,10 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   clock.lap("search");
   // "Return(NO SOLUTION);"
   if (!success) {
-    result.status = PlanStatus::NoPath;
-    result.message = stats.expanded >= options.limits.max_expansions ? "no path found within max_expansions"
-                                                                     : "no path: the open list is exhausted";
+    result.status = timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
+    result.message = timed_out ? "timeout: the time limit ended the window search"
+                     : stats.expanded >= options.limits.max_expansions ? "no path found within max_expansions"
+                                                                       : "no path: the open list is exhausted";
     clock.total();
     return result;
   }

@@ -2,13 +2,17 @@
 #include "mvnplan/planners/refine.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <optional>
 #include <utility>
 
 #include "cache_data.hpp"
+#include "mvnplan/mvn/create.hpp"
+#include "mvnplan/mvn/setops.hpp"
 
 namespace mvnplan::planners {
 namespace {
@@ -20,10 +24,12 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// The footprint moved inward by `delta` along every edge (a convex polygon's inward offset),
-/// or nullopt when it would collapse. Used only for the guide model, which is optimistic.
+/// The footprint eroded by `delta`: the intersection of its edges' half-planes each moved
+/// inward by `delta` (short edges such as chamfers may vanish; the result stays convex), or
+/// nullopt when nothing is left. Used only for the guide model, which is optimistic.
 std::optional<std::vector<geometry::Vec2>> shrunk(const std::vector<geometry::Vec2>& poly, double delta) {
   const size_t n = poly.size();
+  if (n < 3) return std::nullopt;
   double area2 = 0;
   for (size_t k = 0; k < n; ++k) {
     const auto& a = poly[k];
@@ -31,34 +37,45 @@ std::optional<std::vector<geometry::Vec2>> shrunk(const std::vector<geometry::Ve
     area2 += a.x * b.y - b.x * a.y;
   }
   const double side = area2 > 0 ? 1.0 : -1.0;  // the interior is on the left of counter-clockwise edges
-  struct Line {
-    double nx, ny, c;  // n . p = c, n the unit inward normal
-  };
-  std::vector<Line> lines;
-  for (size_t k = 0; k < n; ++k) {
+  std::vector<geometry::Vec2> out = poly;
+  for (size_t k = 0; k < n && !out.empty(); ++k) {
     const auto& a = poly[k];
     const auto& b = poly[(k + 1) % n];
     const double dx = b.x - a.x, dy = b.y - a.y, len = std::hypot(dx, dy);
-    if (len <= 0) return std::nullopt;
-    const double nx = -side * dy / len, ny = side * dx / len;
-    lines.push_back({nx, ny, nx * a.x + ny * a.y + delta});
+    if (len <= 0) continue;
+    const double nx = -side * dy / len, ny = side * dx / len;  // unit inward normal
+    const double c = nx * a.x + ny * a.y + delta;               // keep n . p >= c
+    // Sutherland-Hodgman: clip `out` by the half-plane.
+    std::vector<geometry::Vec2> clipped;
+    for (size_t q = 0; q < out.size(); ++q) {
+      const auto& p0 = out[q];
+      const auto& p1 = out[(q + 1) % out.size()];
+      const double s0 = nx * p0.x + ny * p0.y - c, s1 = nx * p1.x + ny * p1.y - c;
+      if (s0 >= 0) clipped.push_back(p0);
+      if ((s0 >= 0) != (s1 >= 0)) {
+        const double t = s0 / (s0 - s1);
+        clipped.push_back({p0.x + t * (p1.x - p0.x), p0.y + t * (p1.y - p0.y)});
+      }
+    }
+    out = std::move(clipped);
   }
-  std::vector<geometry::Vec2> out;
-  for (size_t k = 0; k < n; ++k) {
-    const Line& l1 = lines[(k + n - 1) % n];
-    const Line& l2 = lines[k];
-    const double det = l1.nx * l2.ny - l1.ny * l2.nx;
-    if (std::abs(det) < 1e-12) return std::nullopt;
-    out.push_back({(l1.c * l2.ny - l1.ny * l2.c) / det, (l1.nx * l2.c - l1.c * l2.nx) / det});
+  // Points the clipping put (almost) on top of each other count once.
+  std::vector<geometry::Vec2> unique;
+  for (const auto& p : out) {
+    if (unique.empty() || std::hypot(p.x - unique.back().x, p.y - unique.back().y) > 1e-9) unique.push_back(p);
   }
-  // The offset keeps every edge's direction unless the polygon collapsed.
-  for (size_t k = 0; k < n; ++k) {
-    const auto& a0 = poly[k];
-    const auto& b0 = poly[(k + 1) % n];
-    const auto& a1 = out[k];
-    const auto& b1 = out[(k + 1) % n];
-    if ((b0.x - a0.x) * (b1.x - a1.x) + (b0.y - a0.y) * (b1.y - a1.y) <= 0) return std::nullopt;
+  while (unique.size() > 1 && std::hypot(unique.front().x - unique.back().x, unique.front().y - unique.back().y) <= 1e-9) {
+    unique.pop_back();
   }
+  out = std::move(unique);
+  if (out.size() < 3) return std::nullopt;
+  double left2 = 0;
+  for (size_t k = 0; k < out.size(); ++k) {
+    const auto& a = out[k];
+    const auto& b = out[(k + 1) % out.size()];
+    left2 += a.x * b.y - b.x * a.y;
+  }
+  if (std::abs(left2) < 1e-9) return std::nullopt;
   return out;
 }
 
@@ -117,12 +134,24 @@ class Refiner {
       out.result.stats.time_ms = ms_since(t0);
       return out;
     };
+    auto timed_out = [&](const std::string& why, const std::vector<std::string>& spots) {
+      out.result = base_answer;
+      out.result.status = PlanStatus::Timeout;
+      out.result.poses.clear();
+      out.message = "timeout: " + why + (spots.empty() ? std::string() : "; corridors closed at " + join(spots));
+      out.result.message = out.message;
+      out.result.stats.time_ms = ms_since(t0);
+      return out;
+    };
 
     // Step 1: a guide path in an optimistic model (the footprint shrunk by what the base
     // model's cells and sectors can cost: two cells, and a sector's sweep at the robot's reach).
     const double shrink = 2 * frame_.resolution + reach_m_ * std::sin(frame_.sector_width() / 2);
     std::optional<std::vector<geometry::Vec2>> small;
-    for (double d = shrink; d > frame_.resolution / 4 && !small; d /= 2) small = shrunk(robot_.footprint(), d);
+    for (double d = shrink; d > frame_.resolution / 4 && !small; d /= 2) {
+      small = shrunk(robot_.footprint(), d);
+      shrink_m_ = d;
+    }
     if (!small) return give_up("refinement: the footprint is too small to shrink for a guide path");
     std::optional<cspace::BuiltModel> optimistic;
     try {
@@ -131,17 +160,100 @@ class Refiner {
     } catch (const std::exception& e) {
       return give_up(std::string("refinement: no guide model: ") + e.what());
     }
-    const PlanResult guide = plan_mvn(optimistic->model, optimistic->frame, start, goal, window_options_);
-    if (!guide.solved()) return give_up("refinement: the optimistic guide model has no path either");
+    // Steps 2-4 along one guide path after another: when a tight spot of the guide is crossed
+    // by no window, that corridor is closed in the guide model (its reference points there are
+    // removed) and the next guide path takes another corridor, until one is crossed all along,
+    // the guide model has no path left, or a limit ends it.
+    cspace::Model guide_model = std::move(optimistic->model);
+    const cspace::GridFrame guide_frame = optimistic->frame;
+    std::vector<std::string> blocked_spots;
+    for (int attempt = 0;; ++attempt) {
+      if (window_options_.limits.stop.reached()) return timed_out("refinement: the time limit ended it", blocked_spots);
+      const ModelCache guide_cache(guide_model, guide_frame);
+      const PlanResult guide = plan_mvn(guide_cache, start, goal, window_options_);
+      ++out.guides;
+      if (guide.status == PlanStatus::Timeout) return timed_out("refinement: the time limit ended a guide search", blocked_spots);
+      if (!guide.solved()) {
+        if (attempt == 0) {
+          out.proven_no_path = true;
+          return give_up("no path: the optimistic model (the footprint shrunk by the model's cell and sector "
+                         "losses) has no path either");
+        }
+        return give_up("incomplete: the optimistic model has no corridor left; " + std::to_string(attempt) +
+                       " corridor(s) closed at tight spots no window crossed (at refinement level " +
+                       std::to_string(refine_.levels) + "): " + join(blocked_spots));
+      }
+      const auto samples = sample(guide.poses);
+      const auto stretches = tight_stretches(samples);
+      out.links = stretches.size();
+      if (stretches.empty()) return give_up("refinement: the base model holds the whole guide path, yet found no path");
+      if (static_cast<int>(stretches.size()) > refine_.max_links) {
+        return give_up("incomplete: " + std::to_string(stretches.size()) +
+                       " tight spots along the guide path, more than max_links");
+      }
+      std::optional<std::pair<size_t, size_t>> failed;
+      std::vector<Pose> path;
+      PlanStats total;
+      Pose at = start;
+      out.windows.clear();
+      for (const auto& [first, last] : stretches) {
+        bool crossed = false;
+        for (const double backoff : {2 * frame_.resolution, reach_m_}) {
+          for (int level = 1; level <= refine_.levels && !crossed; ++level) {
+            if (window_options_.limits.stop.reached()) return timed_out("refinement: the time limit ended it", blocked_spots);
+            crossed = cross(samples, first, last, backoff, level, at, path, total, out);
+          }
+          if (crossed) break;
+        }
+        if (!crossed) {
+          failed = std::pair{first, last};
+          break;
+        }
+      }
+      if (failed && window_options_.limits.stop.reached()) {
+        return timed_out("refinement: the time limit ended a window", blocked_spots);
+      }
+      if (!failed) {
+        const PlanResult last = plan_mvn(cache_, at, goal, options_);
+        if (last.status == PlanStatus::Timeout) return timed_out("refinement: the time limit ended the last piece", blocked_spots);
+        if (last.solved()) {
+          append_piece(path, last.poses);
+          add_counts(total, last.stats);
+          out.result = PlanResult{};
+          out.result.status = PlanStatus::Solved;
+          out.result.poses = std::move(path);
+          out.result.poses.front() = start;
+          out.result.poses.back() = goal;
+          out.result.stats = total;
+          out.result.stats.planner = "mvn";
+          out.result.stats.method = "refined";
+          measure_path(out.result.poses, out.result.stats);
+          out.result.stats.time_ms = ms_since(t0);
+          return out;
+        }
+        // The last window's exit does not join the goal: close the corridor at the last spot.
+        failed = stretches.back();
+      }
+      const Pose& spot = samples[failed->first].pose;
+      out.spots.push_back({spot.x, spot.y});
+      blocked_spots.push_back("(" + format_m(spot.x) + ", " + format_m(spot.y) + ")");
+      if (attempt + 1 >= refine_.max_guides) {
+        return give_up("incomplete: max_guides (" + std::to_string(refine_.max_guides) +
+                       ") corridors tried; each is blocked at a tight spot no window crossed: " + join(blocked_spots));
+      }
+      close_corridor(guide_model, guide_frame, samples, failed->first, failed->second);
+    }
+  }
 
-    // Step 2: the stretches of the guide path the base model does not hold (the tight spots).
-    const auto samples = sample(guide.poses);
-    std::vector<std::pair<size_t, size_t>> stretches;  // [first, last] not free
+ private:
+  /// The stretches [first, last] of samples the base model does not hold; tight spots closer
+  /// than twice the robot's reach share one.
+  [[nodiscard]] std::vector<std::pair<size_t, size_t>> tight_stretches(const std::vector<Sample>& samples) const {
+    std::vector<std::pair<size_t, size_t>> stretches;
     for (size_t k = 0; k < samples.size(); ++k) {
       if (samples[k].free) continue;
       size_t e = k;
       while (e + 1 < samples.size() && !samples[e + 1].free) ++e;
-      // Tight spots closer than twice the robot's reach share one window.
       if (!stretches.empty() && samples[k].along - samples[stretches.back().second].along < 2 * reach_m_) {
         stretches.back().second = e;
       } else {
@@ -149,48 +261,53 @@ class Refiner {
       }
       k = e;
     }
-    out.links = stretches.size();
-    if (stretches.empty()) return give_up("refinement: the base model holds the whole guide path, yet found no path");
-    if (static_cast<int>(stretches.size()) > refine_.max_links) {
-      return give_up("refinement: " + std::to_string(stretches.size()) + " tight spots, more than max_links");
-    }
-
-    // Steps 3 and 4: a window per tight spot; the base model between them.
-    std::vector<Pose> path;
-    PlanStats total;
-    Pose at = start;
-    for (const auto& [first, last] : stretches) {
-      bool crossed = false;
-      for (const double backoff : {2 * frame_.resolution, reach_m_}) {
-        for (int level = 1; level <= refine_.levels && !crossed; ++level) {
-          crossed = cross(samples, first, last, backoff, level, at, path, total, out);
-        }
-        if (crossed) break;
-      }
-      if (!crossed) {
-        return give_up("refinement: no window model crosses the tight spot near (" +
-                       std::to_string(samples[first].pose.x) + ", " + std::to_string(samples[first].pose.y) + ")");
-      }
-    }
-    const PlanResult last = plan_mvn(cache_, at, goal, options_);
-    if (!last.solved()) return give_up("refinement: the base model does not join the last window to the goal");
-    append_piece(path, last.poses);
-    add_counts(total, last.stats);
-
-    out.result = PlanResult{};
-    out.result.status = PlanStatus::Solved;
-    out.result.poses = std::move(path);
-    out.result.poses.front() = start;
-    out.result.poses.back() = goal;
-    out.result.stats = total;
-    out.result.stats.planner = "mvn";
-    out.result.stats.method = "refined";
-    measure_path(out.result.poses, out.result.stats);
-    out.result.stats.time_ms = ms_since(t0);
-    return out;
+    return stretches;
   }
 
- private:
+  /// Removes from the guide model every configuration whose reference point lies within
+  /// `2 * shrink + 2 cells` of the stretch samples[first..last] (all headings): the optimistic
+  /// robot's extra room on each side is at most the shrink, so no guide path passes that tight
+  /// spot again.
+  void close_corridor(cspace::Model& model, const cspace::GridFrame& frame, const std::vector<Sample>& samples,
+                      size_t first, size_t last) const {
+    double xmin = samples[first].pose.x, xmax = xmin, ymin = samples[first].pose.y, ymax = ymin;
+    for (size_t k = first; k <= last; ++k) {
+      xmin = std::min(xmin, samples[k].pose.x);
+      xmax = std::max(xmax, samples[k].pose.x);
+      ymin = std::min(ymin, samples[k].pose.y);
+      ymax = std::max(ymax, samples[k].pose.y);
+    }
+    const double pad = 2 * shrink_m_ + 2 * frame.resolution;
+    const int64_t side = frame.side();
+    const auto cell = [&](int64_t v) { return static_cast<uint32_t>(std::clamp<int64_t>(v, 0, side - 1)); };
+    const uint32_t i0 = cell(frame.cell_x(xmin - pad)), i1 = cell(frame.cell_x(xmax + pad));
+    const uint32_t j0 = cell(frame.cell_y(ymin - pad)), j1 = cell(frame.cell_y(ymax + pad));
+    std::vector<mvn::Code> removed;
+    const int theta_bits = model.space.width(2);
+    mvn::for_each_dyadic_interval(i0, i1, [&](mvn::DyadicInterval ix) {
+      mvn::for_each_dyadic_interval(j0, j1, [&](mvn::DyadicInterval iy) {
+        removed.push_back(mvn::Code::dyadic(model.space, {ix.lo, iy.lo, 0}, std::array<int, 3>{ix.level, iy.level, theta_bits}));
+      });
+    });
+    std::vector<mvn::Code> kept = mvn::difference(model.codes, removed, model.space);
+    model.codes = std::move(kept);
+    model.tree = mvn::MvnTree(model.space);
+    model.tree.insert_all(model.codes);
+  }
+
+  static std::string join(const std::vector<std::string>& parts) {
+    std::string s;
+    for (const auto& p : parts) s += (s.empty() ? "" : ", ") + p;
+    return s;
+  }
+
+  /// Metres with two decimals, no trailing dot.
+  static std::string format_m(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", v);
+    return buf;
+  }
+
   [[nodiscard]] bool base_free(const Pose& p) const {
     return data_.free(frame_.cell_x(p.x), frame_.cell_y(p.y), frame_.sector_of(p.theta));
   }
@@ -291,6 +408,7 @@ class Refiner {
   const CacheData& data_;
   const cspace::GridFrame& frame_;
   double reach_m_ = 0;
+  double shrink_m_ = 0;  ///< what the guide footprint was shrunk by, metres
 };
 
 }  // namespace

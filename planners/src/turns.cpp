@@ -181,6 +181,7 @@ std::optional<std::vector<Station>> plan_turn_points(const CacheData& cache, con
   expand(0);
   bool found = false;
   while (!open.empty() && stats.expanded < o.max_expansions) {
+    if ((stats.edges_checked & 63) == 0 && o.stop.reached()) break;
     if (!field.ready && stats.expanded >= o.field_after) {
       // A long search: the distance field guides better than the straight line; re-rank.
       field.ensure();

@@ -28,6 +28,7 @@ struct TurnLayerOptions {
   size_t max_expansions = 200'000;
   /// Expansions with the straight-line heuristic before switching to the distance field.
   size_t field_after = 300;
+  StopCondition stop{};  ///< ends the layer early (the caller then reports the timeout)
 };
 
 struct TurnLayerStats {

@@ -13,8 +13,17 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::NoPath: return "no_path";
     case PlanStatus::StartInvalid: return "start_invalid";
     case PlanStatus::GoalInvalid: return "goal_invalid";
+    case PlanStatus::Timeout: return "timeout";
   }
   return "?";
+}
+
+StopCondition StopCondition::after_seconds(double seconds) {
+  StopCondition stop;
+  if (seconds > 0 && std::isfinite(seconds)) {
+    stop.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  }
+  return stop;
 }
 
 const char* planner_name(PlannerKind kind) { return kind == PlannerKind::Mvn ? "mvn" : "mvn-holonomic"; }

@@ -179,6 +179,7 @@ class Step2 {
     bool risk_done = false;
     int guard = 0;
     while (m + 1 < w_.poses.size() && guard++ < 4000) {
+      if ((guard & 15) == 0 && o_.mvn.limits.stop.reached()) break;  // plan_robust reports the timeout
       if (m > 0 && w_.reloc[m]) c = initial;
       Covariance c_end;
       const auto pieces = pieces_of(m, c, &c_end);
@@ -455,6 +456,7 @@ Certificate certify(const validation::ExactWorld& world, const Work& w, const Ro
   bool certified = false;
   first_collisions->clear();
   for (int look = 0; look < kLooks; ++look) {
+    if (look > 0 && o.mvn.limits.stop.reached()) break;  // the claim then rests on the runs made
     const uint64_t until = std::max<uint64_t>(c.runs + 1, static_cast<uint64_t>(std::ceil(kShare[look] * static_cast<double>(total))));
     const auto r = validation::simulate(world, poses, relocalize, noise, until - c.runs,
                                         o.seed + 7919ULL * static_cast<uint64_t>(look));
@@ -511,6 +513,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   const auto t0 = std::chrono::steady_clock::now();
   RobustResult out;
   auto& st = out.stats;
+  const planners::StopCondition& stop = options.mvn.limits.stop;
   // Step 1: the path of section 7.
   out.plain = planners::plan_mvn(cache, start, goal, options.mvn);
   st.plain_ms = ms_since(t0);
@@ -542,7 +545,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     const auto t2 = std::chrono::steady_clock::now();
     std::vector<uint64_t> first;
     st.certificate = certify(world, w, options, &first);
-    while (!st.certificate.certified && st.rounds < options.max_rounds) {
+    while (!st.certificate.certified && st.rounds < options.max_rounds && !stop.reached()) {
       ++st.rounds;
       // Repair where the runs fail first: relocalise at the start of that motion (or split it
       // and relocalise before its second half), then a wider k and step 2 again.
@@ -568,7 +571,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.robust_ms += ms_since(t3);
       st.certificate = certify(world, w, options, &first);
     }
-    if (!st.certificate.certified) {
+    if (!st.certificate.certified && !stop.reached()) {
       // Last resort: drives split into pieces of at most max_piece, a relocalisation at every pose.
       for (std::size_t i = 0; i + 1 < w.poses.size(); ++i) {
         const Pose a = w.poses[i], b = w.poses[i + 1];
@@ -591,7 +594,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.certificate = certify(world, w, options, &first);
     }
     bool selected = st.rounds > 0;
-    if (options.prune_relocalisations && st.certificate.certified) {
+    if (options.prune_relocalisations && st.certificate.certified && !stop.reached()) {
       // Drop added relocalisations one by one (the latest first) while the certificate holds.
       std::size_t arrival = w.poses.size() - 1;
       while (arrival > 0 && is_rotation(w.poses[arrival - 1], w.poses[arrival])) --arrival;
@@ -609,7 +612,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
         }
       }
     }
-    if (selected) {
+    if (selected && !stop.reached()) {
       // The path was chosen among several by their certificates: the claim rests on a fresh
       // one, with another seed, of the path finally chosen.
       RobustOptions fresh = options;
@@ -618,6 +621,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.confirmed = true;
     }
     st.certificate_ms = ms_since(t2);
+    if (selected && !st.confirmed) st.certificate.certified = false;  // chosen, never confirmed: no claim
     out.certified = st.certificate.certified;
     out.claimed_probability =
         out.certified ? options.probability : std::floor(wilson(st.certificate.successes, st.certificate.runs, kLookZ)[0] * 1000.0) / 1000.0;
@@ -633,6 +637,11 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     out.poses.clear();
     st.time_ms = ms_since(t0);
     return out;
+  }
+  if (stop.reached() && !out.certified) {
+    // The time limit ended the repairs: the path so far with the claim its runs support.
+    out.status = planners::PlanStatus::Timeout;
+    out.message = "timeout: the time limit ended the robust planning; the claim is the certificate's lower bound";
   }
   out.poses = w.poses;
   out.relocalize = reloc_indices(w);

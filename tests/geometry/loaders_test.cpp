@@ -2,6 +2,7 @@
 // ROS / MovingAI / polygon-map semantics on small files the tests write.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -307,12 +308,16 @@ TEST(geometry_ros_semantics, PngGrayRgbAlphaAnd16Bit) {
     mean_times3.push_back(r + g + b);
   }
   dir.write("rgb.png", test::png_image(w, 3, 2, 8, rgb));
-  // Gray + alpha: alpha does not change free/blocked (a free pixel stays free).
-  std::vector<int> ga;
-  for (std::size_t k = 0; k < kLevels.size(); ++k)
-    ga.insert(ga.end(), {kLevels[k], static_cast<int>(k * 20)});
+  // Gray + alpha, trinary mode: map_server averages alpha in with the (three equal) colour
+  // channels, so the brightness is (3 gray + alpha) / (4 * 255).
+  std::vector<int> ga, ga_mean_times4;
+  for (std::size_t k = 0; k < kLevels.size(); ++k) {
+    const int a = 255 - static_cast<int>(k * 20);
+    ga.insert(ga.end(), {kLevels[k], a});
+    ga_mean_times4.push_back(3 * kLevels[k] + a);
+  }
   dir.write("ga.png", test::png_image(w, 3, 4, 8, ga));
-  // 16-bit gray: scaled to 8 bits.
+  // 16-bit gray: the same levels at 16 bits.
   std::vector<int> g16;
   for (const int v : kLevels) g16.push_back(v * 257);
   dir.write("g16.png", test::png_image(w, 3, 0, 16, g16));
@@ -323,11 +328,71 @@ TEST(geometry_ros_semantics, PngGrayRgbAlphaAnd16Bit) {
         return Map::load(dir.write("m.yaml", test::ros_yaml(image, 0.1, "[0, 0, 0]", negate, 0.65, ft)));
       };
       check_levels(load("g.png"), w, kLevels, 255, negate != 0, ft);
-      check_levels(load("ga.png"), w, kLevels, 255, negate != 0, ft);
-      check_levels(load("g16.png"), w, kLevels, 255, negate != 0, ft);
+      check_levels(load("ga.png"), w, ga_mean_times4, 4 * 255, negate != 0, ft);
+      check_levels(load("g16.png"), w, g16, 65535, negate != 0, ft);
       check_levels(load("rgb.png"), w, mean_times3, 765, negate != 0, ft);
     }
   }
+}
+
+// 16 bits are read at full precision: levels one apart on either side of the threshold, which
+// an 8-bit reading (v / 257) would put on the same side.
+TEST(geometry_ros_semantics, SixteenBitPngAtFullPrecision) {
+  TempDir dir;
+  // free_thresh 0.196: free when (65535 - v) / 65535 < 0.196, i.e. v >= 52691.
+  const std::vector<int> v = {52689, 52690, 52691, 52692, 0, 65535};
+  dir.write("g16.png", test::png_image(3, 2, 0, 16, v));
+  std::vector<int> rgb16;
+  for (const int x : v) rgb16.insert(rgb16.end(), {x, x, x});
+  dir.write("rgb16.png", test::png_image(3, 2, 2, 16, rgb16));
+  const auto load = [&](const char* image) {
+    return Map::load(dir.write("m.yaml", test::ros_yaml(image, 1.0, "[0, 0, 0]", 0, 0.65, 0.196)));
+  };
+  const Map gray = load("g16.png");
+  check_levels(gray, 3, v, 65535, false, 0.196);
+  const auto& r = *gray.raster();
+  EXPECT_TRUE(r.is_blocked(1, 1)) << "52690 must block";
+  EXPECT_FALSE(r.is_blocked(2, 1)) << "52691 must be free (an 8-bit reading blocks it)";
+  std::vector<int> sums;
+  for (const int x : v) sums.push_back(3 * x);
+  check_levels(load("rgb16.png"), 3, sums, 3 * 65535, false, 0.196);
+}
+
+// RGBA in trinary mode (alpha averaged in) and in scale mode (a pixel that is not fully opaque
+// is unknown, so it blocks; an opaque one is judged by its colour alone).
+TEST(geometry_ros_semantics, RgbaTrinaryAndScaleFollowMapServer) {
+  TempDir dir;
+  // white opaque, white half transparent, white transparent, gray opaque, black opaque, light transparent
+  const std::vector<std::array<int, 4>> px = {{255, 255, 255, 255}, {255, 255, 255, 128}, {255, 255, 255, 0},
+                                              {230, 230, 230, 255}, {0, 0, 0, 255},       {250, 250, 250, 254}};
+  std::vector<int> samples;
+  for (const auto& p : px) samples.insert(samples.end(), p.begin(), p.end());
+  dir.write("rgba.png", test::png_image(3, 2, 6, 8, samples));
+  const auto load = [&](const char* mode) {
+    return Map::load(dir.write("m.yaml", "image: rgba.png\nresolution: 1.0\norigin: [0, 0, 0]\nnegate: 0\n"
+                                         "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: " + std::string(mode) + "\n"));
+  };
+  const Map trinary = load("trinary"), scale = load("scale");
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    const int col = static_cast<int>(k % 3), row = static_cast<int>(k / 3);
+    const auto& p = px[k];
+    const double tri = static_cast<double>(4 * 255 - (p[0] + p[1] + p[2] + p[3])) / (4 * 255);
+    const double sca = static_cast<double>(3 * 255 - (p[0] + p[1] + p[2])) / (3 * 255);
+    EXPECT_EQ(trinary.raster()->is_blocked(col, 1 - row), !(tri < 0.196)) << "trinary pixel " << k;
+    EXPECT_EQ(scale.raster()->is_blocked(col, 1 - row), p[3] != 255 || !(sca < 0.196)) << "scale pixel " << k;
+  }
+  // Opaque white: free in both modes. Half-transparent white: trinary averages alpha in
+  // ((765 + 128) / 1020, occupancy 0.125: free), scale mode calls it unknown. Fully transparent
+  // white: occupancy 0.25 in trinary, unknown in scale: blocked in both.
+  EXPECT_FALSE(trinary.raster()->is_blocked(0, 1));
+  EXPECT_FALSE(scale.raster()->is_blocked(0, 1));
+  EXPECT_FALSE(trinary.raster()->is_blocked(1, 1));
+  EXPECT_TRUE(scale.raster()->is_blocked(1, 1));
+  EXPECT_TRUE(trinary.raster()->is_blocked(2, 1));
+  EXPECT_TRUE(scale.raster()->is_blocked(2, 1));
+  // Almost opaque (254): scale mode calls it unknown, trinary averages it in (free).
+  EXPECT_TRUE(scale.raster()->is_blocked(2, 0));
+  EXPECT_FALSE(trinary.raster()->is_blocked(2, 0));
 }
 
 TEST(geometry_ros_semantics, ImagePathRelativeToYamlAndBoolNegate) {

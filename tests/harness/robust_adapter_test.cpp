@@ -73,7 +73,8 @@ TEST_F(RobustAdapter, TraitsAndSettings) {
   EXPECT_TRUE(t.deterministic);
   EXPECT_TRUE(t.uses_model);
   EXPECT_FALSE(t.reference);
-  EXPECT_DOUBLE_EQ(t.timeout_s, 30);
+  // timeout_s is the planner's own time limit; the isolating child is killed 10 s after it.
+  EXPECT_DOUBLE_EQ(t.timeout_s, 40);
   const auto settings = planner->settings();
   const auto has = [&](const std::string& k, const std::string& v) {
     return std::find(settings.begin(), settings.end(), std::make_pair(k, v)) != settings.end();

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -235,3 +237,117 @@ TEST(planners_refine, GeneratedFlatsWithTightDoors) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A wall at x in [wx, wx + 0.1] across the height h with two doors (centres, widths).
+void wall_with_two_doors(std::vector<Polygon>& obstacles, double wx, double h, double y1, double w1, double y2,
+                         double w2) {
+  obstacles.push_back(rect(wx, 0, wx + 0.1, y1 - w1 / 2));
+  obstacles.push_back(rect(wx, y1 + w1 / 2, wx + 0.1, y2 - w2 / 2));
+  obstacles.push_back(rect(wx, y2 + w2 / 2, wx + 0.1, h));
+}
+
+}  // namespace
+
+// The first guide path takes the door in line with the query, which the robot cannot pass
+// (0.64 m for a 0.66 m robot; the optimistic footprint fits); its corridor is closed and the
+// next guide path takes the other, tight door (0.78 m), which a window crosses.
+TEST(planners_refine, AnotherCorridorWhenTheGuidesDoorIsTooNarrow) {
+  std::vector<Polygon> obstacles;
+  // The doors 8.5 m apart: a window model's grid (a power of two of its cells, 6.4 m a side at
+  // level 1 and 2) around the narrow door does not reach the other one.
+  wall_with_two_doors(obstacles, 3.0, 12.0, 1.5, 0.64, 10.0, 0.78);
+  const geometry::Map map = geometry::Map::from_polygons("two doors", {0, 0, 6.4, 12.0}, obstacles);
+  const planners::Pose s{1.0, 1.5, 0.0}, g{5.2, 1.5, 0.0};
+  const Outcome o = plan_and_check(map, s, g, "corridors");
+  ASSERT_TRUE(o.plan.result.solved()) << o.plan.message;
+  EXPECT_GE(o.plan.guides, 2U);
+  ASSERT_FALSE(o.plan.spots.empty());
+  EXPECT_NEAR(o.plan.spots.front().y, 1.5, 0.8);  // the closed corridor is the narrow door's
+  EXPECT_FALSE(o.plan.windows.empty());
+  expect_exact_ends(o.plan.result.poses, s, g);
+  EXPECT_TRUE(o.exact.valid) << o.exact.problem;
+  EXPECT_TRUE(o.independent) << o.independent_output;
+  // The path goes through the wide door (y about 10) where it crosses the wall.
+  bool through_wide = false;
+  const auto& p = o.plan.result.poses;
+  for (size_t k = 0; k + 1 < p.size(); ++k) {
+    if ((p[k].x - 3.05) * (p[k + 1].x - 3.05) <= 0 && std::hypot(p[k + 1].x - p[k].x, p[k + 1].y - p[k].y) > 0) {
+      const double t = (3.05 - p[k].x) / (p[k + 1].x - p[k].x);
+      through_wide = through_wide || std::abs(p[k].y + t * (p[k + 1].y - p[k].y) - 10.0) < 0.39;
+    }
+  }
+  EXPECT_TRUE(through_wide);
+}
+
+// With the narrow door alone, the corridor is closed and the optimistic model has no other:
+// an incomplete answer (the refinement level may be the cause), not a proven no-path. With no
+// door at all, the optimistic model itself has no path: proven in that model.
+TEST(planners_refine, NoCorridorLeftIsIncompleteNoDoorIsProven) {
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 4.0, 2.0, 0.64);
+  const geometry::Map narrow = geometry::Map::from_polygons("narrow", {0, 0, 6.4, 4.0}, obstacles);
+  const Outcome a = plan_and_check(narrow, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "narrow", false);
+  EXPECT_EQ(a.plan.result.status, planners::PlanStatus::NoPath);
+  EXPECT_FALSE(a.plan.proven_no_path);
+  EXPECT_EQ(a.plan.message.rfind("incomplete:", 0), 0U) << a.plan.message;
+  EXPECT_EQ(a.plan.guides, 2U);
+
+  const geometry::Map closed = geometry::Map::from_polygons("closed", {0, 0, 6.4, 4.0}, {rect(3.0, 0, 3.1, 4.0)});
+  const Outcome b = plan_and_check(closed, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "closed", false);
+  EXPECT_EQ(b.plan.result.status, planners::PlanStatus::NoPath);
+  EXPECT_TRUE(b.plan.proven_no_path) << b.plan.message;
+  EXPECT_EQ(b.plan.message.rfind("no path:", 0), 0U) << b.plan.message;
+}
+
+// The stop condition ends every search with Timeout, never a path and never a hang: a deadline
+// already past, and a cancellation flag.
+TEST(planners_limits, StopConditionEndsTheSearchesWithTimeout) {
+  const geometry::Map map = geometry::Map::load(kData + "/apartment.json");
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const cspace::ModelOptions options;
+  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(base.model, base.frame);
+  const planners::Pose s{1.5, 3.5, 0.0}, g{3.5, 7.0, std::numbers::pi};
+  // Without a limit both searches solve it (the reference).
+  planners::MvnOptions windows_only;
+  windows_only.turn_points = false;
+  ASSERT_TRUE(planners::plan_mvn(cache, s, g, windows_only).solved());
+  ASSERT_TRUE(planners::plan_holonomic(cache, s, g).solved());
+
+  planners::StopCondition past;
+  past.deadline = planners::StopCondition::Clock::now() - std::chrono::seconds(1);
+  std::atomic<bool> cancelled{true};
+  planners::StopCondition cancel;
+  cancel.cancel = &cancelled;
+  for (const auto& stop : {past, cancel}) {
+    planners::MvnOptions mvn = windows_only;
+    mvn.limits.stop = stop;
+    const planners::PlanResult a = planners::plan_mvn(cache, s, g, mvn);
+    EXPECT_EQ(a.status, planners::PlanStatus::Timeout) << a.message;
+    EXPECT_TRUE(a.poses.empty());
+    EXPECT_EQ(a.message.rfind("timeout", 0), 0U) << a.message;
+    planners::HolonomicOptions hol;
+    hol.limits.stop = stop;
+    const planners::PlanResult b = planners::plan_holonomic(cache, s, g, hol);
+    EXPECT_EQ(b.status, planners::PlanStatus::Timeout) << b.message;
+    EXPECT_TRUE(b.poses.empty());
+  }
+  // The refinement too: a tight door, a deadline that has passed.
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 4.0, 2.0, 0.78);
+  const geometry::Map door = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
+  const cspace::BuiltModel door_model = cspace::build_model(door, robot, options);
+  const planners::ModelCache door_cache(door_model.model, door_model.frame);
+  planners::MvnOptions mvn;
+  mvn.limits.stop = past;
+  const planners::RefinedPlan r =
+      planners::plan_refined(door, robot, door_model, options, door_cache, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, mvn);
+  EXPECT_EQ(r.result.status, planners::PlanStatus::Timeout) << r.message;
+  EXPECT_TRUE(r.result.poses.empty());
+  // A generous limit changes nothing.
+  mvn.limits.stop = planners::StopCondition::after_seconds(60);
+  EXPECT_TRUE(planners::plan_refined(door, robot, door_model, options, door_cache, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, mvn)
+                  .result.solved());
+}

@@ -42,6 +42,10 @@ class MapContext {
   [[nodiscard]] double world_ms() const { return world_ms_; }
   /// The MVN model and its per-model cache, built on first call (model_ms: both builds).
   [[nodiscard]] const cspace::BuiltModel& model();
+  /// The options the model is built with (the suite map's sectors and resolution).
+  [[nodiscard]] cspace::ModelOptions model_options() const {
+    return cspace::ModelOptions{.sectors = spec_.angles, .resolution = spec_.resolution};
+  }
   [[nodiscard]] const planners::ModelCache& cache();
   [[nodiscard]] double model_ms() const { return model_ms_; }
   [[nodiscard]] bool model_built() const { return built_ != nullptr; }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace mvnplan::harness {
 
@@ -12,6 +13,9 @@ struct ReportOptions {
   std::filesystem::path out_dir;           ///< e.g. docs/results
   std::filesystem::path performance_md;    ///< docs/performance.md (its marked section); empty: skip
   std::string command;                     ///< the command that produced the results (stated)
+  /// Run every path through the independent checker (verify.hpp) and report disagreements.
+  bool verify = false;
+  std::filesystem::path checker;           ///< tools/check_path.py
 };
 
 void write_report(const ReportOptions& options);

@@ -4,6 +4,7 @@
 // it) and results.log (OMPL's benchmark log format, which ompl_benchmark_statistics.py reads).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -48,6 +49,10 @@ struct RunRecord {
   std::vector<std::pair<double, double>> progress;  ///< (s, best cost)
   /// CONTRACT `relocalize` of the path (robust planners; the Monte Carlo honoured it).
   std::vector<int> relocalize;
+  /// The path the planner returned (x, y, theta): CONTRACT poses when contract_path, else dense
+  /// samples along its curves. Written to paths/ of the results folder (path_file_name).
+  std::vector<std::array<double, 3>> path;
+  bool contract_path = true;
   /// Robust planners (paper section 8.3): the claim, whether it was certified, what was added to
   /// the plain path, and step 1's time and length inside the robust call.
   bool robust = false;
@@ -85,6 +90,15 @@ struct RunMeta {
 /// Writes meta.json, runs.jsonl, results.csv, results.log and results.db into `dir` (created),
 /// each atomically. Records are sorted by task.
 void write_results(const std::filesystem::path& dir, const RunMeta& meta, std::vector<RunRecord> records);
+
+/// Where write_results puts a run's path, relative to the results folder:
+/// paths/MAP/PLANNER/qQUERY-rRUN.json (names with characters other than [A-Za-z0-9._-] replaced).
+/// Empty when the run returned no path.
+[[nodiscard]] std::string path_file_name(const RunRecord& r);
+/// The file itself: mvnplan-path/1 (CONTRACT.md, as `mvnplan plan` writes it) for CONTRACT paths,
+/// mvnplan-curve/1 (the same keys, poses sampled densely along the curves) for the others.
+/// `noise` is the robot's odometry block for the uncertainty of robust paths (may be null).
+[[nodiscard]] std::string path_file_text(const RunRecord& r, const nlohmann::json& noise);
 /// Reads meta.json and runs.jsonl of a results folder. Throws geometry::InputError.
 void read_results(const std::filesystem::path& dir, RunMeta& meta, std::vector<RunRecord>& records);
 /// Merges shard folders of one suite into `out`: the same suite (else InputError), every task

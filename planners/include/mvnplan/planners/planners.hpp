@@ -49,6 +49,8 @@ struct SearchLimits {
   /// search goes straighter to the goal and expands far fewer nodes, paths may be longer.
   /// Completeness does not depend on it (the search still exhausts the nodes before NoPath).
   double heuristic_weight = 1.0;
+  /// Time limit and cancellation (types.hpp); none by default. A query it ends returns Timeout.
+  StopCondition stop{};
 };
 
 struct HolonomicOptions {

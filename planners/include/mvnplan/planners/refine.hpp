@@ -10,7 +10,10 @@
 //   3. around each, builds a model of a window only, with cells 2^-l as wide and 2^l times the
 //      sectors (l = 1, then up to `levels`), and crosses the window in it from an entry pose
 //      before the stretch to an exit pose after it (both free in the base model);
-//   4. joins the start, the windows and the goal in the base model.
+//   4. joins the start, the windows and the goal in the base model;
+//   5. when no window crosses a tight spot, closes that corridor in the optimistic model and
+//      goes back to 1 for another guide path (at most max_guides), so a passage the first
+//      guide missed is tried too; the optimistic model running out of paths ends it.
 // Every piece passes the model check of the model it was planned in, and every model is
 // conservative for the whole map (a window model's robot may not leave the window's grid), so
 // the joined path is collision-free exactly as an unrefined one is. The refinement only adds
@@ -34,6 +37,9 @@ struct RefineOptions {
   double margin_m = 0.3;
   /// Tight spots (windows) along the guide path at most.
   int max_links = 8;
+  /// Guide paths (corridors) tried at most: when a tight spot of one is crossed by no window,
+  /// the corridor is closed there in the guide model and the next guide path is planned.
+  int max_guides = 8;
 };
 
 /// One window a refined path crosses.
@@ -51,7 +57,12 @@ struct RefinedPlan {
   PlanResult result;  ///< the joined path; stats summed over the pieces, method "refined"
   std::vector<RefineWindow> windows;  ///< empty when the base model answered
   std::size_t windows_tried = 0;      ///< window models built (including those that failed)
-  std::size_t links = 0;              ///< tight spots found along the guide path
+  std::size_t links = 0;              ///< tight spots found along the last guide path
+  std::size_t guides = 0;             ///< guide paths planned (one per corridor tried)
+  std::vector<geometry::Vec2> spots;  ///< tight spots no window crossed (world, metres)
+  /// The first guide search ended with the optimistic model's open list exhausted: no path in
+  /// the optimistic model (the footprint shrunk by the base model's cell and sector losses).
+  bool proven_no_path = false;
   std::string message;                ///< why the refinement gave up, when it did
 };
 

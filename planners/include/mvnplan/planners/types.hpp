@@ -6,6 +6,8 @@
 // headings) or drive straight forward along its heading (same heading, positive distance).
 #pragma once
 
+#include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -28,8 +30,26 @@ enum class PlanStatus {
   NoPath,        ///< no path was found (or, never expected, the final model check failed: see message)
   StartInvalid,  ///< the start configuration is not inside CONFIG
   GoalInvalid,   ///< the goal configuration is not inside CONFIG
+  Timeout,       ///< the stop condition (time limit or cancellation) ended the query first
 };
 [[nodiscard]] const char* to_string(PlanStatus status);
+
+/// When a query must stop: a deadline on the steady clock and an optional cancellation flag
+/// (set by another thread). Every search loop asks `reached()` every few expansions; a query
+/// it ends returns PlanStatus::Timeout with what it had (no path for the plain searches).
+struct StopCondition {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point deadline = Clock::time_point::max();
+  const std::atomic<bool>* cancel = nullptr;
+
+  /// No time limit for seconds <= 0 or infinite.
+  [[nodiscard]] static StopCondition after_seconds(double seconds);
+  [[nodiscard]] bool limited() const { return deadline != Clock::time_point::max() || cancel != nullptr; }
+  [[nodiscard]] bool reached() const {
+    if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) return true;
+    return deadline != Clock::time_point::max() && Clock::now() >= deadline;
+  }
+};
 
 struct StageTime {
   std::string stage;
