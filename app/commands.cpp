@@ -1,25 +1,12 @@
 #include "commands.hpp"
 
-#include <array>
-#include <charconv>
-#include <cmath>
 #include <filesystem>
-#include <memory>
-#include <numbers>
+#include <utility>
 
 #include "path_io.hpp"
 
 namespace mvnplan::app {
 namespace {
-
-// Shortest round-trip decimal ("0.05", "-1", "nan"), for messages.
-std::string shortest(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::array<char, 64> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
 
 struct Registry {
   CommonOptions cspace;
@@ -65,43 +52,6 @@ void add_noise_flags(CLI::App& sub, NoiseFlags& f) {
   sub.add_option("--initial-sigma", f.initial_sigma, "initial pose sigmas sx,sy,stheta (m, m, rad)");
 }
 
-std::vector<double> split_numbers(const std::string& text, const std::string& option, size_t count) {
-  std::vector<double> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = text.find(',', start);
-    const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    std::string rest = part.substr(used);
-    if (out.size() == 2 && count == 3 && rest == "deg") {
-      v = v * std::numbers::pi / 180.0;
-      rest.clear();
-    }
-    if (used == 0 || !rest.empty() || !std::isfinite(v)) {
-      throw geometry::InputError("command line", option, "'" + part + "' is not a finite number");
-    }
-    out.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (out.size() != count) {
-    throw geometry::InputError("command line", option, "expected " + std::to_string(count) +
-                                                           " comma-separated numbers, got '" + text + "'");
-  }
-  return out;
-}
-
-geometry::Pose parse_pose(const std::string& text, const std::string& option) {
-  const auto v = split_numbers(text, option, 3);
-  return {v[0], v[1], geometry::wrap_angle(v[2])};
-}
-
 void add_common_options(CLI::App& sub, CommonOptions& o) {
   sub.add_option("--map", o.map, "map file: *.json polygon map, *.yaml ROS map_server, *.map MovingAI")->required();
   sub.add_option("--robot", o.robot, "robot file (mvnplan-robot/1 JSON)")->required();
@@ -116,51 +66,6 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
   sub.add_option("--max-memory", o.max_memory,
                  "refuse a model estimated to need more memory than this, e.g. 800MiB or 2GiB (default: half "
                  "the physical memory)");
-}
-
-std::uint64_t parse_memory_size(const std::string& text, const std::string& option) {
-  size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  const std::string unit = used == 0 ? std::string() : text.substr(used);
-  double scale = 0;
-  if (unit.empty() || unit == "M" || unit == "MiB" || unit == "MB") scale = 1024.0 * 1024.0;
-  if (unit == "K" || unit == "KiB" || unit == "KB") scale = 1024.0;
-  if (unit == "G" || unit == "GiB" || unit == "GB") scale = 1024.0 * 1024.0 * 1024.0;
-  if (unit == "T" || unit == "TiB" || unit == "TB") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-  if (used == 0 || scale == 0 || !std::isfinite(v) || !(v > 0) || v * scale >= 1.8e19 || v * scale < 1.0) {
-    throw geometry::InputError("command line", option,
-                               "expected a positive size such as 800MiB or 2GiB (a bare number is MiB), got '" +
-                                   text + "'");
-  }
-  return static_cast<std::uint64_t>(v * scale);
-}
-
-cspace::ModelOptions model_options(const CommonOptions& o) {
-  cspace::ModelOptions options;
-  options.sectors = o.angles;
-  options.resolution = o.resolution;
-  options.construction = o.construction == "paper" ? cspace::Construction::Paper : cspace::Construction::Dilation;
-  options.max_memory_bytes =
-      o.max_memory.empty() ? cspace::default_max_memory_bytes() : parse_memory_size(o.max_memory, "--max-memory");
-  return options;
-}
-
-geometry::Map load_map(const CommonOptions& o) {
-  if (!(o.cell_size > 0) || o.cell_size > 1e6) {
-    throw geometry::InputError("command line", "--cell-size", "must be a positive number of metres up to 1e6, got " +
-                                                                   shortest(o.cell_size));
-  }
-  if (o.resolution && !(std::isfinite(*o.resolution) && *o.resolution > 0)) {
-    throw geometry::InputError("command line", "--resolution",
-                               "must be a positive number of metres per cell, got " + shortest(*o.resolution));
-  }
-  if (!o.max_memory.empty()) (void)parse_memory_size(o.max_memory, "--max-memory");
-  return geometry::Map::load(o.map, geometry::MapLoadOptions{.cell_size = o.cell_size});
 }
 
 void register_commands(CLI::App& cli) {
@@ -233,12 +138,7 @@ void check_output_path(const std::string& file, const std::string& option) {
 
 // The plan flags that are checked before any file is read.
 void check_plan_options(const PlanOptions& o) {
-  if (!(o.probability > 0 && o.probability < 1)) {
-    throw geometry::InputError("command line", "--probability",
-                               "must be strictly between 0 and 1, got " + shortest(o.probability));
-  }
-  geometry::Odometry probe;
-  apply_noise_flags(o.noise, probe);
+  check_plan_values(o);
   check_output_path(o.out, "--out");
   check_output_path(o.svg, "--svg");
   if (!o.svg.empty() && std::filesystem::path(o.svg).lexically_normal() == std::filesystem::path(o.out).lexically_normal()) {
@@ -260,14 +160,7 @@ int run_selected(CLI::App& cli) {
   if (r.reproduce_cmd->parsed()) return run_reproduce();
   if (r.validate_cmd->parsed()) return run_validate(r.validate, r.validate_path);
   if (r.plan_cmd->parsed()) {
-    for (const auto& raw : r.plan.raw_params) {
-      const auto eq = raw.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        throw geometry::InputError("command line", "--param", "expected name=value, got '" + raw + "'");
-      }
-      const auto v = split_numbers(raw.substr(eq + 1), "--param " + raw.substr(0, eq), 1);
-      r.plan.params.emplace_back(raw.substr(0, eq), v[0]);
-    }
+    for (auto& param : parse_params(r.plan.raw_params)) r.plan.params.push_back(std::move(param));
     check_plan_options(r.plan);
     set_reproducible_output(r.plan_reproducible);
     return run_plan(r.plan);

@@ -153,8 +153,10 @@ Json parse(const std::string& text, const std::string& file) {
 void set_reproducible_output(bool on) { g_reproducible = on; }
 bool reproducible_output() { return g_reproducible; }
 
-PathDoc read_path(const std::string& file) {
-  const Json j = parse(read_text(file), file);
+PathDoc read_path(const std::string& file) { return parse_path(read_text(file), file); }
+
+PathDoc parse_path(const std::string& contents, const std::string& file) {
+  const Json j = parse(contents, file);
   if (!j.is_object()) throw InputError(file, "top level", "expected an object, got " + kind(j));
   if (!j.contains("format")) throw InputError(file, "key 'format'", "is missing");
   if (j["format"] != "mvnplan-path/1") {
@@ -257,7 +259,9 @@ nlohmann::ordered_json without_timings(const nlohmann::ordered_json& stats) {
   return out;
 }
 
-std::string path_json(const PathDoc& p) {
+std::string path_json(const PathDoc& p) { return path_json(p, g_reproducible); }
+
+std::string path_json(const PathDoc& p, bool reproducible) {
   nlohmann::ordered_json j;
   j["format"] = "mvnplan-path/1";
   j["status"] = p.status;
@@ -270,7 +274,7 @@ std::string path_json(const PathDoc& p) {
                         {"sigma_drift", o.sigma_drift}, {"sigma_rot", o.sigma_rot},
                         {"initial_sigma", {o.initial_sigma[0], o.initial_sigma[1], o.initial_sigma[2]}}};
   }
-  j["stats"] = g_reproducible ? without_timings(p.stats) : p.stats;
+  j["stats"] = reproducible ? without_timings(p.stats) : p.stats;
   return j.dump(1) + "\n";
 }
 

@@ -9,13 +9,12 @@
 
 namespace mvnplan::app {
 
-/// The robust planner's options from the plan verb's flags (--probability, noise, --param).
-[[nodiscard]] robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odometry& odo);
 /// Ellipses, tracks (green free, red blocked on the model), risk-touched codes, intermediate
 /// points and relocalisation points, over a draw_plan picture.
 void draw_robust(Svg& svg, const cspace::GridFrame& frame, const cspace::Model& model, const robust::RobustResult& r);
-[[nodiscard]] nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r);
-int run_plan_robust(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,
-                    const geometry::Pose& start, const geometry::Pose& goal);
+/// Writes the path file and the picture of a plan_query run of mvn-robust, prints its summary;
+/// returns the exit status.
+int finish_plan_robust(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,
+                       const geometry::Pose& start, const geometry::Pose& goal, const PlanRun& run);
 
 }  // namespace mvnplan::app

@@ -4,15 +4,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core.hpp"  // cspace_statistics, cspace_dump
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "svg.hpp"
 
 namespace mvnplan::app {
-
-[[nodiscard]] nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometry::Robot& robot,
-                                                       const cspace::BuiltModel& built, const std::string& construction);
-/// The free boxes in world units ("mvnplan-cspace/1").
-[[nodiscard]] std::string cspace_dump(const cspace::BuiltModel& built);
 
 /// A drawing of the map: bounds, obstacles.
 void draw_map(Svg& svg, const geometry::Map& map);

@@ -14,6 +14,7 @@ packages=(
   libboost-dev libboost-graph-dev libboost-math-dev
   libompl-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libpng-dev libsqlite3-dev
   python3 python3-shapely python3-numpy python3-yaml python3-pil
+  python3-dev pybind11-dev python3-pytest python3-matplotlib  # the Python module (python/) and its tests
   clang libclang-rt-dev  # libFuzzer and the sanitizer runtimes for scripts/fuzz.sh
 )
 missing=()

@@ -210,7 +210,8 @@ std::string robust_report(uint64_t mc_seed) {
   r.requested_probability = r.claimed_probability = 0.9;
   r.mc_runs = 100, r.mc_successes = 95, r.mc_rate = 0.95, r.mc_lo = 0.89, r.mc_hi = 0.98;
   harness::write_results(dir / "data", meta, {r});
-  harness::write_report({.results = dir / "data", .out_dir = dir / "report", .performance_md = {}, .command = {}});
+  harness::write_report(
+      {.results = dir / "data", .out_dir = dir / "report", .performance_md = {}, .command = {}, .verify = false, .checker = {}});
   std::ifstream in(dir / "report" / "README.md");
   std::stringstream text;
   text << in.rdbuf();

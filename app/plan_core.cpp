@@ -1,0 +1,278 @@
+// The plan verb without its outputs (core.hpp): the model, the planner with its parameters,
+// the path file's contents. `mvnplan plan` (cmd_plan.cpp, plan_robust.cpp) writes and draws
+// what this returns; the Python module returns it.
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "core.hpp"
+#include "mvnplan/validation/exact.hpp"
+
+namespace mvnplan::app {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A planner parameter out of its range (planners::set_parameter throws std::invalid_argument
+// "planners: NAME must be ..."): bad input, named like the command line's other values.
+geometry::InputError out_of_range(const std::string& name, double value, const std::invalid_argument& e) {
+  std::string problem = e.what();
+  const std::string prefix = "planners: ";
+  if (problem.compare(0, prefix.size(), prefix) == 0) problem.erase(0, prefix.size());
+  return geometry::InputError("command line", "--param " + name, problem + ", got " + shortest(value));
+}
+
+template <class Options>
+void set_parameters(Options& options, const PlanOptions& o, const std::string& planner) {
+  for (const auto& [name, value] : o.params) {
+    bool known = false;
+    try {
+      known = planners::set_parameter(options, name, value);
+    } catch (const std::invalid_argument& e) {
+      throw out_of_range(name, value, e);
+    }
+    if (!known) throw geometry::InputError("command line", "--param", "unknown parameter '" + name + "' of " + planner);
+  }
+}
+
+geometry::InputError not_free(const char* flag, const geometry::Pose& p) {
+  return geometry::InputError("command line", flag,
+                              "(" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.theta) +
+                                  ") is not inside the free configuration model (the robot there would touch an "
+                                  "obstacle or leave the map, at this resolution and sector count)");
+}
+
+// The model of the query: the given one, or built from the options (timed as stats.model_ms).
+cspace::ModelOptions use_model(PlanRun& run, const PlanOptions& o, const geometry::Map& map,
+                               const geometry::Robot& robot, const GivenModel* given) {
+  if (given) {
+    run.built = given->built;
+    run.model_ms = given->model_ms;
+    return given->options;
+  }
+  const cspace::ModelOptions options = model_options(o.common);
+  const auto t0 = std::chrono::steady_clock::now();
+  run.built = std::make_shared<const cspace::BuiltModel>(cspace::build_model(map, robot, options));
+  run.model_ms = ms_since(t0);
+  return options;
+}
+
+PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,
+                          const geometry::Pose& start, const geometry::Pose& goal, const GivenModel* given) {
+  PlanRun run;
+  geometry::Odometry odo = robot.odometry();
+  apply_noise_flags(o.noise, odo);
+  const robust::RobustOptions options = robust_options(o, odo);
+  (void)use_model(run, o, map, robot, given);
+  const cspace::BuiltModel& built = *run.built;
+  const validation::ExactWorld world(map, robot);
+  std::optional<planners::ModelCache> own_cache;
+  const planners::ModelCache& cache =
+      given && given->cache ? *given->cache : own_cache.emplace(built.model, built.frame);
+  robust::RobustResult r =
+      robust::plan_robust(cache, world, {start.x, start.y, start.theta}, {goal.x, goal.y, goal.theta}, options);
+  if (r.status == planners::PlanStatus::StartInvalid) throw not_free("--start", start);
+  if (r.status == planners::PlanStatus::GoalInvalid) throw not_free("--goal", goal);
+  // A claim below 0.001 is no claim: reported as no path.
+  const bool solved = r.solved() && r.claimed_probability >= 0.001;
+  PathDoc& doc = run.doc;
+  doc.status = solved ? "solved" : "no_path";
+  if (solved) {
+    for (const auto& p : r.poses) doc.poses.push_back({p.x, p.y, p.theta});
+    doc.relocalize = r.relocalize;
+    doc.uncertainty = Uncertainty{r.claimed_probability, odo};
+  }
+  auto& st = doc.stats;
+  st["planner"] = "mvn-robust";
+  st["time_ms"] = r.stats.time_ms;
+  st["model_ms"] = run.model_ms;
+  st["requested_probability"] = o.probability;
+  st["claimed_probability"] = r.claimed_probability;
+  st["robust"] = robust_stats_json(r);
+  st["rotations"] = r.plain.stats.rotations;
+  st["grid"] = {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
+  st["sectors"] = built.frame.sectors;
+  if (!r.message.empty()) st["message"] = r.message;
+  run.solved = solved;
+  for (const auto& p : r.poses) run.poses.push_back({p.x, p.y, p.theta});
+  run.odometry = odo;
+  run.robust = std::move(r);
+  return run;
+}
+
+}  // namespace
+
+robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odometry& odo) {
+  if (!(o.probability > 0 && o.probability < 1)) {
+    throw geometry::InputError("command line", "--probability",
+                               "must be strictly between 0 and 1, got " + std::to_string(o.probability));
+  }
+  robust::RobustOptions r;
+  r.probability = o.probability;
+  r.noise.sigma_d = odo.sigma_d;
+  r.noise.sigma_drift = odo.sigma_drift;
+  r.noise.sigma_rot = odo.sigma_rot;
+  r.noise.initial_sigma = odo.initial_sigma;
+  for (const auto& [name, value] : o.params) {
+    const auto bad = [&](const std::string& what) {
+      return geometry::InputError("command line", "--param " + name, what + ", got " + std::to_string(value));
+    };
+    if (name == "k_rule") {
+      if (value != 0 && value != 1) throw bad("must be 0 (paper: per-pose chi-square) or 1 (union bound)");
+      r.k_rule = value == 0 ? robust::KRule::Paper : robust::KRule::UnionBound;
+    } else if (name == "certify") {
+      if (value != 0 && value != 1) throw bad("must be 0 or 1");
+      r.certify = value == 1;
+    } else if (name == "certificate_runs") {
+      if (!(value >= 100 && value <= 100000) || value != std::floor(value)) throw bad("must be an integer in 100:100000");
+      r.certificate_runs = static_cast<uint64_t>(value);
+    } else if (name == "seed") {
+      if (!(value >= 0 && value <= 1e15) || value != std::floor(value)) throw bad("must be a non-negative integer");
+      r.seed = static_cast<uint64_t>(value);
+    } else if (name == "max_rounds") {
+      if (!(value >= 0 && value <= 100) || value != std::floor(value)) throw bad("must be an integer in 0:100");
+      r.max_rounds = static_cast<int>(value);
+    } else if (name == "max_piece") {
+      if (!(value >= 0.05 && value <= 10)) throw bad("must be in 0.05:10 (m)");
+      r.max_piece = value;
+    } else if (name == "prune") {
+      if (value != 0 && value != 1) throw bad("must be 0 or 1");
+      r.prune_relocalisations = value == 1;
+    } else if (name == "k_growth") {
+      if (!(value >= 1 && value <= 3)) throw bad("must be in 1:3");
+      r.k_growth = value;
+    } else {
+      bool known = false;
+      try {
+        known = planners::set_parameter(r.mvn, name, value);
+      } catch (const std::invalid_argument& e) {
+        throw out_of_range(name, value, e);
+      }
+      if (!known) throw geometry::InputError("command line", "--param", "unknown parameter '" + name + "' of mvn-robust");
+    }
+  }
+  return r;
+}
+
+nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r) {
+  const auto& s = r.stats;
+  nlohmann::ordered_json j;
+  j["cases"] = {{"free", s.cases[0]}, {"case1", s.cases[1]}, {"case2", s.cases[2]}, {"case3", s.cases[3]}};
+  j["intermediate_points"] = s.intermediate_points;
+  j["risk_nodes"] = r.risk_nodes.size();
+  nlohmann::ordered_json risks = nlohmann::ordered_json::array();
+  for (const auto& n : r.risk_nodes) risks.push_back({{"code", n.code}, {"R", n.risk}});
+  j["risk"] = risks;
+  j["replans"] = s.replans;
+  j["relocalisations_added"] = s.relocalisations;
+  j["drive_splits"] = s.drive_splits;
+  j["unresolved_tracks"] = s.unresolved_tracks;
+  j["k_paper"] = s.k_paper;
+  j["k_used"] = s.k_used;
+  j["certified"] = r.certified;
+  j["certificate"] = {{"certified", s.certificate.certified},
+                      {"runs", s.certificate.runs},
+                      {"successes", s.certificate.successes},
+                      {"success_rate", s.certificate.success_rate},
+                      {"wilson95", {s.certificate.wilson95[0], s.certificate.wilson95[1]}},
+                      {"seed", s.certificate.seed},
+                      {"rounds", s.rounds},
+                      {"confirmed_with_fresh_seed", s.confirmed}};
+  j["pruned_relocalisations"] = s.pruned_relocalisations;
+  j["plain"] = {{"time_ms", s.plain_ms}, {"length_m", s.plain_length_m}, {"poses", s.plain_poses}};
+  j["robust_length_m"] = s.length_m;
+  j["length_overhead"] = s.plain_length_m > 0 ? s.length_m / s.plain_length_m - 1.0 : 0.0;
+  j["waypoints_added"] = static_cast<long long>(r.poses.size()) - static_cast<long long>(s.plain_poses);
+  j["step2_ms"] = s.robust_ms;
+  j["certificate_ms"] = s.certificate_ms;
+  return j;
+}
+
+PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,
+                   const geometry::Pose& start, const geometry::Pose& goal, const GivenModel* given) {
+  if (o.planner == "mvn-robust") return plan_robust_query(o, map, robot, start, goal, given);
+  const auto kind = planners::planner_from_name(o.planner);
+  if (!kind) {
+    throw geometry::InputError("command line", "--planner",
+                               "unknown planner '" + o.planner + "' (known: mvn, mvn-holonomic, mvn-robust)");
+  }
+  PlanRun run;
+  const cspace::ModelOptions options_built = use_model(run, o, map, robot, given);
+  const cspace::BuiltModel& built = *run.built;
+  const planners::Pose s{start.x, start.y, start.theta}, g{goal.x, goal.y, goal.theta};
+  planners::PlanResult result;
+  planners::RefinedPlan refined;
+  if (*kind == planners::PlannerKind::Mvn) {
+    planners::MvnOptions options;
+    set_parameters(options, o, "mvn");
+    std::optional<planners::ModelCache> own_cache;
+    const planners::ModelCache& cache =
+        given && given->cache ? *given->cache : own_cache.emplace(built.model, built.frame);
+    refined = planners::plan_refined(map, robot, built, options_built, cache, s, g, options,
+                                     {.levels = o.refine_levels});
+    result = refined.result;
+  } else {
+    planners::HolonomicOptions options;
+    set_parameters(options, o, "mvn-holonomic");
+    result = given && given->cache ? planners::plan_holonomic(*given->cache, s, g, options)
+                                   : planners::plan_holonomic(built.model, built.frame, s, g, options);
+  }
+  if (result.status == planners::PlanStatus::StartInvalid) throw not_free("--start", start);
+  if (result.status == planners::PlanStatus::GoalInvalid) throw not_free("--goal", goal);
+  std::vector<planners::Pose> poses = result.poses;
+  double shortcut_ms = 0;
+  if (result.solved() && o.shortcut) {
+    const auto t1 = std::chrono::steady_clock::now();
+    poses = planners::shortcut_path(built.model, built.frame, poses);
+    shortcut_ms = ms_since(t1);
+    planners::measure_path(poses, result.stats);
+  }
+  PathDoc& doc = run.doc;
+  doc.status = result.solved() ? "solved" : "no_path";
+  for (const auto& p : poses) doc.poses.push_back({p.x, p.y, p.theta});
+  auto& st = doc.stats;
+  st["planner"] = result.stats.planner;
+  st["time_ms"] = result.stats.time_ms;
+  st["model_ms"] = run.model_ms;
+  nlohmann::ordered_json stages;
+  for (const auto& stage : result.stats.stages) stages[stage.stage] = stage.ms;
+  if (o.shortcut) stages["shortcut"] = shortcut_ms;
+  st["stages_ms"] = stages;
+  st["expanded"] = result.stats.expanded;
+  st["generated"] = result.stats.generated;
+  st["codes"] = built.model.codes.size();
+  st["codes_visited"] = result.stats.codes_visited;
+  st["image_codes"] = result.stats.image_codes;
+  st["rotations"] = result.stats.rotations;
+  st["rotation_rad"] = result.stats.rotation_rad;
+  st["length_m"] = result.stats.length_m;
+  st["drives"] = result.stats.drives;
+  st["grid"] = {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
+  st["sectors"] = built.frame.sectors;
+  st["shortcut"] = o.shortcut;
+  if (!result.stats.method.empty()) st["method"] = result.stats.method;
+  if (!refined.windows.empty() || refined.windows_tried > 0) {
+    nlohmann::ordered_json windows = nlohmann::ordered_json::array();
+    for (const auto& w : refined.windows) {
+      windows.push_back({{"bounds", {w.bounds.xmin, w.bounds.ymin, w.bounds.xmax, w.bounds.ymax}},
+                         {"resolution", w.resolution},
+                         {"sectors", w.sectors},
+                         {"codes", w.codes},
+                         {"build_ms", w.build_ms},
+                         {"entry", {w.entry.x, w.entry.y, w.entry.theta}},
+                         {"exit", {w.exit.x, w.exit.y, w.exit.theta}}});
+    }
+    st["refinement"] = {{"windows", windows}, {"windows_built", refined.windows_tried}, {"links", refined.links}};
+    if (!refined.message.empty()) st["refinement"]["message"] = refined.message;
+  }
+  if (!result.message.empty()) st["message"] = result.message;
+  run.solved = result.solved();
+  run.poses = doc.poses;
+  run.stats = result.stats;
+  run.windows = refined.windows;
+  return run;
+}
+
+}  // namespace mvnplan::app
