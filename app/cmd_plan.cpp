@@ -22,11 +22,32 @@ std::vector<geometry::Vec2> footprint_at(const geometry::Robot& robot, const geo
 
 }  // namespace
 
+void caption_wrapped(Svg& svg, const std::string& text, std::size_t width) {
+  std::string line;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(start, end - start);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      svg.caption(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    start = end + 1;
+  }
+  if (!line.empty()) svg.caption(line);
+}
+
 void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& built,
                const std::vector<geometry::Pose>& poses, const geometry::Pose& start, const geometry::Pose& goal) {
   // The free cells of the orientation slices the path's headings lie in (their projection).
   std::set<int> sectors;
   for (const auto& p : poses) sectors.insert(built.frame.sector_of(p.theta));
+  if (poses.empty()) {  // no path: the start's and the goal's slices
+    sectors.insert(built.frame.sector_of(start.theta));
+    sectors.insert(built.frame.sector_of(goal.theta));
+  }
   svg.begin_group("config-slices");
   const int n = built.grid.log2_side;
   for (int s : sectors) {
@@ -68,17 +89,44 @@ int run_plan(const PlanOptions& o) {
                   "fill:none;stroke:#80c;stroke-width:2;stroke-dasharray:6,4");
     }
     svg.end_group();
+    // Where the search was blocked: the tight spots no refinement window crossed.
+    svg.begin_group("blocked-spots");
+    for (const auto& p : run.spots) {
+      svg.circle(p, 9, "fill:none;stroke:#e00;stroke-width:3");
+      svg.line({p.x - 0.25, p.y - 0.25}, {p.x + 0.25, p.y + 0.25}, "stroke:#e00;stroke-width:2");
+      svg.line({p.x - 0.25, p.y + 0.25}, {p.x + 0.25, p.y - 0.25}, "stroke:#e00;stroke-width:2");
+    }
+    svg.end_group();
     svg.caption(map.name() + ", " + robot.name() + ", planner " + o.planner + ": " + doc.status + ", " +
-                std::to_string(stats.rotations) + " rotations, " + std::to_string(stats.length_m).substr(0, 5) +
-                " m" +
+                std::to_string(stats.rotations) + " rotations, " + fixed_decimals(stats.length_m, 2) + " m" +
                 (reproducible_output() ? std::string()
-                                       : ", " + std::to_string(stats.time_ms).substr(0, 6) + " ms (model " +
-                                             std::to_string(run.model_ms).substr(0, 6) + " ms)"));
+                                       : ", " + fixed_decimals(stats.time_ms, 1) + " ms (model " +
+                                             fixed_decimals(run.model_ms, 1) + " ms)"));
+    if (!run.solved) caption_wrapped(svg, "why: " + run.reason);
+    svg.legend("fill:#7ad;fill-opacity:0.35;stroke:none",
+               "free configurations (CONFIG codes) of the orientation sectors the path's headings lie in");
+    svg.legend("fill:#555;fill-opacity:0.85;stroke:none", "obstacles (the map's border: black line)");
+    svg.legend("stroke:#d60;stroke-width:3", "path (reference point P); short strokes: headings", true);
+    svg.legend("fill:#2a2;fill-opacity:0.25;stroke:#2a2;stroke-width:1.5", "robot at the start");
+    svg.legend("fill:#c22;fill-opacity:0.25;stroke:#c22;stroke-width:1.5", "robot at the goal");
+    if (!run.windows.empty()) {
+      svg.legend("fill:none;stroke:#80c;stroke-width:2;stroke-dasharray:6,4", "refinement windows (finer cells and sectors)");
+    }
+    if (!run.spots.empty()) svg.legend("fill:none;stroke:#e00;stroke-width:3", "tight spot no refinement window crossed");
     write_file_atomically(o.svg, svg.str());
   }
   std::cout << "mvnplan plan: " << doc.status << " with " << o.planner << ", " << run.poses.size() << " poses, "
-            << stats.rotations << " rotations, " << stats.length_m << " m, query " << stats.time_ms
-            << " ms, model " << run.model_ms << " ms -> " << o.out << "\n";
+            << stats.rotations << " rotations, " << fixed_decimals(stats.length_m, 2) << " m, query "
+            << fixed_decimals(stats.time_ms, 1) << " ms, model " << fixed_decimals(run.model_ms, 1) << " ms -> " << o.out
+            << "\n";
+  if (!run.solved) {
+    std::cout << "mvnplan plan: why: " << run.reason;
+    if (!run.spots.empty()) {
+      std::cout << " (blocked near (" << fixed_decimals(run.spots.front().x, 2) << ", "
+                << fixed_decimals(run.spots.front().y, 2) << ")" << (run.spots.size() > 1 ? " and elsewhere" : "") << ")";
+    }
+    std::cout << "\n";
+  }
   return run.solved ? 0 : 3;
 }
 

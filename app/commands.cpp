@@ -99,6 +99,11 @@ void register_commands(CLI::App& cli) {
   r.plan_cmd->add_option("--refine", r.plan.refine_levels, "mvn: refine near tight spots up to this level (0: off)")
       ->check(CLI::Range(0, 4))
       ->capture_default_str();
+  r.plan_cmd->add_option("--time-limit", r.plan.time_limit_s,
+                         "seconds the query may take (model build apart); at the limit: no path, reason timeout "
+                         "(0: no limit)")
+      ->check(CLI::Range(0.0, 86400.0))
+      ->capture_default_str();
   r.plan_cmd->add_option("--probability", r.plan.probability, "mvn-robust: whole-path success probability")
       ->capture_default_str();
   add_noise_flags(*r.plan_cmd, r.plan.noise);

@@ -53,10 +53,14 @@ struct PlanOptions {
   double probability = 0.9;
   /// mvn: finest local refinement level near tight spots (0: none; docs/narrow_passages.md).
   int refine_levels = 2;
+  /// `--time-limit`: seconds the query may take (the model build not included); 0: no limit.
+  double time_limit_s = 0;
 };
 
 /// Shortest round-trip decimal ("0.05", "-1", "nan"), for messages.
 [[nodiscard]] std::string shortest(double v);
+/// `digits` decimals, for summaries and captions ("10376.2", never "10376.").
+[[nodiscard]] std::string fixed_decimals(double v, int digits);
 
 /// `--cell-size`, `--resolution` and `--max-memory`, checked before any file is read; throws
 /// InputError("command line", option, ...).
@@ -101,6 +105,10 @@ struct PlanRun {
   geometry::Odometry odometry;          ///< mvn-robust: the noise model planned for
   std::shared_ptr<const cspace::BuiltModel> built;
   double model_ms = 0;
+  /// Why there is no path, when there is none: "timeout: ...", "incomplete: ...", "no path: ..."
+  /// (the planner's words), and where the search was blocked (tight spots no window crossed).
+  std::string reason;
+  std::vector<geometry::Vec2> spots;
 };
 
 /// The plan verb for `o.planner` (mvn, mvn-holonomic, mvn-robust) from start to goal, in the

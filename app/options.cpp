@@ -2,11 +2,19 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "core.hpp"
 
 namespace mvnplan::app {
+
+std::string fixed_decimals(double v, int digits) {
+  if (!std::isfinite(v)) return shortest(v);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
 
 std::string shortest(double v) {
   if (std::isnan(v)) return "nan";

@@ -64,8 +64,9 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
   PlanRun run;
   geometry::Odometry odo = robot.odometry();
   apply_noise_flags(o.noise, odo);
-  const robust::RobustOptions options = robust_options(o, odo);
+  robust::RobustOptions options = robust_options(o, odo);
   (void)use_model(run, o, map, robot, given);
+  options.mvn.limits.stop = planners::StopCondition::after_seconds(o.time_limit_s);  // from here: the query
   const cspace::BuiltModel& built = *run.built;
   const validation::ExactWorld world(map, robot);
   std::optional<planners::ModelCache> own_cache;
@@ -75,8 +76,15 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
       robust::plan_robust(cache, world, {start.x, start.y, start.theta}, {goal.x, goal.y, goal.theta}, options);
   if (r.status == planners::PlanStatus::StartInvalid) throw not_free("--start", start);
   if (r.status == planners::PlanStatus::GoalInvalid) throw not_free("--goal", goal);
-  // A claim below 0.001 is no claim: reported as no path.
+  // A claim below 0.001 is no claim: reported as no path. A path the time limit ended keeps no
+  // claim it did not certify: no path, the reason says timeout.
   const bool solved = r.solved() && r.claimed_probability >= 0.001;
+  if (!solved) {
+    run.reason = r.status == planners::PlanStatus::Timeout ? r.message
+                 : r.solved()                             ? "no claim: the certified success probability is below 0.001"
+                 : r.message.empty()                       ? "no path"
+                                                           : r.message;
+  }
   PathDoc& doc = run.doc;
   doc.status = solved ? "solved" : "no_path";
   if (solved) {
@@ -95,6 +103,7 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
   st["grid"] = {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
   st["sectors"] = built.frame.sectors;
   if (!r.message.empty()) st["message"] = r.message;
+  if (!solved) st["reason"] = run.reason;
   run.solved = solved;
   for (const auto& p : r.poses) run.poses.push_back({p.x, p.y, p.theta});
   run.odometry = odo;
@@ -204,9 +213,11 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   const planners::Pose s{start.x, start.y, start.theta}, g{goal.x, goal.y, goal.theta};
   planners::PlanResult result;
   planners::RefinedPlan refined;
+  const planners::StopCondition stop = planners::StopCondition::after_seconds(o.time_limit_s);  // the query's
   if (*kind == planners::PlannerKind::Mvn) {
     planners::MvnOptions options;
     set_parameters(options, o, "mvn");
+    options.limits.stop = stop;
     std::optional<planners::ModelCache> own_cache;
     const planners::ModelCache& cache =
         given && given->cache ? *given->cache : own_cache.emplace(built.model, built.frame);
@@ -216,6 +227,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   } else {
     planners::HolonomicOptions options;
     set_parameters(options, o, "mvn-holonomic");
+    options.limits.stop = stop;
     result = given && given->cache ? planners::plan_holonomic(*given->cache, s, g, options)
                                    : planners::plan_holonomic(built.model, built.frame, s, g, options);
   }
@@ -264,10 +276,25 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
                          {"entry", {w.entry.x, w.entry.y, w.entry.theta}},
                          {"exit", {w.exit.x, w.exit.y, w.exit.theta}}});
     }
-    st["refinement"] = {{"windows", windows}, {"windows_built", refined.windows_tried}, {"links", refined.links}};
+    st["refinement"] = {{"windows", windows},
+                        {"windows_built", refined.windows_tried},
+                        {"links", refined.links},
+                        {"guides", refined.guides}};
+    if (!refined.spots.empty()) {
+      nlohmann::ordered_json spots = nlohmann::ordered_json::array();
+      for (const auto& p : refined.spots) spots.push_back({p.x, p.y});
+      st["refinement"]["blocked_at"] = spots;
+    }
     if (!refined.message.empty()) st["refinement"]["message"] = refined.message;
   }
   if (!result.message.empty()) st["message"] = result.message;
+  if (!result.solved()) {
+    // The reason a person reads: the refinement's when it ran, else the search's.
+    run.reason = !refined.message.empty() ? refined.message : !result.message.empty() ? result.message : "no path";
+    run.spots = refined.spots;
+    st["reason"] = run.reason;
+    if (o.time_limit_s > 0) st["time_limit_s"] = o.time_limit_s;
+  }
   run.solved = result.solved();
   run.poses = doc.poses;
   run.stats = result.stats;

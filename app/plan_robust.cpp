@@ -67,12 +67,25 @@ int finish_plan_robust(const PlanOptions& o, const geometry::Map& map, const geo
                 std::to_string(r.stats.intermediate_points) + ", risk nodes " + std::to_string(r.risk_nodes.size()) +
                 ", relocalisations " + std::to_string(r.relocalize.size()) + ", k " + short_number(r.stats.k_used, 2) +
                 (reproducible_output() ? std::string() : ", " + short_number(r.stats.time_ms, 1) + " ms"));
+    if (!solved) caption_wrapped(svg, "why: " + run.reason);
+    svg.legend("fill:#7ad;fill-opacity:0.35;stroke:none",
+               "free configurations (CONFIG codes) of the orientation sectors the path's headings lie in");
+    svg.legend("fill:#555;fill-opacity:0.85;stroke:none", "obstacles (the map's border: black line)");
+    svg.legend("stroke:#d60;stroke-width:3", "path (reference point P); short strokes: headings", true);
+    svg.legend("fill:#3a3;fill-opacity:0.10;stroke:#3a3;stroke-width:0.6", "track of an uncertainty ellipse, free");
+    svg.legend("fill:#e33;fill-opacity:0.18;stroke:#c00;stroke-width:0.8", "track that meets an obstacle");
+    svg.legend("fill:none;stroke:#237;stroke-width:0.8", "uncertainty ellipse (k sigma) at a pose");
+    svg.legend("fill:#f80;fill-opacity:0.35;stroke:#c60;stroke-width:1.5", "risk node (Case 2, section 8.3)");
+    svg.legend("fill:#a0f;stroke:#505;stroke-width:1.5", "intermediate point (Cases 1-3)");
+    svg.legend("fill:none;stroke:#08c;stroke-width:2", "relocalisation");
     write_file_atomically(o.svg, svg.str());
   }
   std::cout << "mvnplan plan: " << doc.status << " with mvn-robust, " << r.poses.size() << " poses, "
             << r.relocalize.size() << " relocalisations, claimed p " << r.claimed_probability << " (certificate "
-            << r.stats.certificate.successes << "/" << r.stats.certificate.runs << "), query " << r.stats.time_ms
-            << " ms, model " << run.model_ms << " ms -> " << o.out << "\n";
+            << r.stats.certificate.successes << "/" << r.stats.certificate.runs << "), query "
+            << fixed_decimals(r.stats.time_ms, 1) << " ms, model " << fixed_decimals(run.model_ms, 1) << " ms -> " << o.out
+            << "\n";
+  if (!solved) std::cout << "mvnplan plan: why: " << run.reason << "\n";
   if (r.solved() && !r.certified && solved) {
     std::cerr << "mvnplan plan: the requested probability " << o.probability
               << " was not certified; the path claims the certified lower bound " << r.claimed_probability << "\n";

@@ -11,6 +11,8 @@
 namespace mvnplan::app {
 
 /// A drawing of the map: bounds, obstacles.
+/// A caption cut at spaces into lines of at most `width` characters.
+void caption_wrapped(Svg& svg, const std::string& text, std::size_t width = 95);
 void draw_map(Svg& svg, const geometry::Map& map);
 /// The outline of a code's x-y rectangle in world units.
 void draw_code_xy(Svg& svg, const cspace::GridFrame& frame, const mvn::Code& code, const std::string& style);

@@ -78,10 +78,14 @@ void Svg::heading(const geometry::Pose& pose, double length, const std::string& 
 void Svg::begin_group(const std::string& id) { body_ += "<g id=\"" + escape_xml(id) + "\">\n"; }
 void Svg::end_group() { body_ += "</g>\n"; }
 void Svg::caption(const std::string& text) { captions_.push_back(text); }
+void Svg::legend(const std::string& style, const std::string& meaning, bool line) {
+  legend_.push_back({style, meaning, line});
+}
 
 std::string Svg::str() const {
   const double w = view_.width() * scale_, h = view_.height() * scale_;
-  const double extra = 22.0 * static_cast<double>(captions_.size()) + (captions_.empty() ? 0 : 10);
+  const double lines = static_cast<double>(captions_.size() + legend_.size());
+  const double extra = 22.0 * lines + (lines == 0 ? 0 : 10);
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
                     num(w) + "\" height=\"" + num(h + extra) + "\" viewBox=\"0 0 " + num(w) + " " + num(h + extra) +
                     "\">\n<rect width=\"100%\" height=\"100%\" style=\"fill:white\"/>\n";
@@ -89,6 +93,15 @@ std::string Svg::str() const {
   double y = h + 22;
   for (const auto& c : captions_) {
     out += "<text x=\"8\" y=\"" + num(y) + "\" style=\"font: 15px sans-serif\">" + escape_xml(c) + "</text>\n";
+    y += 22;
+  }
+  for (const auto& e : legend_) {
+    if (e.line) {
+      out += "<line x1=\"10\" y1=\"" + num(y - 5) + "\" x2=\"34\" y2=\"" + num(y - 5) + "\" style=\"" + e.style + "\"/>\n";
+    } else {
+      out += "<rect x=\"10\" y=\"" + num(y - 14) + "\" width=\"24\" height=\"14\" style=\"" + e.style + "\"/>\n";
+    }
+    out += "<text x=\"42\" y=\"" + num(y) + "\" style=\"font: 14px sans-serif\">" + escape_xml(e.meaning) + "</text>\n";
     y += 22;
   }
   return out + "</svg>\n";

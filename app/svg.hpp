@@ -26,6 +26,9 @@ class Svg {
   void end_group();
   /// A caption line under the drawing.
   void caption(const std::string& text);
+  /// A legend entry under the captions: a swatch drawn with `style` (a rectangle, or a line
+  /// when `line` is set) and what it means.
+  void legend(const std::string& style, const std::string& meaning, bool line = false);
 
   [[nodiscard]] std::string str() const;
 
@@ -36,6 +39,11 @@ class Svg {
   double scale_;
   std::string body_;
   std::vector<std::string> captions_;
+  struct LegendEntry {
+    std::string style, meaning;
+    bool line = false;
+  };
+  std::vector<LegendEntry> legend_;
 };
 
 std::string escape_xml(const std::string& s);

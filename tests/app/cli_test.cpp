@@ -444,3 +444,56 @@ TEST(Cli, SimulateAgreesWithTheIndependentMonteCarlo) {
 }
 
 }  // namespace
+
+namespace {
+
+// A wall with one door narrower than the wheelchair's 0.66 m: the no-path output says why and
+// where, in the summary, the path file and the picture (with a legend for every colour).
+TEST(Cli, NoPathSaysWhyAndWhere) {
+  const fs::path map = temp_dir() / "narrow_door.json";
+  write(map, R"({"format": "mvnplan-map/1", "name": "narrow door", "bounds": [0, 0, 6.4, 4.0], "obstacles": [
+               [[3.0, 0], [3.1, 0], [3.1, 1.68], [3.0, 1.68]], [[3.0, 2.32], [3.1, 2.32], [3.1, 4.0], [3.0, 4.0]]]})");
+  const fs::path out = temp_dir() / "narrow_path.json", svg = temp_dir() / "narrow_path.svg";
+  const Outcome r = run("plan --map " + map.string() + " --robot " + kData + "/wheelchair.json --start 1,2,0 --goal 5,2,0 --out " +
+                        out.string() + " --svg " + svg.string());
+  ASSERT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.out.find("mvnplan plan: why: incomplete:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("blocked near ("), std::string::npos) << r.out;
+  const auto doc = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(doc["status"], "no_path");
+  EXPECT_EQ(doc["stats"]["reason"].get<std::string>().rfind("incomplete:", 0), 0U);
+  ASSERT_TRUE(doc["stats"]["refinement"].contains("blocked_at"));
+  const double y = doc["stats"]["refinement"]["blocked_at"][0][1];
+  EXPECT_NEAR(y, 2.0, 0.5);
+  const std::string picture = slurp(svg);
+  EXPECT_NE(picture.find("id=\"blocked-spots\""), std::string::npos);
+  EXPECT_NE(picture.find("why: incomplete"), std::string::npos);
+  EXPECT_NE(picture.find("free configurations (CONFIG codes)"), std::string::npos);
+  EXPECT_NE(picture.find("tight spot no refinement window crossed"), std::string::npos);
+  // No number printed with a stray dot ("10376. ms").
+  EXPECT_EQ(r.out.find(". ms"), std::string::npos) << r.out;
+  EXPECT_EQ(picture.find(". ms"), std::string::npos);
+}
+
+// --time-limit ends the query: exit 3, the path file and the summary say timeout.
+TEST(Cli, TimeLimitEndsTheQuery) {
+  const fs::path map = temp_dir() / "narrow_door2.json";
+  write(map, R"({"format": "mvnplan-map/1", "name": "narrow door", "bounds": [0, 0, 6.4, 4.0], "obstacles": [
+               [[3.0, 0], [3.1, 0], [3.1, 1.68], [3.0, 1.68]], [[3.0, 2.32], [3.1, 2.32], [3.1, 4.0], [3.0, 4.0]]]})");
+  const fs::path out = temp_dir() / "limited.json";
+  const Outcome r = run("plan --map " + map.string() + " --robot " + kData +
+                        "/wheelchair.json --start 1,2,0 --goal 5,2,0 --time-limit 0.05 --out " + out.string());
+  ASSERT_EQ(r.status, 3) << r.err;
+  const auto doc = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(doc["status"], "no_path");
+  EXPECT_EQ(doc["stats"]["reason"].get<std::string>().rfind("timeout:", 0), 0U) << doc["stats"]["reason"];
+  EXPECT_DOUBLE_EQ(doc["stats"]["time_limit_s"].get<double>(), 0.05);
+  EXPECT_NE(r.out.find("why: timeout"), std::string::npos) << r.out;
+  // A bad limit is a usage error.
+  EXPECT_EQ(run("plan --map " + map.string() + " --robot " + kData +
+                "/wheelchair.json --start 1,2,0 --goal 5,2,0 --time-limit -1 --out " + out.string())
+                .status,
+            2);
+}
+
+}  // namespace

@@ -113,6 +113,48 @@ TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
   EXPECT_EQ(robust_runs, 1);
 }
 
+// Every run that returned a path has its file under paths/, the file `mvnplan plan` writes;
+// bench-report links them and --verify runs the independent checker over the CONTRACT ones.
+TEST_F(Smoke, EveryPathIsKeptAndVerified) {
+  mvnplan::harness::RunMeta meta;
+  std::vector<mvnplan::harness::RunRecord> records;
+  mvnplan::harness::read_results(whole_, meta, records);
+  int kept = 0, contract = 0;
+  for (const auto& r : records) {
+    if (r.path.empty()) {
+      EXPECT_TRUE(mvnplan::harness::path_file_name(r).empty());
+      continue;
+    }
+    const fs::path file = whole_ / mvnplan::harness::path_file_name(r);
+    ASSERT_TRUE(fs::exists(file)) << file;
+    std::ifstream in(file);
+    const auto doc = nlohmann::json::parse(in);
+    EXPECT_EQ(doc["format"], r.contract_path ? "mvnplan-path/1" : "mvnplan-curve/1") << file;
+    ASSERT_EQ(doc["poses"].size(), r.path.size()) << file;
+    EXPECT_DOUBLE_EQ(doc["poses"].front()[0].get<double>(), r.path.front()[0]);
+    if (r.robust && r.success) {
+      EXPECT_TRUE(doc.contains("uncertainty")) << file;
+      EXPECT_TRUE(doc.contains("relocalize")) << file;
+    }
+    ++kept;
+    contract += r.contract_path;
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(contract, 0);
+  const fs::path report = temp_dir() / "verified";
+  std::string err;
+  ASSERT_EQ(run("bench-report --results " + whole_.string() + " --out " + report.string() + " --verify", &err), 0) << err;
+  std::ifstream in(report / "README.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("### The independent check"), std::string::npos);
+  EXPECT_NE(text.str().find(std::to_string(contract) + " paths checked, " + std::to_string(contract) +
+                            " verdicts agree, 0 disagree"),
+            std::string::npos)
+      << text.str().substr(text.str().find("### The independent check"), 600);
+  EXPECT_NE(text.str().find("](../whole/paths/"), std::string::npos);  // the per-query table links the files
+}
+
 TEST_F(Smoke, ResultFilesAreComplete) {
   for (const char* f : {"results.csv", "results.db", "results.log", "meta.json", "runs.jsonl"}) {
     EXPECT_TRUE(fs::exists(whole_ / f)) << f;
