@@ -8,3 +8,6 @@ add_subdirectory(robust)
 add_subdirectory(baselines)
 add_subdirectory(harness)
 add_subdirectory(python)
+# The independent checker's own tests (tools/test_check_path.py, unittest, Debian's python3).
+add_test(NAME tools.check_path COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/tools -p "test_*.py")
+set_tests_properties(tools.check_path PROPERTIES TIMEOUT 600 LABELS tools)

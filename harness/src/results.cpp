@@ -697,7 +697,7 @@ std::string path_file_text(const RunRecord& r, const json& noise) {
   if (!r.contract_path) {
     doc["stats"]["motion"] = "curves sampled densely; not a CONTRACT path (no checker reads it as one)";
   }
-  return doc.dump(1) + "\n";
+  return doc.dump() + "\n";
 }
 
 void write_results(const fs::path& dir, const RunMeta& meta, std::vector<RunRecord> records) {

@@ -351,7 +351,16 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
   rec.poses = static_cast<int>(outcome.poses.size());
   rec.relocalize = outcome.relocalize;
   rec.contract_path = outcome.contract_path;
-  for (const auto& p : outcome.poses) rec.path.push_back({p.x, p.y, p.theta});
+  // CONTRACT paths are kept pose for pose; curve samples (Reeds-Shepp, Dubins) every 5 cm or
+  // 0.05 rad at most (the planner's own samples are much denser), with both ends.
+  for (size_t k = 0; k < outcome.poses.size(); ++k) {
+    const Pose& p = outcome.poses[k];
+    if (!outcome.contract_path && !rec.path.empty() && k + 1 < outcome.poses.size()) {
+      const auto& last = rec.path.back();
+      if (std::hypot(p.x - last[0], p.y - last[1]) < 0.05 && std::abs(wrap(p.theta - last[2])) < 0.05) continue;
+    }
+    rec.path.push_back({p.x, p.y, p.theta});
+  }
   if (outcome.robust) {
     const RobustOutcome& r = *outcome.robust;
     rec.robust = true;

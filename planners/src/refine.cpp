@@ -155,8 +155,10 @@ class Refiner {
     if (!small) return give_up("refinement: the footprint is too small to shrink for a guide path");
     std::optional<cspace::BuiltModel> optimistic;
     try {
+      const auto tg = Clock::now();
       optimistic.emplace(cspace::build_model(
           map_, geometry::Robot::from_footprint(robot_.name() + " (guide)", *small), base_options_));
+      learn_build_rate(ms_since(tg), optimistic->frame.side(), optimistic->frame.sectors);
     } catch (const std::exception& e) {
       return give_up(std::string("refinement: no guide model: ") + e.what());
     }
@@ -210,8 +212,10 @@ class Refiner {
           break;
         }
       }
-      if (failed && window_options_.limits.stop.reached()) {
-        return timed_out("refinement: the time limit ended a window", blocked_spots);
+      if (failed && (window_options_.limits.stop.reached() || no_time_for_window_)) {
+        return timed_out(no_time_for_window_ ? "refinement: the time left is shorter than the next window model's build"
+                                             : "refinement: the time limit ended a window",
+                         blocked_spots);
       }
       if (!failed) {
         const PlanResult last = plan_mvn(cache_, at, goal, options_);
@@ -373,6 +377,19 @@ class Refiner {
     fine_options.resolution = frame_.resolution / static_cast<double>(1 << level);
     fine_options.sectors = std::min(geometry::kMaxSectors, frame_.sectors << level);
     fine_options.window = window;
+    // A model build cannot be stopped halfway: build it only when the time left holds it, as
+    // predicted from the builds so far (time per voxel, the grid a power of two of the cells).
+    const auto& stop = window_options_.limits.stop;
+    if (stop.limited() && ms_per_voxel_ > 0) {
+      const double cells = std::max(window.width(), window.height()) / *fine_options.resolution;
+      const double grid_side = std::exp2(std::ceil(std::log2(std::max(1.0, cells))));
+      const double predicted_ms = ms_per_voxel_ * grid_side * grid_side * fine_options.sectors;
+      if (Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(predicted_ms)) >
+          stop.deadline) {
+        no_time_for_window_ = true;
+        return false;
+      }
+    }
     const auto t0 = Clock::now();
     std::optional<cspace::BuiltModel> fine;
     try {
@@ -383,6 +400,7 @@ class Refiner {
     const ModelCache fine_cache(fine->model, fine->frame);
     ++out.windows_tried;
     const double build_ms = ms_since(t0);
+    learn_build_rate(build_ms, fine->frame.side(), fine->frame.sectors);
 
     const PlanResult across = plan_mvn(fine_cache, entry, exit, window_options_);
     if (!across.solved()) return false;
@@ -409,6 +427,13 @@ class Refiner {
   const cspace::GridFrame& frame_;
   double reach_m_ = 0;
   double shrink_m_ = 0;  ///< what the guide footprint was shrunk by, metres
+  double ms_per_voxel_ = 0;  ///< the slowest model build so far, per voxel (predicts the next)
+  bool no_time_for_window_ = false;
+
+  void learn_build_rate(double ms, int side, int sectors) {
+    const double voxels = static_cast<double>(side) * side * sectors;
+    if (voxels > 0) ms_per_voxel_ = std::max(ms_per_voxel_, ms / voxels);
+  }
 };
 
 }  // namespace
