@@ -39,6 +39,15 @@ void caption_wrapped(Svg& svg, const std::string& text, std::size_t width) {
   if (!line.empty()) svg.caption(line);
 }
 
+void legend_plan(Svg& svg) {
+  svg.legend("fill:#7ad;fill-opacity:0.35;stroke:none",
+             "free configurations (CONFIG codes) of the orientation sectors the path's headings lie in");
+  svg.legend("fill:#555;fill-opacity:0.85;stroke:none", "obstacles (the map's border: black line)");
+  svg.legend("stroke:#d60;stroke-width:3", "path (reference point P); short strokes: headings", true);
+  svg.legend("fill:#2a2;fill-opacity:0.25;stroke:#2a2;stroke-width:1.5", "robot at the start");
+  svg.legend("fill:#c22;fill-opacity:0.25;stroke:#c22;stroke-width:1.5", "robot at the goal");
+}
+
 void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& built,
                const std::vector<geometry::Pose>& poses, const geometry::Pose& start, const geometry::Pose& goal) {
   // The free cells of the orientation slices the path's headings lie in (their projection).
@@ -103,12 +112,7 @@ int run_plan(const PlanOptions& o) {
                                        : ", " + fixed_decimals(stats.time_ms, 1) + " ms (model " +
                                              fixed_decimals(run.model_ms, 1) + " ms)"));
     if (!run.solved) caption_wrapped(svg, "why: " + run.reason);
-    svg.legend("fill:#7ad;fill-opacity:0.35;stroke:none",
-               "free configurations (CONFIG codes) of the orientation sectors the path's headings lie in");
-    svg.legend("fill:#555;fill-opacity:0.85;stroke:none", "obstacles (the map's border: black line)");
-    svg.legend("stroke:#d60;stroke-width:3", "path (reference point P); short strokes: headings", true);
-    svg.legend("fill:#2a2;fill-opacity:0.25;stroke:#2a2;stroke-width:1.5", "robot at the start");
-    svg.legend("fill:#c22;fill-opacity:0.25;stroke:#c22;stroke-width:1.5", "robot at the goal");
+    legend_plan(svg);
     if (!run.windows.empty()) {
       svg.legend("fill:none;stroke:#80c;stroke-width:2;stroke-dasharray:6,4", "refinement windows (finer cells and sectors)");
     }

@@ -68,10 +68,7 @@ int finish_plan_robust(const PlanOptions& o, const geometry::Map& map, const geo
                 ", relocalisations " + std::to_string(r.relocalize.size()) + ", k " + short_number(r.stats.k_used, 2) +
                 (reproducible_output() ? std::string() : ", " + short_number(r.stats.time_ms, 1) + " ms"));
     if (!solved) caption_wrapped(svg, "why: " + run.reason);
-    svg.legend("fill:#7ad;fill-opacity:0.35;stroke:none",
-               "free configurations (CONFIG codes) of the orientation sectors the path's headings lie in");
-    svg.legend("fill:#555;fill-opacity:0.85;stroke:none", "obstacles (the map's border: black line)");
-    svg.legend("stroke:#d60;stroke-width:3", "path (reference point P); short strokes: headings", true);
+    legend_plan(svg);
     svg.legend("fill:#3a3;fill-opacity:0.10;stroke:#3a3;stroke-width:0.6", "track of an uncertainty ellipse, free");
     svg.legend("fill:#e33;fill-opacity:0.18;stroke:#c00;stroke-width:0.8", "track that meets an obstacle");
     svg.legend("fill:none;stroke:#237;stroke-width:0.8", "uncertainty ellipse (k sigma) at a pose");

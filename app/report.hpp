@@ -19,6 +19,8 @@ void draw_code_xy(Svg& svg, const cspace::GridFrame& frame, const mvn::Code& cod
 
 /// The free cells of the slices the path's headings lie in, the map, start and goal
 /// footprints, the path and its headings.
+/// The legend of what draw_plan draws (free cells, obstacles, path, start and goal).
+void legend_plan(Svg& svg);
 void draw_plan(Svg& svg, const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& built,
                const std::vector<geometry::Pose>& poses, const geometry::Pose& start, const geometry::Pose& goal);
 
