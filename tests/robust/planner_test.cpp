@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -164,6 +166,30 @@ TEST(RobustPlanner, WallFollowingGetsAnIntermediatePoint) {
   EXPECT_LT(plain.wilson95[1], 0.9);
   EXPECT_GE(robust.wilson95[1], r.claimed_probability);
   EXPECT_TRUE(r.certified);
+}
+
+}  // namespace
+}  // namespace mvnplan::robust
+
+namespace mvnplan::robust {
+namespace {
+
+// The stop condition reaches the robust planner: cancelled before it starts, it ends with
+// Timeout and no path (no claim); not cancelled, the same query is solved and certified.
+TEST(RobustPlanner, StopConditionEndsItWithTimeout) {
+  const Apartment a;
+  std::atomic<bool> cancelled{true};
+  RobustOptions options;
+  options.mvn.limits.stop.cancel = &cancelled;
+  const planners::Pose s{1.5, 3.5, 0.0}, g{10.5, 4.5, std::numbers::pi / 2};
+  const auto stopped = plan_robust(a.cache, a.world, s, g, options);
+  EXPECT_EQ(stopped.status, planners::PlanStatus::Timeout) << stopped.message;
+  EXPECT_TRUE(stopped.poses.empty());
+  EXPECT_FALSE(stopped.certified);
+  cancelled = false;
+  const auto free_run = plan_robust(a.cache, a.world, s, g, options);
+  EXPECT_TRUE(free_run.solved()) << free_run.message;
+  EXPECT_TRUE(free_run.certified);
 }
 
 }  // namespace
