@@ -13,6 +13,7 @@ all=(map_json map_ros image movingai_map scen robot path)
 targets=("${@:-${all[@]}}")
 build="${MVNPLAN_FUZZ_BUILD:-$root/build-fuzz}"
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-true}"
 # The targets write each input to a scratch file: in memory it is ~20 times faster.
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 

@@ -6,6 +6,9 @@ MVNPLAN_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 MVNPLAN_BUILD="${MVNPLAN_BUILD:-$MVNPLAN_ROOT/build}"
 # ccache hashes paths under the source tree relative to it, so clones share one cache.
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$MVNPLAN_ROOT}"
+# Debug-info builds (the sanitizer tree, -g1) would otherwise hash the build folder, so a new
+# clone folder would miss every object; the recorded compile folder is then the first clone's.
+export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-true}"
 
 packages=(
   g++ cmake ninja-build ccache pkg-config
