@@ -91,14 +91,15 @@ void register_commands(CLI::App& cli) {
   r.plan_cmd->add_option("--start", r.plan.start, "start pose x,y,theta (theta in rad, or with a deg suffix)")->required();
   r.plan_cmd->add_option("--goal", r.plan.goal, "goal pose x,y,theta")->required();
   r.plan_cmd->add_option("--out", r.plan.out, "path file to write (mvnplan-path/1)")->required();
-  r.plan_cmd->add_option("--planner", r.plan.planner, "mvn (section 7.2-7.4), mvn-holonomic (7.1), mvn-robust (8)")
+  r.plan_cmd->add_option("--planner", r.plan.planner,
+                         "mvn (paper 7.2-7.4 only), mvn+refine, turn-points, turn-points+mvn, turn-points+mvn+refine, "
+                         "mvn-holonomic (7.1), mvn-robust (8); `mvnplan planners` says what each runs")
       ->capture_default_str();
   r.plan_cmd->add_option("--svg", r.plan.svg, "write a picture of the map, the cells used and the path");
   r.plan_cmd->add_flag("--shortcut", r.plan.shortcut, "post-process: shortcut the path (keeps it exactly collision-free)");
   r.plan_cmd->add_option("--param", r.plan.raw_params, "planner parameter name=value (repeatable)");
-  r.plan_cmd->add_option("--refine", r.plan.refine_levels, "mvn: refine near tight spots up to this level (0: off)")
-      ->check(CLI::Range(0, 4))
-      ->capture_default_str();
+  r.plan_cmd->add_option("--refine", r.plan.refine_levels,
+                         "refining planners (+refine): finest refinement level near tight spots, 1:4 (default 2)");
   r.plan_cmd->add_option("--time-limit", r.plan.time_limit_s,
                          "seconds the query may take (model build apart); at the limit: no path, reason timeout "
                          "(0: no limit)")

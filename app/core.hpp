@@ -45,14 +45,17 @@ struct NoiseFlags {
 
 struct PlanOptions {
   CommonOptions common;
-  std::string start, goal, out, svg, planner = "mvn";
+  /// `--planner`: a name of planners/catalog.hpp or mvn-robust; the default runs the turn-point
+  /// layer, the window search and the refinement (README, docs/planners.md).
+  std::string start, goal, out, svg, planner = "turn-points+mvn+refine";
   bool shortcut = false;
   std::vector<std::pair<std::string, double>> params;
   std::vector<std::string> raw_params;
   NoiseFlags noise;
   double probability = 0.9;
-  /// mvn: finest local refinement level near tight spots (0: none; docs/narrow_passages.md).
-  int refine_levels = 2;
+  /// `--refine L`: the refining planners' finest level near tight spots (1:4; unset: the
+  /// planner's default, 2; docs/narrow_passages.md).
+  std::optional<int> refine_levels;
   /// `--time-limit`: seconds the query may take (the model build not included); 0: no limit.
   double time_limit_s = 0;
 };
@@ -81,6 +84,9 @@ void apply_noise_flags(const NoiseFlags& f, geometry::Odometry& odo);
 [[nodiscard]] std::vector<std::pair<std::string, double>> parse_params(const std::vector<std::string>& raw);
 /// The plan flags that are checked before any file is read: `--probability`, the noise flags.
 void check_plan_values(const PlanOptions& o);
+
+/// The names `--planner` takes, comma-separated (for messages and help).
+[[nodiscard]] std::string known_planners();
 
 /// The robust planner's options from the plan verb's flags (--probability, noise, --param).
 [[nodiscard]] robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odometry& odo);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core.hpp"
+#include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/validation/exact.hpp"
 
 namespace mvnplan::app {
@@ -22,19 +23,6 @@ geometry::InputError out_of_range(const std::string& name, double value, const s
   const std::string prefix = "planners: ";
   if (problem.compare(0, prefix.size(), prefix) == 0) problem.erase(0, prefix.size());
   return geometry::InputError("command line", "--param " + name, problem + ", got " + shortest(value));
-}
-
-template <class Options>
-void set_parameters(Options& options, const PlanOptions& o, const std::string& planner) {
-  for (const auto& [name, value] : o.params) {
-    bool known = false;
-    try {
-      known = planners::set_parameter(options, name, value);
-    } catch (const std::invalid_argument& e) {
-      throw out_of_range(name, value, e);
-    }
-    if (!known) throw geometry::InputError("command line", "--param", "unknown parameter '" + name + "' of " + planner);
-  }
 }
 
 geometry::InputError not_free(const char* flag, const geometry::Pose& p) {
@@ -112,6 +100,12 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
 }
 
 }  // namespace
+
+std::string known_planners() {
+  std::string names;
+  for (const planners::PlannerKind k : planners::all_planners()) names.append(planners::planner_name(k)).append(", ");
+  return names + "mvn-robust";
+}
 
 robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odometry& odo) {
   if (!(o.probability > 0 && o.probability < 1)) {
@@ -205,32 +199,42 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   const auto kind = planners::planner_from_name(o.planner);
   if (!kind) {
     throw geometry::InputError("command line", "--planner",
-                               "unknown planner '" + o.planner + "' (known: mvn, mvn-holonomic, mvn-robust)");
+                               "unknown planner '" + o.planner + "' (known: " + known_planners() + ")");
+  }
+  planners::PlannerSettings settings = planners::default_settings(*kind);
+  if (o.refine_levels) {
+    if (!planners::refines(*kind)) {
+      throw geometry::InputError("command line", "--refine",
+                                 "applies to the refining planners (mvn+refine, turn-points+mvn+refine), not " + o.planner);
+    }
+    if (*o.refine_levels < 1 || *o.refine_levels > 4) {
+      throw geometry::InputError("command line", "--refine",
+                                 "must be a level in 1:4, got " + std::to_string(*o.refine_levels) +
+                                     " (the planner without +refine does not refine)");
+    }
+    settings.refine.levels = *o.refine_levels;
   }
   PlanRun run;
   const cspace::ModelOptions options_built = use_model(run, o, map, robot, given);
   const cspace::BuiltModel& built = *run.built;
-  const planners::Pose s{start.x, start.y, start.theta}, g{goal.x, goal.y, goal.theta};
-  planners::PlanResult result;
-  planners::RefinedPlan refined;
-  const planners::StopCondition stop = planners::StopCondition::after_seconds(o.time_limit_s);  // the query's
-  if (*kind == planners::PlannerKind::Mvn) {
-    planners::MvnOptions options;
-    set_parameters(options, o, "mvn");
-    options.limits.stop = stop;
-    std::optional<planners::ModelCache> own_cache;
-    const planners::ModelCache& cache =
-        given && given->cache ? *given->cache : own_cache.emplace(built.model, built.frame);
-    refined = planners::plan_refined(map, robot, built, options_built, cache, s, g, options,
-                                     {.levels = o.refine_levels});
-    result = refined.result;
-  } else {
-    planners::HolonomicOptions options;
-    set_parameters(options, o, "mvn-holonomic");
-    options.limits.stop = stop;
-    result = given && given->cache ? planners::plan_holonomic(*given->cache, s, g, options)
-                                   : planners::plan_holonomic(built.model, built.frame, s, g, options);
+  for (const auto& [name, value] : o.params) {
+    bool known = false;
+    try {
+      known = planners::set_parameter(*kind, settings, name, value);
+    } catch (const std::invalid_argument& e) {
+      throw out_of_range(name, value, e);
+    }
+    if (!known) throw geometry::InputError("command line", "--param", "unknown parameter '" + name + "' of " + o.planner);
   }
+  const planners::Pose s{start.x, start.y, start.theta}, g{goal.x, goal.y, goal.theta};
+  std::optional<planners::ModelCache> own_cache;
+  const planners::ModelCache& cache =
+      given && given->cache ? *given->cache : own_cache.emplace(built.model, built.frame);
+  const planners::StopCondition stop = planners::StopCondition::after_seconds(o.time_limit_s);  // the query's
+  const planners::RefinedPlan refined = planners::run_planner(
+      *kind, settings, {.cache = &cache, .map = &map, .robot = &robot, .built = &built, .model_options = options_built},
+      s, g, stop);
+  planners::PlanResult result = refined.result;
   if (result.status == planners::PlanStatus::StartInvalid) throw not_free("--start", start);
   if (result.status == planners::PlanStatus::GoalInvalid) throw not_free("--goal", goal);
   std::vector<planners::Pose> poses = result.poses;
@@ -246,6 +250,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   for (const auto& p : poses) doc.poses.push_back({p.x, p.y, p.theta});
   auto& st = doc.stats;
   st["planner"] = result.stats.planner;
+  st["outcome"] = planners::to_string(result.status);  // solved, no_path (proven), incomplete, timeout
   st["time_ms"] = result.stats.time_ms;
   st["model_ms"] = run.model_ms;
   nlohmann::ordered_json stages;
@@ -265,6 +270,10 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   st["sectors"] = built.frame.sectors;
   st["shortcut"] = o.shortcut;
   if (!result.stats.method.empty()) st["method"] = result.stats.method;
+  st["limits"] = {{"capped_windows", result.stats.capped},
+                  {"theta_cut", result.stats.theta_cut},
+                  {"expansions_cut", result.stats.expansions_cut}};
+  if (!result.stats.limit.empty()) st["limit"] = result.stats.limit;
   if (!refined.windows.empty() || refined.windows_tried > 0) {
     nlohmann::ordered_json windows = nlohmann::ordered_json::array();
     for (const auto& w : refined.windows) {

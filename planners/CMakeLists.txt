@@ -22,7 +22,8 @@ target_include_directories(mvnplan_planners PUBLIC
 target_link_libraries(mvnplan_planners PUBLIC mvnplan::cspace PRIVATE mvnplan_warnings Boost::headers)
 
 # mvnplan::planners_refine — local refinement near tight spots (window models built from the
-# map and robot, so it depends on cspace_geometry; its header stays free of CGAL).
-add_library(mvnplan_planners_refine src/refine.cpp)
+# map and robot, so it depends on cspace_geometry; its header stays free of CGAL) and the
+# planner catalog (catalog.hpp: names, defaults, parameters, run_planner).
+add_library(mvnplan_planners_refine src/refine.cpp src/catalog.cpp)
 add_library(mvnplan::planners_refine ALIAS mvnplan_planners_refine)
 target_link_libraries(mvnplan_planners_refine PUBLIC mvnplan::planners mvnplan::cspace_geometry PRIVATE mvnplan_warnings)

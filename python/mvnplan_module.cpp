@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core.hpp"
+#include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/harness/metrics.hpp"
 #include "mvnplan/harness/registry.hpp"
 #include "mvnplan/harness/results.hpp"
@@ -295,11 +296,8 @@ std::shared_ptr<PlanResult> plan_mvn_family(const std::shared_ptr<Map>& map, con
       model_key(key);
       if (!value.is_none()) o.common.max_memory = value_text(value, "max_memory", true);
     } else if (key == "refine") {
-      const long long levels = integer_arg(value, "refine", LLONG_MIN, LLONG_MAX);
-      if (levels < 0 || levels > 4) {
-        throw geometry::InputError("command line", "--refine",
-                                   "must be an integer from 0 to 4, got " + std::to_string(levels));
-      }
+      // Checked by plan_query as `--refine` (1:4, refining planners only).
+      const long long levels = integer_arg(value, "refine", -1000, 1000);
       o.refine_levels = static_cast<int>(levels);
     } else if (key == "shortcut") {
       o.shortcut = py::bool_(py::reinterpret_borrow<py::object>(value)).cast<bool>();

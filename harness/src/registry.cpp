@@ -8,8 +8,7 @@
 
 #include "mvnplan/baselines/lower_bound.hpp"
 #include "mvnplan/geometry/error.hpp"
-#include "mvnplan/planners/planners.hpp"
-#include "mvnplan/planners/refine.hpp"
+#include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/robust/planner.hpp"
 
 namespace mvnplan::harness {
@@ -46,6 +45,7 @@ const char* status_word(planners::PlanStatus status) {
   switch (status) {
     case planners::PlanStatus::Solved: return "solved";
     case planners::PlanStatus::NoPath: return "no_path";
+    case planners::PlanStatus::Incomplete: return "incomplete";
     case planners::PlanStatus::StartInvalid: return "invalid_start";
     case planners::PlanStatus::GoalInvalid: return "invalid_goal";
     case planners::PlanStatus::Timeout: return "timeout";
@@ -53,16 +53,17 @@ const char* status_word(planners::PlanStatus status) {
   return "error";
 }
 
-// ---- mvn, mvn-holonomic (paper 7.2-7.4 and 7.1) ----
+// ---- the planners of planners/catalog.hpp (mvn, mvn+refine, turn-points, ..., mvn-holonomic) ----
 
-template <class Options>
-class MvnFamily final : public BenchPlanner {
+/// A catalog planner with the catalog's defaults (the command line's), its parameters by the
+/// names of `mvnplan plan --param`, `refine` as `--refine`, and the suite's time limit.
+class CatalogPlanner final : public BenchPlanner {
  public:
-  MvnFamily(planners::PlannerKind kind, const SuitePlanner& config, const std::string& file, const std::string& place)
-      : kind_(kind) {
-    const bool mvn = kind == planners::PlannerKind::Mvn;
-    reject_unknown_keys(config, mvn ? std::vector<std::string>{"params", "refine", "time_limit_s"}
-                                    : std::vector<std::string>{"params", "time_limit_s"},
+  CatalogPlanner(planners::PlannerKind kind, const SuitePlanner& config, const std::string& file, const std::string& place)
+      : kind_(kind), settings_(planners::default_settings(kind)) {
+    const bool refines = planners::refines(kind);
+    reject_unknown_keys(config, refines ? std::vector<std::string>{"params", "refine", "time_limit_s"}
+                                        : std::vector<std::string>{"params", "time_limit_s"},
                         file, place);
     const json& j = config.settings;
     if (j.contains("time_limit_s")) {
@@ -71,18 +72,18 @@ class MvnFamily final : public BenchPlanner {
         throw geometry::InputError(file, place + ".time_limit_s", "must be a number of seconds in (0, 86400]");
       }
       time_limit_s_ = v.get<double>();
-      settings_.emplace_back("time_limit_s", format_number(*time_limit_s_));
+      recorded_.emplace_back("time_limit_s", format_number(*time_limit_s_));
     }
-    if (mvn) {
-      // As `mvnplan plan --refine L` (default 2): local refinement near tight spots.
+    if (refines) {
+      // As `mvnplan plan --refine L` (default 2).
       if (j.contains("refine")) {
         const json& v = j.at("refine");
-        if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() > 4) {
-          throw geometry::InputError(file, place + ".refine", "must be an integer level in 0:4 (0: off)");
+        if (!v.is_number_integer() || v.get<int>() < 1 || v.get<int>() > 4) {
+          throw geometry::InputError(file, place + ".refine", "must be an integer level in 1:4");
         }
-        refine_levels_ = v.get<int>();
+        settings_.refine.levels = v.get<int>();
       }
-      settings_.emplace_back("refine", std::to_string(refine_levels_));
+      recorded_.emplace_back("refine", std::to_string(settings_.refine.levels));
     }
     if (!config.settings.contains("params")) return;
     const json& params = config.settings.at("params");
@@ -91,47 +92,37 @@ class MvnFamily final : public BenchPlanner {
       const std::string where = place + ".params." + name;
       if (!value.is_number()) throw geometry::InputError(file, where, "must be a number");
       try {
-        if (!planners::set_parameter(options_, name, value.template get<double>())) {
+        if (!planners::set_parameter(kind, settings_, name, value.template get<double>())) {
           throw geometry::InputError(file, where, std::string("unknown parameter of ") + planners::planner_name(kind));
         }
       } catch (const std::invalid_argument& e) {
         throw geometry::InputError(file, where, e.what());
       }
-      settings_.emplace_back(name, format_number(value.template get<double>()));
+      recorded_.emplace_back(name, format_number(value.template get<double>()));
     }
   }
   [[nodiscard]] PlannerTraits traits() const override {
     return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
   }
-  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return recorded_; }
   [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const override {
     RunOutcome out;
     const planners::ModelCache& cache = context.cache();
     out.model_ms = context.model_ms();
     const planners::Pose s{query.start.x, query.start.y, query.start.theta};
     const planners::Pose g{query.goal.x, query.goal.y, query.goal.theta};
-    Options options = options_;
     // The suite's time limit (as every planner's), or the configuration's own.
-    options.limits.stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
+    const auto stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
     const auto t0 = Clock::now();
-    planners::PlanResult result;
-    std::string refinement;
-    if constexpr (std::is_same_v<Options, planners::MvnOptions>) {
-      if (refine_levels_ > 0) {
-        const planners::RefinedPlan refined =
-            planners::plan_refined(context.map(), context.robot(), context.model(), context.model_options(), cache, s, g,
-                                   options, {.levels = refine_levels_});
-        result = refined.result;
-        refinement = refined.message;
-      } else {
-        result = planners::plan_mvn(cache, s, g, options);
-      }
-    } else {
-      result = planners::plan_holonomic(cache, s, g, options);
-    }
+    const planners::RefinedPlan refined =
+        planners::run_planner(kind_, settings_,
+                              {.cache = &cache, .map = &context.map(), .robot = &context.robot(),
+                               .built = &context.model(), .model_options = context.model_options()},
+                              s, g, stop);
+    const planners::PlanResult& result = refined.result;
     out.time_total_s = seconds_since(t0);
     out.status = status_word(result.status);
-    out.detail = !refinement.empty() ? refinement : result.message.empty() ? result.stats.method : result.message;
+    out.detail = !refined.message.empty() ? refined.message : result.message.empty() ? result.stats.method : result.message;
     for (const auto& p : result.poses) out.poses.push_back({p.x, p.y, p.theta});
     if (result.solved()) {
       out.time_first_s = out.time_final_s = out.time_total_s;
@@ -143,10 +134,9 @@ class MvnFamily final : public BenchPlanner {
 
  private:
   planners::PlannerKind kind_;
-  Options options_{};
-  int refine_levels_ = 2;
+  planners::PlannerSettings settings_;
   std::optional<double> time_limit_s_;
-  std::vector<std::pair<std::string, std::string>> settings_;
+  std::vector<std::pair<std::string, std::string>> recorded_;
 };
 
 // ---- mvn-robust (paper section 8.3, docs/robust.md) ----
@@ -471,23 +461,24 @@ const planners::ModelCache& MapContext::cache() {
 }
 
 const std::vector<PlannerEntry>& planner_table() {
-  // One row per planner a suite can name; a new planner is one more row.
-  static const std::vector<PlannerEntry> table = {
-      {"mvn", "paper 7.2-7.4 on the MVN model (params: planners::parameters(Mvn))",
-       [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
-         return std::make_unique<MvnFamily<planners::MvnOptions>>(planners::PlannerKind::Mvn, c, f, p);
-       }},
-      {"mvn-holonomic", "paper 7.1 on the MVN model",
-       [](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
-         return std::make_unique<MvnFamily<planners::HolonomicOptions>>(planners::PlannerKind::MvnHolonomic, c, f, p);
-       }},
-      {"mvn-robust",
-       "paper 8.3: the mvn path made robust to odometry noise, its claim certified (probability, timeout_s, params)",
-       make<RobustPlanner>()},
-      {"ompl", "an OMPL baseline: space (reeds_shepp, dubins, turn_in_place), algorithm (RRTConnect, ...), params",
-       make<OmplPlanner>()},
-      {"grid-lower-bound", "8-connected grid A* of a point: a length no path can beat", make<LowerBoundPlanner>()},
-  };
+  // One row per planner a suite can name; a new planner is one more row. The catalog's planners
+  // (planners/catalog.hpp) come first, under the names and defaults of `mvnplan plan`.
+  static const std::vector<PlannerEntry> table = [] {
+    std::vector<PlannerEntry> t;
+    for (const planners::PlannerKind kind : planners::all_planners()) {
+      t.push_back({planners::planner_name(kind), planners::planner_summary(kind),
+                   [kind](const SuitePlanner& c, const std::string& f, const std::string& p) -> std::unique_ptr<BenchPlanner> {
+                     return std::make_unique<CatalogPlanner>(kind, c, f, p);
+                   }});
+    }
+    t.push_back({"mvn-robust",
+                 "paper 8.3: the mvn path made robust to odometry noise, its claim certified (probability, timeout_s, params)",
+                 make<RobustPlanner>()});
+    t.push_back({"ompl", "an OMPL baseline: space (reeds_shepp, dubins, turn_in_place), algorithm (RRTConnect, ...), params",
+                 make<OmplPlanner>()});
+    t.push_back({"grid-lower-bound", "8-connected grid A* of a point: a length no path can beat", make<LowerBoundPlanner>()});
+    return t;
+  }();
   return table;
 }
 

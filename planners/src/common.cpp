@@ -40,10 +40,42 @@ std::optional<PlanResult> split_components(const Engine& engine, PlanResult& res
   std::vector<uint32_t> common;
   std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
   if (!common.empty()) return std::nullopt;
-  result.status = PlanStatus::NoPath;
+  result.status = PlanStatus::Incomplete;
   result.stats.components_differ = true;
-  result.message = "no path: the start and the goal lie in different components of the voxel graph";
+  result.stats.limit = "resolution";
+  result.message =
+      "incomplete: the start and the goal lie in different components of the conservative model's voxel graph "
+      "(no path at this resolution and sector count, which proves nothing: a finer model may join them)";
   return result;
+}
+
+void report_not_found(PlanResult& result, const std::string& search, bool timed_out, const SearchLimits& limits) {
+  PlanStats& st = result.stats;
+  std::string names, why;
+  auto add = [&](const char* name, const std::string& text) {
+    if (!names.empty()) names.append(",");
+    names.append(name);
+    if (!why.empty()) why.append("; ");
+    why.append(text);
+  };
+  if (timed_out) add("time", "the time limit ended " + search);
+  if (st.expansions_cut) add("max_expansions", "max_expansions (" + std::to_string(limits.max_expansions) + ") ended " + search);
+  if (st.capped > 0) {
+    add("max_windows_per_code", std::to_string(st.capped) + " window(s) dropped at max_windows_per_code (" +
+                                    std::to_string(limits.max_windows_per_code) + ")");
+  }
+  if (st.theta_cut > 0) {
+    add("theta_returns", std::to_string(st.theta_cut) + " window(s) dropped by max_theta_returns (" +
+                             std::to_string(limits.max_theta_returns) +
+                             " returns to a code in one run of turns on the spot)");
+  }
+  if (names.empty()) {
+    add("resolution", search + " exhausted the conservative model: no path at this resolution and sector count, "
+                               "which proves nothing (a finer model may hold one; mvn+refine decides)");
+  }
+  result.status = timed_out ? PlanStatus::Timeout : PlanStatus::Incomplete;
+  result.message = (timed_out ? "timeout: " : "incomplete: ") + why;
+  st.limit = names;
 }
 
 void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawing, const cspace::Model& model,
@@ -82,8 +114,9 @@ void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawi
     return;
   }
   clock.lap("realise");
-  result.status = PlanStatus::NoPath;
-  result.message = "internal error, no path returned: the search found a corridor but " + problems;
+  result.status = PlanStatus::Incomplete;
+  result.stats.limit = "check";
+  result.message = "incomplete: internal error, no path returned: the search found a corridor but " + problems;
 }
 
 }  // namespace mvnplan::planners::detail

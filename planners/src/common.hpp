@@ -36,11 +36,16 @@ void require_finite(const Pose& start, const Pose& goal);
 std::optional<PlanResult> locate(Engine& engine, const Pose& start, const Pose& goal, PlanResult& result,
                                  std::vector<uint32_t>& start_codes);
 
-/// A finished NoPath result when no voxel holding the start shares a component of the
-/// 6-connected voxel graph S with a voxel holding the goal: both planners (and the turn-point
-/// layer) move between 6-neighbour voxels only, so none can connect them. The components are
-/// computed once per ModelCache, on first use.
+/// A finished Incomplete result (limit "resolution") when no voxel holding the start shares a
+/// component of the 6-connected voxel graph S with a voxel holding the goal: both planners (and
+/// the turn-point layer) move between 6-neighbour voxels only, so none can connect them in this
+/// model; a finer model may. The components are computed once per ModelCache, on first use.
 std::optional<PlanResult> split_components(const Engine& engine, PlanResult& result);
+
+/// A search that ended without a path: Timeout when `timed_out`, else Incomplete; the message
+/// and PlanStats::limit name every limit that cut it (the counters in the stats), or
+/// "resolution" when none did (the conservative model was exhausted: no proof).
+void report_not_found(PlanResult& result, const std::string& search, bool timed_out, const SearchLimits& limits);
 
 /// Draws the chain, checks it on the model and fills the result (Solved, or NoPath with the
 /// reason when drawing or the check fails: a bug, never an invalid path). With `smooth`, the

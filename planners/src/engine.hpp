@@ -31,12 +31,6 @@ namespace mvnplan::planners::detail {
 
 inline constexpr uint32_t kNoNode = 0xFFFFFFFFu;
 
-/// THETA windows that turn back into a code already met in the same run of THETA windows
-/// (A -> B -> A, A -> B -> C -> B ...) widen the window less each time, geometrically toward a
-/// corner, until the differences are rounding-sized and the drawing cannot follow them. The
-/// searches follow at most this many such returns in one run (docs/planners.md).
-inline constexpr int kMaxThetaReturns = 4;
-
 /// How a window was entered.
 enum class Entry : uint8_t {
   Start, West, East, South, North, Theta,
@@ -64,7 +58,7 @@ struct Node {
   bool closed = false;
   bool superseded = false;  ///< an image stored later holds this window: never expanded
   uint32_t next_in_code = 0xFFFFFFFFu;  ///< mvn: the node stored before it in the same code
-  int theta_returns = 0;  ///< returns (kMaxThetaReturns) in the run of THETA windows ending here
+  int theta_returns = 0;  ///< returns (SearchLimits::max_theta_returns) in the run of THETA windows ending here
 };
 
 /// The theta_returns of a child of node `n` entering `code` with `entry`; `node(id)` gives the

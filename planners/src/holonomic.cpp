@@ -88,7 +88,6 @@ class WindowGraph {
       const Node& n = nodes_[v];
       const int returns = theta_returns(
           n, [&](uint32_t id) -> const Node* { return id == 0 ? nullptr : &nodes_[id]; }, c.code, c.entry);
-      if (returns > kMaxThetaReturns) continue;
       auto& list = by_code_[c.code];
       bool dominated = false;
       // A window inside the image of a stored window of the same code adds no reachable point.
@@ -100,6 +99,11 @@ class WindowGraph {
       }
       if (dominated) {
         ++stats_.pruned;
+        continue;
+      }
+      // The limits, counted only for windows that would add reachable points.
+      if (returns > static_cast<int>(limits_.max_theta_returns)) {
+        ++stats_.theta_cut;
         continue;
       }
       if (list.size() >= limits_.max_windows_per_code) {
@@ -266,12 +270,14 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
     return result;  // (filled by locate; the laps above are in it)
   }
   clock.lap("locate");
-  if (auto split = split_components(engine, result)) {
+  if (options.component_split) {
+    if (auto split = split_components(engine, result)) {
+      clock.lap("components");
+      clock.total();
+      return result;  // (filled by split_components)
+    }
     clock.lap("components");
-    clock.total();
-    return result;  // (filled by split_components)
   }
-  clock.lap("components");
 
   // Heuristic: the distance field of the cells free in some sector toward the goal (octile,
   // 8-connected), out to twice the start's distance (docs/planners.md).
@@ -288,7 +294,7 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
   graph.node(0).g = 0;
   graph.node(0).f = 0;
   std::optional<uint32_t> found;
-  bool budget = false, timed_out = false;
+  bool timed_out = false;
   try {
     boost::astar_search_no_init_tree(graph, uint32_t{0}, Heuristic(graph, options.limits.heuristic_weight),
                                      GoalVisitor(engine, graph, options.limits, result.stats), ParentMap{&graph},
@@ -297,16 +303,13 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
   } catch (const Found& f) {
     found = f.vertex;
   } catch (const OutOfBudget&) {
-    budget = true;
+    result.stats.expansions_cut = true;
   } catch (const OutOfTime&) {
     timed_out = true;
   }
   clock.lap("search");
   if (!found) {
-    result.status = timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
-    result.message = timed_out ? "timeout: the time limit ended the search"
-                     : budget  ? "no path found within max_expansions"
-                               : "no path: the search space is exhausted";
+    report_not_found(result, "the search", timed_out, options.limits);
     clock.total();
     return result;
   }

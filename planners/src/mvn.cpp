@@ -17,9 +17,10 @@
 // C1's sectors; value = node id). The tree answers "is i already in C ∪ O?": a candidate window
 // lying inside a stored image adds no point the search can reach (docs/planners.md).
 //
-// Before PLANNING(S, G), plan_mvn tries the turn-point layer (turns.hpp): straight drives
-// between points of codes where every heading is free. It is an acceleration: when it finds
-// nothing the window search below runs, which is what makes the planner complete.
+// With MvnOptions::turn_points (the planners "turn-points" and "turn-points+mvn", not "mvn"),
+// plan_mvn first tries the turn-point layer (turns.hpp): straight drives between points of
+// codes where every heading is free. It is an acceleration: when it finds nothing the window
+// search below runs (unless `windows` is off), and the window search decides.
 #include <queue>
 #include <vector>
 
@@ -138,6 +139,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     auto stations = plan_turn_points(data, start, goal, to, field, ts);
     stats.turn_layer_expanded = ts.expanded;
     stats.turn_layer_edges = ts.edges_checked;
+    const bool layer_timed_out = !stations && options.limits.stop.reached();
     if (stations) {
       std::vector<Station> straight = *stations;
       const size_t changes = options.smooth ? straighten_polyline(data, start, goal, straight) : 0;
@@ -160,13 +162,25 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
       }
     }
     clock.lap("turn-points");
+    if (!options.windows) {
+      // "turn-points": the layer alone proves nothing when it finds no path.
+      result.status = layer_timed_out ? PlanStatus::Timeout : PlanStatus::Incomplete;
+      stats.limit = layer_timed_out ? "time" : "turn_points";
+      result.message = layer_timed_out ? "timeout: the time limit ended the turn-point layer"
+                                       : "incomplete: the turn-point layer found no path (it drives only between points "
+                                         "where every heading is free, so it proves nothing)";
+      clock.total();
+      return result;
+    }
   }
-  if (auto split = split_components(engine, result)) {
+  if (options.component_split) {
+    if (auto split = split_components(engine, result)) {
+      clock.lap("components");
+      clock.total();
+      return result;  // (filled by split_components)
+    }
     clock.lap("components");
-    clock.total();
-    return result;  // (filled by split_components)
   }
-  clock.lap("components");
 
   const V2 pg = engine.goal_point();
   // h*(i): the length of the shortest 8-connected chain of cells free in some sector from the
@@ -269,7 +283,10 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
       success = n_id;
       break;
     }
-    if (stats.expanded >= options.limits.max_expansions) break;
+    if (stats.expanded >= options.limits.max_expansions) {
+      stats.expansions_cut = true;
+      break;
+    }
     if ((stats.expanded & 63) == 1 && options.limits.stop.reached()) {
       timed_out = true;
       break;
@@ -288,7 +305,9 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // i is in C ∪ O when a stored image of the same code holds its window (the image tree
     // finds the stored image codes meeting MVN[i]): every point of i is reachable through
     // that node already. A stored window equal to i takes the better f.
-    auto offer = [&](Node i) {
+    // `theta_limited`: the theta-return limit drops i unless a stored image holds it (counted
+    // only then: a dominated window loses nothing).
+    auto offer = [&](Node i, bool theta_limited) {
       if (per_code[i.code] > 0) {
         stored_meeting(i.code, i.window);
         for (uint32_t other : seen) {
@@ -311,10 +330,14 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
           }
           return;
         }
-        if (per_code[i.code] >= options.limits.max_windows_per_code) {
-          ++stats.capped;
-          return;
-        }
+      }
+      if (theta_limited) {
+        ++stats.theta_cut;
+        return;
+      }
+      if (per_code[i.code] >= options.limits.max_windows_per_code) {
+        ++stats.capped;
+        return;
       }
       store(std::move(i));
     };
@@ -323,7 +346,6 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
       const Node& n = nodes[n_id];
       const int returns =
           theta_returns(n, [&](uint32_t id) -> const Node* { return &nodes[id]; }, cand.code, cand.entry);
-      if (returns > kMaxThetaReturns) continue;
       const CodeInfo& to = engine.info(cand.code);
       // cost(n, i), evaluated at the crossing points (window middles): their distance, plus
       // turn_cost + rotation_weight x the angle wherever the straight line from the last turn
@@ -362,7 +384,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
       i.cone = std::move(cone);
       i.entry = cand.entry;
       i.theta_returns = returns;
-      offer(std::move(i));
+      offer(std::move(i), returns > static_cast<int>(options.limits.max_theta_returns));
     }
     // Jumps (an acceleration; docs/planners.md): in a full-rotation code the robot can reach the
     // centre and turn there to any heading, so a strict straight drive from the centre to a
@@ -402,7 +424,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
             i.goal_turn = *t;
             i.g += std::abs(*t) > 0 ? tau + lambda * std::abs(*t) : 0.0;
             i.f = i.g;
-            offer(std::move(i));
+            offer(std::move(i), false);
             break;
           }
         }
@@ -413,17 +435,14 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
         if (tp.code == via) continue;
         const double phi = std::atan2(tp.y - cy, tp.x - cx);
         if (!data.strict_drive(c, tp.p, phi)) continue;
-        offer(jump_node(tp.code, tp.p, tp.x, tp.y, phi, Entry::Jump));
+        offer(jump_node(tp.code, tp.p, tp.x, tp.y, phi, Entry::Jump), false);
       }
     }
   }
   clock.lap("search");
   // "Return(NO SOLUTION);"
   if (!success) {
-    result.status = timed_out ? PlanStatus::Timeout : PlanStatus::NoPath;
-    result.message = timed_out ? "timeout: the time limit ended the window search"
-                     : stats.expanded >= options.limits.max_expansions ? "no path found within max_expansions"
-                                                                       : "no path: the open list is exhausted";
+    report_not_found(result, "the window search", timed_out, options.limits);
     clock.total();
     return result;
   }

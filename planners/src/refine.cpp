@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "cache_data.hpp"
+#include "engine.hpp"
 #include "mvnplan/mvn/create.hpp"
 #include "mvnplan/mvn/setops.hpp"
 
@@ -108,6 +109,16 @@ void add_counts(PlanStats& into, const PlanStats& from) {
   into.turn_layer_expanded += from.turn_layer_expanded;
   into.turn_layer_edges += from.turn_layer_edges;
   into.smoothed += from.smoothed;
+  // The searches that made the pieces ("windows", "turn-points"), each once.
+  if (from.method.empty()) return;
+  size_t at = 0;
+  while (at <= into.method.size()) {
+    const size_t end = std::min(into.method.find('+', at), into.method.size());
+    if (into.method.compare(at, end - at, from.method) == 0) return;
+    at = end + 1;
+  }
+  if (!into.method.empty()) into.method.push_back('+');
+  into.method.append(from.method);
 }
 
 class Refiner {
@@ -126,10 +137,12 @@ class Refiner {
     const auto t0 = Clock::now();
     RefinedPlan out;
     out.result = plan_mvn(cache_, start, goal, options_);
-    if (out.result.status != PlanStatus::NoPath || refine_.levels <= 0) return out;
+    if (out.result.status != PlanStatus::Incomplete || refine_.levels <= 0) return out;
     const PlanResult base_answer = out.result;
     auto give_up = [&](std::string why) {
       out.result = base_answer;
+      if (!out.result.stats.limit.empty()) out.result.stats.limit.append(",");
+      out.result.stats.limit.append("refinement");
       out.message = std::move(why);
       out.result.stats.time_ms = ms_since(t0);
       return out;
@@ -144,15 +157,22 @@ class Refiner {
       return out;
     };
 
-    // Step 1: a guide path in an optimistic model (the footprint shrunk by what the base
-    // model's cells and sectors can cost: two cells, and a sector's sweep at the robot's reach).
-    const double shrink = 2 * frame_.resolution + reach_m_ * std::sin(frame_.sector_width() / 2);
+    // Step 1: an optimistic model. A configuration (P, theta) free in the map has its voxel
+    // (the cell holding P, the sector holding theta) free in a model of the footprint eroded by
+    // d > 2 sqrt(2) r + 2 reach sin(w / 2) (r: cell side, w: sector width): a blocked cell within
+    // the voxel's mask holds an obstacle point within sqrt(2) r of a point of the eroded robot
+    // at some P' of the cell (|P - P'| <= sqrt(2) r) and some heading of the sector (a point
+    // moves at most 2 reach sin(w / 2) turning through it), so that obstacle point would lie
+    // inside the whole robot at (P, theta). d = 3 r + 2 reach sin(w / 2) also covers the hull's
+    // arc enclosure and leaves slack, so every configuration near a free one is in the model.
+    const double required = 3 * frame_.resolution + 2 * reach_m_ * std::sin(frame_.sector_width() / 2);
     std::optional<std::vector<geometry::Vec2>> small;
-    for (double d = shrink; d > frame_.resolution / 4 && !small; d /= 2) {
+    for (double d = required; d > frame_.resolution / 4 && !small; d /= 2) {
       small = shrunk(robot_.footprint(), d);
       shrink_m_ = d;
     }
-    if (!small) return give_up("refinement: the footprint is too small to shrink for a guide path");
+    if (!small) return give_up("incomplete: refinement: the footprint is too small to erode for a guide model");
+    const bool optimistic_model = shrink_m_ == required;  // else the guide model proves nothing
     std::optional<cspace::BuiltModel> optimistic;
     try {
       const auto tg = Clock::now();
@@ -160,7 +180,27 @@ class Refiner {
           map_, geometry::Robot::from_footprint(robot_.name() + " (guide)", *small), base_options_));
       learn_build_rate(ms_since(tg), optimistic->frame.side(), optimistic->frame.sectors);
     } catch (const std::exception& e) {
-      return give_up(std::string("refinement: no guide model: ") + e.what());
+      return give_up(std::string("incomplete: refinement: no guide model: ") + e.what());
+    }
+    // The proof: start and goal in different components of the optimistic model's voxel graph
+    // (6-connected; the slack above lets a free path avoid crossing cell edges and corners), so
+    // no collision-free path joins them.
+    if (optimistic_model) {
+      const ModelCache guide_cache(optimistic->model, optimistic->frame);
+      const detail::Engine engine(guide_cache.data(), start, goal, options_.check);
+      const auto a = engine.components_holding(start), b = engine.components_holding(goal);
+      std::vector<uint32_t> common;
+      std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
+      if (!a.empty() && !b.empty() && common.empty()) {
+        out.proven_no_path = true;
+        RefinedPlan proven = give_up(
+            "no path: the start and the goal lie in different components of the optimistic model (the footprint "
+            "eroded by 3 cells and two sector sweeps at its reach), so no collision-free path joins them");
+        proven.result.status = PlanStatus::NoPath;
+        proven.result.stats.limit.clear();
+        proven.result.message = proven.message;
+        return proven;
+      }
     }
     // Steps 2-4 along one guide path after another: when a tight spot of the guide is crossed
     // by no window, that corridor is closed in the guide model (its reference points there are
@@ -177,9 +217,8 @@ class Refiner {
       if (guide.status == PlanStatus::Timeout) return timed_out("refinement: the time limit ended a guide search", blocked_spots);
       if (!guide.solved()) {
         if (attempt == 0) {
-          out.proven_no_path = true;
-          return give_up("no path: the optimistic model (the footprint shrunk by the model's cell and sector "
-                         "losses) has no path either");
+          return give_up("incomplete: refinement: the guide search found no path in the optimistic model (" +
+                         guide.message + ")");
         }
         return give_up("incomplete: the optimistic model has no corridor left; " + std::to_string(attempt) +
                        " corridor(s) closed at tight spots no window crossed (at refinement level " +
@@ -188,7 +227,9 @@ class Refiner {
       const auto samples = sample(guide.poses);
       const auto stretches = tight_stretches(samples);
       out.links = stretches.size();
-      if (stretches.empty()) return give_up("refinement: the base model holds the whole guide path, yet found no path");
+      if (stretches.empty()) {
+        return give_up("incomplete: refinement: the base model holds the whole guide path, yet found no path");
+      }
       if (static_cast<int>(stretches.size()) > refine_.max_links) {
         return give_up("incomplete: " + std::to_string(stretches.size()) +
                        " tight spots along the guide path, more than max_links");
@@ -229,8 +270,9 @@ class Refiner {
           out.result.poses.front() = start;
           out.result.poses.back() = goal;
           out.result.stats = total;
-          out.result.stats.planner = "mvn";
-          out.result.stats.method = "refined";
+          out.result.stats.planner = options_.turn_points ? "turn-points+mvn+refine" : "mvn+refine";
+          out.result.stats.method = "refine(";
+          out.result.stats.method.append(total.method).append(")");
           measure_path(out.result.poses, out.result.stats);
           out.result.stats.time_ms = ms_since(t0);
           return out;

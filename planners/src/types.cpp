@@ -11,6 +11,7 @@ const char* to_string(PlanStatus status) {
   switch (status) {
     case PlanStatus::Solved: return "solved";
     case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::Incomplete: return "incomplete";
     case PlanStatus::StartInvalid: return "start_invalid";
     case PlanStatus::GoalInvalid: return "goal_invalid";
     case PlanStatus::Timeout: return "timeout";
@@ -26,11 +27,23 @@ StopCondition StopCondition::after_seconds(double seconds) {
   return stop;
 }
 
-const char* planner_name(PlannerKind kind) { return kind == PlannerKind::Mvn ? "mvn" : "mvn-holonomic"; }
+const char* planner_name(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::Mvn: return "mvn";
+    case PlannerKind::MvnRefine: return "mvn+refine";
+    case PlannerKind::TurnPoints: return "turn-points";
+    case PlannerKind::TurnPointsMvn: return "turn-points+mvn";
+    case PlannerKind::TurnPointsMvnRefine: return "turn-points+mvn+refine";
+    case PlannerKind::MvnHolonomic: return "mvn-holonomic";
+  }
+  return "?";
+}
 
 std::optional<PlannerKind> planner_from_name(std::string_view name) {
-  if (name == "mvn") return PlannerKind::Mvn;
-  if (name == "mvn-holonomic") return PlannerKind::MvnHolonomic;
+  for (PlannerKind k : {PlannerKind::Mvn, PlannerKind::MvnRefine, PlannerKind::TurnPoints, PlannerKind::TurnPointsMvn,
+                        PlannerKind::TurnPointsMvnRefine, PlannerKind::MvnHolonomic}) {
+    if (name == planner_name(k)) return k;
+  }
   return std::nullopt;
 }
 
@@ -56,27 +69,18 @@ void measure_path(const std::vector<Pose>& poses, PlanStats& stats) {
   }
 }
 
-std::vector<ParamInfo> parameters(PlannerKind kind) {
-  std::vector<ParamInfo> out;
-  if (kind == PlannerKind::Mvn) {
-    out.push_back({"rotation_weight", "0:1e6", "cost of turning, cells of length per radian"});
-    out.push_back({"turn_cost", "0:1e6", "cost of one turn, cells of length"});
-    out.push_back({"turn_points", "0:1", "1: the turn-point layer first, 0: the window search only"});
-    out.push_back({"turn_radius", "1:1e6", "turn-point layer and jumps: longest edge, cells"});
-    out.push_back({"jumps", "0:1", "1: straight drives between turn points in the window search too"});
-  }
-  out.push_back({"smooth", "0:1", "1: straighten the path found (checked), 0: the raw drawing"});
-  out.push_back({"max_expansions", "1:1e12", "search nodes expanded before giving up (NoPath)"});
-  out.push_back({"max_windows_per_code", "1:1e9", "windows kept per CONFIG code"});
-  out.push_back({"heuristic_weight", "1:100", "A* ranks nodes by g + heuristic_weight * h (weighted A* above 1)"});
-  return out;
-}
-
 namespace {
 bool set_limit(SearchLimits& limits, std::string_view name, double value) {
   if (name == "heuristic_weight") {
     if (!(value >= 1) || !(value <= 100)) throw std::invalid_argument("planners: heuristic_weight must be in [1, 100]");
     limits.heuristic_weight = value;
+    return true;
+  }
+  if (name == "max_theta_returns") {
+    if (!(value >= 0 && value <= 64) || value != std::floor(value)) {
+      throw std::invalid_argument("planners: max_theta_returns must be an integer in [0, 64]");
+    }
+    limits.max_theta_returns = static_cast<size_t>(value);
     return true;
   }
   if (name != "max_expansions" && name != "max_windows_per_code") return false;
@@ -118,11 +122,6 @@ bool set_parameter(MvnOptions& options, std::string_view name, double value) {
 bool set_parameter(HolonomicOptions& options, std::string_view name, double value) {
   if (name == "smooth") return set_flag(options.smooth, name, value);
   return set_limit(options.limits, name, value);
-}
-
-PlanResult plan(PlannerKind kind, const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
-                const Pose& goal) {
-  return kind == PlannerKind::Mvn ? plan_mvn(model, frame, start, goal) : plan_holonomic(model, frame, start, goal);
 }
 
 }  // namespace mvnplan::planners

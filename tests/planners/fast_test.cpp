@@ -54,6 +54,7 @@ TEST(planners_fast, EveryStageKeepsCompletenessAndSoundness) {
       MvnOptions o;
       o.turn_points = v.turn_points;
       o.jumps = v.jumps;
+      o.component_split = v.turn_points;
       o.smooth = v.smooth;
       for (int q = 0; q < 10; ++q) {
         const Pose start = random_free_pose(rng, vox, frame);
@@ -70,7 +71,10 @@ TEST(planners_fast, EveryStageKeepsCompletenessAndSoundness) {
           EXPECT_TRUE(r.solved()) << who << " (R has a path): " << r.message;
         }
         if (!r.solved()) {
-          EXPECT_EQ(r.status, PlanStatus::NoPath) << who;
+          // A conservative model proves nothing: exhausted (or split by the components) is
+          // Incomplete for lack of resolution; the theta-return limit may cut manoeuvres (counted).
+          EXPECT_EQ(r.status, PlanStatus::Incomplete) << who;
+          EXPECT_TRUE(honest_incomplete(r)) << who << ": " << r.message;
           continue;
         }
         ++solved;
@@ -130,7 +134,7 @@ TEST(planners_fast, OpenRoomTakesAtMostThreeTurns) {
   std::uniform_real_distribution<double> pos(1.2, 5.2), ang(-3.14, 3.14);
   for (int q = 0; q < 30; ++q) {
     const Pose s{pos(rng), pos(rng), ang(rng)}, g{pos(rng), pos(rng), ang(rng)};
-    const PlanResult r = plan_mvn(cache, s, g);
+    const PlanResult r = plan_mvn(cache, s, g, MvnOptions::with_turn_points());
     ASSERT_TRUE(r.solved()) << q << ": " << r.message;
     EXPECT_EQ(r.stats.method, "turn-points") << q;
     EXPECT_LE(r.stats.rotations, 3U) << q;
@@ -168,7 +172,7 @@ TEST(planners_fast, RoomsFewerTurnsThanThePaperAlone) {
     for (int b = 0; b < 9; b += 4) {
       if (a == b) continue;
       const Pose s{(a % 3 + 0.5) * room, (a / 3 + 0.5) * room, 0.3 * a}, g{(b % 3 + 0.5) * room, (b / 3 + 0.5) * room, -0.2 * b};
-      const PlanResult r = plan_mvn(cache, s, g), p = plan_mvn(cache, s, g, paper);
+      const PlanResult r = plan_mvn(cache, s, g, MvnOptions::with_turn_points()), p = plan_mvn(cache, s, g, paper);
       ASSERT_EQ(r.solved(), p.solved()) << a << " -> " << b;
       if (!r.solved()) continue;
       ++solved;
@@ -183,7 +187,8 @@ TEST(planners_fast, RoomsFewerTurnsThanThePaperAlone) {
   EXPECT_LT(turns_default, turns_paper);
 }
 
-// Two rooms without a door: no path, decided by the components before any search.
+// Two rooms without a door: with the component split (an acceleration), the conservative
+// model's components answer before any search, as Incomplete (resolution): they prove nothing.
 TEST(planners_fast, SeparateComponentsNeedNoSearch) {
   cspace::BlockedGrid grid;
   grid.log2_side = 5;
@@ -194,11 +199,22 @@ TEST(planners_fast, SeparateComponentsNeedNoSearch) {
   const cspace::Model model = cspace::build(grid, masks);
   const ModelCache cache(model, frame);
   const Pose s{0.8, 1.6, 0.0}, g{2.4, 1.6, 0.0};
+  HolonomicOptions split;
+  split.component_split = true;
   for (int p = 0; p < 2; ++p) {
-    const PlanResult r = p == 0 ? plan_mvn(cache, s, g) : plan_holonomic(cache, s, g);
-    EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
+    const PlanResult r = p == 0 ? plan_mvn(cache, s, g, MvnOptions::with_turn_points()) : plan_holonomic(cache, s, g, split);
+    EXPECT_EQ(r.status, PlanStatus::Incomplete) << r.message;
+    EXPECT_EQ(r.stats.limit, "resolution");
     EXPECT_TRUE(r.stats.components_differ);
     EXPECT_EQ(r.stats.expanded, 0U);
+  }
+  // Without it (the paper's planners), the search exhausts the model: the same verdict.
+  for (int p = 0; p < 2; ++p) {
+    const PlanResult r = p == 0 ? plan_mvn(cache, s, g) : plan_holonomic(cache, s, g);
+    EXPECT_EQ(r.status, PlanStatus::Incomplete) << r.message;
+    EXPECT_EQ(r.stats.limit, "resolution");
+    EXPECT_FALSE(r.stats.components_differ);
+    EXPECT_GT(r.stats.expanded, 0U);
   }
 }
 

@@ -30,6 +30,24 @@ using mvnplan::testing::random_mask;
 using mvnplan::testing::random_masks;
 using V = geometry::Vec2;
 
+// A search that found nothing says why, and only with counted limits: "resolution" (the
+// conservative model exhausted) alone, or the limits whose counters show they cut something.
+inline bool honest_incomplete(const PlanResult& r) {
+  if (r.status != PlanStatus::Incomplete || r.stats.limit.empty()) return false;
+  if (r.stats.limit == "resolution") return true;
+  size_t at = 0;
+  while (at <= r.stats.limit.size()) {
+    const size_t end = std::min(r.stats.limit.find(',', at), r.stats.limit.size());
+    const std::string name = r.stats.limit.substr(at, end - at);
+    const bool counted = (name == "theta_returns" && r.stats.theta_cut > 0) ||
+                         (name == "max_windows_per_code" && r.stats.capped > 0) ||
+                         (name == "max_expansions" && r.stats.expansions_cut);
+    if (!counted) return false;
+    at = end + 1;
+  }
+  return r.message.rfind("incomplete: ", 0) == 0;
+}
+
 // A rectangle robot [back, front] x [-half, half] (cells) turning about the origin: the hull of
 // its corners over the sector (sampled finely, pushed out a little for the arcs between samples).
 inline std::vector<cspace::SectorMask> rectangle_masks(int sectors, double back, double front, double half) {

@@ -56,7 +56,8 @@ void run_queries(const Scene& scene, const cspace::GridFrame& frame, std::mt1993
         EXPECT_EQ(r.status, PlanStatus::GoalInvalid) << who;
         continue;
       }
-      EXPECT_TRUE(r.status == PlanStatus::Solved || r.status == PlanStatus::NoPath) << who;
+      // Not solved: Incomplete, for the model's resolution or the theta-return limit (counted).
+      EXPECT_TRUE(r.status == PlanStatus::Solved || honest_incomplete(r)) << who << " (limit: " << r.stats.limit << ")";
       EXPECT_EQ(r.message.find("internal"), std::string::npos) << who;
       if (in_r) {
         EXPECT_TRUE(r.solved()) << who << " (the realisable graph R has a path)";
@@ -224,8 +225,6 @@ TEST(planners_plan, ParametersByName) {
   EXPECT_THROW(set_parameter(m, "rotation_weight", -1), std::invalid_argument);
   HolonomicOptions h;
   EXPECT_FALSE(set_parameter(h, "rotation_weight", 1));
-  EXPECT_EQ(parameters(PlannerKind::Mvn).size(), 9U);
-  EXPECT_EQ(parameters(PlannerKind::MvnHolonomic).size(), 4U);
   EXPECT_EQ(planner_from_name("mvn"), PlannerKind::Mvn);
   EXPECT_EQ(planner_from_name("mvn-holonomic"), PlannerKind::MvnHolonomic);
   EXPECT_FALSE(planner_from_name("rrt"));

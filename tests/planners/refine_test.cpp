@@ -142,7 +142,7 @@ TEST(planners_refine, DoorsWithSixCentimetresEachSidePassWithTheDefaults) {
       const std::string tag = "door" + std::to_string(static_cast<int>(w * 100)) + "_" + std::to_string(q);
       const Outcome o = plan_and_check(map, s, g, tag);
       ASSERT_TRUE(o.plan.result.solved()) << tag << ": " << o.plan.message << " / " << o.plan.result.message;
-      EXPECT_EQ(o.plan.result.stats.method, "refined") << tag;
+      EXPECT_EQ(o.plan.result.stats.method, "refine(windows)") << tag;
       ASSERT_FALSE(o.plan.windows.empty()) << tag;
       expect_exact_ends(o.plan.result.poses, s, g);
       EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
@@ -166,7 +166,7 @@ TEST(planners_refine, WhatTheBaseModelSolvesNeedsNoWindow) {
   ASSERT_TRUE(o.plan.result.solved());
   EXPECT_TRUE(o.plan.windows.empty());
   EXPECT_EQ(o.plan.windows_tried, 0U);
-  EXPECT_NE(o.plan.result.stats.method, "refined");
+  EXPECT_EQ(o.plan.result.stats.method, "windows");
   EXPECT_TRUE(o.exact.valid) << o.exact.problem;
 }
 
@@ -175,8 +175,10 @@ TEST(planners_refine, ADoorNarrowerThanTheRobotStaysClosed) {
   wall_with_door(obstacles, 3.0, 4.0, 2.0, 0.62);  // the footprint is 0.66 m wide
   const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
   const Outcome o = plan_and_check(map, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "closed", false);
-  EXPECT_EQ(o.plan.result.status, planners::PlanStatus::NoPath);
-  EXPECT_FALSE(o.plan.message.empty());
+  // No path returned; not a proof either: the optimistic robot fits the door.
+  EXPECT_EQ(o.plan.result.status, planners::PlanStatus::Incomplete);
+  EXPECT_FALSE(o.plan.proven_no_path);
+  EXPECT_EQ(o.plan.message.rfind("incomplete:", 0), 0U) << o.plan.message;
   EXPECT_TRUE(o.plan.result.poses.empty());
 }
 
@@ -229,7 +231,8 @@ TEST(planners_refine, GeneratedFlatsWithTightDoors) {
     const std::string tag = "flat" + std::to_string(trial);
     const Outcome o = plan_and_check(map, s, g, tag);
     ASSERT_TRUE(o.plan.result.solved()) << tag << ": " << o.plan.message;
-    EXPECT_GE(o.plan.windows.size(), 2U) << tag;
+    // One window per door, or one for two doors closer than two robot reaches along the guide.
+    EXPECT_GE(o.plan.windows.size(), 1U) << tag;
     expect_exact_ends(o.plan.result.poses, s, g);
     EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
     EXPECT_TRUE(o.independent) << tag << ": " << o.independent_output;
@@ -289,7 +292,7 @@ TEST(planners_refine, NoCorridorLeftIsIncompleteNoDoorIsProven) {
   wall_with_door(obstacles, 3.0, 4.0, 2.0, 0.64);
   const geometry::Map narrow = geometry::Map::from_polygons("narrow", {0, 0, 6.4, 4.0}, obstacles);
   const Outcome a = plan_and_check(narrow, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "narrow", false);
-  EXPECT_EQ(a.plan.result.status, planners::PlanStatus::NoPath);
+  EXPECT_EQ(a.plan.result.status, planners::PlanStatus::Incomplete);
   EXPECT_FALSE(a.plan.proven_no_path);
   EXPECT_EQ(a.plan.message.rfind("incomplete:", 0), 0U) << a.plan.message;
   EXPECT_EQ(a.plan.guides, 2U);

@@ -16,10 +16,14 @@
 // - plan_mvn ("mvn", sections 7.2-7.4): PLANNING(S, G) over image codes stored in a multivalue
 //   tree inside the cell codes, labelled by face; cost evaluated at crossing points (window
 //   middles) with a rotation term; the path is drawn as straight lines through as many
-//   consecutive windows as one heading can cross, so it turns only where it must. Before it,
-//   an acceleration: the turn-point layer (straight drives between points of the codes where
-//   every heading is free); in it, jumps between such codes; after it, smoothing. The window
-//   search alone decides NoPath, so completeness does not depend on the accelerations.
+//   consecutive windows as one heading can cross, so it turns only where it must; after it,
+//   smoothing (checked). Optional accelerations, each only in a planner named for it
+//   (catalog.hpp): the turn-point layer before the search, jumps in it, the voxel-graph split.
+//
+// Neither proves that no path exists: the model is conservative, so a search that exhausts it
+// returns Incomplete with limit "resolution" (the refinement, refine.hpp, can prove no path).
+// Every limit that cuts a search is counted (PlanStats::capped, theta_cut, expansions_cut) and
+// named in PlanStats::limit and the message.
 //
 // Both accept a ModelCache (cache.hpp) built once per model for many queries. docs/planners.md
 // gives the algorithms, the voxel graph both are complete for, and numbers.
@@ -45,6 +49,13 @@ struct SearchLimits {
   /// At most this many windows kept per code (a window contained in a stored one is dropped
   /// anyway). Bounds the search on pathological models; see PlanStats::capped.
   std::size_t max_windows_per_code = 64;
+  /// At most this many returns to a code within one run of THETA windows (turns on the spot
+  /// into codes of adjacent sectors, with drives inside each: manoeuvres). THETA windows that
+  /// turn back into a code met in the same run (A -> B -> A, A -> B -> C -> B ...) widen the
+  /// window less each time, geometrically toward a corner, until the differences are
+  /// rounding-sized and the drawing cannot follow them, so the run must end somewhere. A window
+  /// beyond it that no stored image holds is dropped and counted (PlanStats::theta_cut).
+  std::size_t max_theta_returns = 4;
   /// A* ranks nodes by g + heuristic_weight * h. 1 is plain A*; above 1 (weighted A*) the
   /// search goes straighter to the goal and expands far fewer nodes, paths may be longer.
   /// Completeness does not depend on it (the search still exhausts the nodes before NoPath).
@@ -56,11 +67,17 @@ struct SearchLimits {
 struct HolonomicOptions {
   SearchLimits limits{};
   CheckOptions check{};
+  /// An acceleration, not the paper's: the conservative voxel graph's components first (as
+  /// MvnOptions::component_split).
+  bool component_split = false;
   /// Straighten the path found (as MvnOptions::smooth). Off: 7.1's drawing turns at every
   /// window, which is what this planner is for.
   bool smooth = false;
 };
 
+/// The options of plan_mvn. The defaults are the paper's method alone (sections 7.2-7.4, the
+/// planner named "mvn"); the accelerations are separately named planners (catalog.hpp) that set
+/// turn_points, jumps and component_split.
 struct MvnOptions {
   /// Cost of turning, in cells of path length per radian: in the window search at every
   /// crossing point where the straight line through the windows must bend (section 7.4's
@@ -68,16 +85,24 @@ struct MvnOptions {
   double rotation_weight = 2.0;
   /// Cost of one turn, in cells of path length, added with the rotation term (both stages).
   double turn_cost = 16.0;
-  /// Try the turn-point layer first (docs/planners.md): a lazy weighted A* over points of the
-  /// codes where every heading is free, straight drives between them. When it finds nothing,
-  /// the window search runs, so completeness does not depend on it. false: the window search only.
-  bool turn_points = true;
+  /// An acceleration, not the paper's: the turn-point layer first (docs/planners.md), a lazy
+  /// weighted A* over points of the codes where every heading is free, straight drives between
+  /// them checked on the voxel bitset. When it finds nothing, the window search runs (if
+  /// `windows`), so completeness does not depend on it.
+  bool turn_points = false;
+  /// The window search (PLANNING(S, G)). false with turn_points: the turn-point layer alone
+  /// ("turn-points"), which is not complete: its failure is Incomplete, limit "turn_points".
+  bool windows = true;
   /// Turn-point layer and jumps: longest edge between two turn points, in cells.
   double turn_radius = 48.0;
-  /// Jumps in the window search: from a node in a full-rotation code, strict straight drives
-  /// from the code's centre to turn points and into the goal are children too (moves the
-  /// windows would need many nodes for). false: the paper's children only.
-  bool jumps = true;
+  /// An acceleration, not the paper's: in the window search, from a node in a full-rotation code,
+  /// strict straight drives from the code's centre to turn points and into the goal (checked on
+  /// the voxel bitset) are children too. false: the paper's children only.
+  bool jumps = false;
+  /// An acceleration, not the paper's: before the window search, the components of the
+  /// conservative voxel graph; start and goal in different ones end the query at once
+  /// (Incomplete, limit "resolution": the conservative model proves nothing).
+  bool component_split = false;
   /// Straighten the path found (strict rotations and drives replacing runs of motions, only
   /// when the result passes the model check). false: the raw drawing of the stage that found it.
   bool smooth = true;
@@ -85,6 +110,14 @@ struct MvnOptions {
   /// A* would widen toward the turns the goal still needs.
   SearchLimits limits{.heuristic_weight = 3.0};
   CheckOptions check{};
+
+  /// The options of "turn-points+mvn": turn points first, then the window search with jumps
+  /// and the component split.
+  [[nodiscard]] static MvnOptions with_turn_points() {
+    MvnOptions o;
+    o.turn_points = o.jumps = o.component_split = true;
+    return o;
+  }
 };
 
 /// A parameter of a planner's options, by name (for the command line and the benchmarks).
@@ -93,7 +126,6 @@ struct ParamInfo {
   std::string range;  ///< "lo:hi"
   std::string help;
 };
-[[nodiscard]] std::vector<ParamInfo> parameters(PlannerKind kind);
 /// Sets a named parameter; false when the name is unknown. Throws std::invalid_argument when
 /// the value is out of range.
 bool set_parameter(MvnOptions& options, std::string_view name, double value);
@@ -107,17 +139,13 @@ bool set_parameter(HolonomicOptions& options, std::string_view name, double valu
 [[nodiscard]] PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose& goal,
                                         const HolonomicOptions& options = {});
 
-/// Paper 7.2-7.4, PLANNING(S, G), after the turn-point layer (MvnOptions::turn_points).
+/// Paper 7.2-7.4, PLANNING(S, G) (with the accelerations MvnOptions enables).
 /// Throws like plan_holonomic.
 [[nodiscard]] PlanResult plan_mvn(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start,
                                   const Pose& goal, const MvnOptions& options = {});
 /// The same on a cache built once for many queries.
 [[nodiscard]] PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal,
                                   const MvnOptions& options = {});
-
-/// Dispatch by kind with default options.
-[[nodiscard]] PlanResult plan(PlannerKind kind, const cspace::Model& model, const cspace::GridFrame& frame,
-                              const Pose& start, const Pose& goal);
 
 struct ShortcutOptions {
   CheckOptions check{};

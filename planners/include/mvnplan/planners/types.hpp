@@ -27,7 +27,9 @@ struct Pose {
 /// The outcome of a planning query (a planning outcome, not an error: see STYLE.md habit 6).
 enum class PlanStatus {
   Solved,        ///< `poses` is a path from the start to the goal that passes check_path_on_model
-  NoPath,        ///< no path was found (or, never expected, the final model check failed: see message)
+  NoPath,        ///< proven: no collision-free path exists (only planners that can prove it say so)
+  Incomplete,    ///< no path found, proving nothing: a limit or the model's resolution cut the search
+                 ///< (PlanStats::limit names it; or, never expected, the final model check failed)
   StartInvalid,  ///< the start configuration is not inside CONFIG
   GoalInvalid,   ///< the goal configuration is not inside CONFIG
   Timeout,       ///< the stop condition (time limit or cancellation) ended the query first
@@ -65,6 +67,8 @@ struct PlanStats {
   std::size_t generated = 0;      ///< search nodes created
   std::size_t pruned = 0;         ///< candidate nodes dropped because a stored one contains them
   std::size_t capped = 0;         ///< candidate nodes dropped by max_windows_per_code
+  std::size_t theta_cut = 0;      ///< candidate nodes dropped by SearchLimits::max_theta_returns
+  bool expansions_cut = false;    ///< max_expansions ended the search
   std::size_t reopened = 0;       ///< closed nodes put back in the open list (mvn)
   std::size_t codes_visited = 0;  ///< distinct CONFIG codes that held a node
   std::size_t image_codes = 0;    ///< image codes stored in the image tree (mvn, paper 7.3)
@@ -80,7 +84,12 @@ struct PlanStats {
   std::size_t turn_layer_expanded = 0;  ///< mvn: turn points closed by the turn-point layer
   std::size_t turn_layer_edges = 0;     ///< mvn: edges the turn-point layer checked (lazily)
   std::size_t smoothed = 0;             ///< replacements made by the smoothing (0: raw output)
-  bool components_differ = false;       ///< NoPath decided by the voxel-graph components
+  bool components_differ = false;       ///< the conservative voxel graph separates start and goal
+  /// Incomplete or Timeout: every limit that cut the search, comma-separated: "time",
+  /// "max_expansions", "max_windows_per_code", "theta_returns", "turn_points" (the turn-point
+  /// layer alone is not complete), "resolution" (the conservative model holds no path; a finer
+  /// one may), "refinement" (the refinement's own limits, in its message). Empty otherwise.
+  std::string limit;
 };
 
 struct PlanResult {
@@ -91,10 +100,15 @@ struct PlanResult {
   [[nodiscard]] bool solved() const { return status == PlanStatus::Solved; }
 };
 
-/// The planners by their command-line names (CONTRACT.md `--planner`).
+/// The planners of planners/ by their command-line names (CONTRACT.md `--planner`); catalog.hpp
+/// says what each runs and gives its defaults and parameters.
 enum class PlannerKind {
-  Mvn,           ///< "mvn": paper 7.2-7.4, image windows, few rotations
-  MvnHolonomic,  ///< "mvn-holonomic": paper 7.1, A* over CONFIG codes, a turn at every crossing
+  Mvn,                  ///< "mvn": paper 7.2-7.4 only, the window search over image codes
+  MvnRefine,            ///< "mvn+refine": mvn, then finer window models near tight spots
+  TurnPoints,           ///< "turn-points": the turn-point layer alone (not complete)
+  TurnPointsMvn,        ///< "turn-points+mvn": the turn-point layer, then the window search with jumps
+  TurnPointsMvnRefine,  ///< "turn-points+mvn+refine": the above, then the refinement
+  MvnHolonomic,         ///< "mvn-holonomic": paper 7.1, A* over CONFIG codes, a turn at every crossing
 };
 [[nodiscard]] const char* planner_name(PlannerKind kind);
 [[nodiscard]] std::optional<PlannerKind> planner_from_name(std::string_view name);

@@ -61,7 +61,8 @@ struct RobustOptions {
   /// After certification, drop added relocalisations one by one while the certificate holds
   /// (fewer sensor uses, one certificate per relocalisation tried).
   bool prune_relocalisations = false;
-  planners::MvnOptions mvn{};
+  /// The plain planner of step 1: turn-points+mvn (the turn-point layer, then the window search).
+  planners::MvnOptions mvn = planners::MvnOptions::with_turn_points();
 };
 
 /// One piece of the final track check (for the statistics and the picture).
