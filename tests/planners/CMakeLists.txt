@@ -11,3 +11,5 @@ target_compile_definitions(planners_perf PRIVATE
   MVNPLAN_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps")
 mvnplan_add_test(NAME planners_refine_test SOURCES refine_test.cpp
                  LIBS mvnplan::planners_refine mvnplan::validation mvnplan::geometry LABELS planners)
+mvnplan_add_test(NAME planners_limits_test SOURCES limits_test.cpp
+                 LIBS mvnplan::planners_refine mvnplan::geometry LABELS planners)

@@ -354,3 +354,35 @@ TEST(planners_limits, StopConditionEndsTheSearchesWithTimeout) {
   EXPECT_TRUE(planners::plan_refined(door, robot, door_model, options, door_cache, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, mvn)
                   .result.solved());
 }
+
+namespace {
+
+// The refinement's own limits end it with Incomplete, named in its message and in the limits.
+TEST(planners_limits, RefinementLimitsAreNamed) {
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 4.0, 2.0, 0.78);
+  const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const cspace::ModelOptions options;
+  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(base.model, base.frame);
+  const planners::Pose s{1.0, 2.0, 0.0}, g{5.0, 2.0, 0.0};
+  planners::RefineOptions no_links;
+  no_links.max_links = 0;
+  const planners::RefinedPlan a = planners::plan_refined(map, robot, base, options, cache, s, g, {}, no_links);
+  EXPECT_EQ(a.result.status, planners::PlanStatus::Incomplete);
+  EXPECT_NE(a.message.find("more than max_links"), std::string::npos) << a.message;
+  EXPECT_NE(a.result.stats.limit.find("refinement"), std::string::npos) << a.result.stats.limit;
+  planners::RefineOptions one_level;
+  one_level.levels = 1;
+  one_level.max_guides = 1;
+  const planners::RefinedPlan b = planners::plan_refined(map, robot, base, options, cache, s, g, {}, one_level);
+  if (!b.result.solved()) {  // level 1 may not cross a door leaving 6 cm each side
+    EXPECT_EQ(b.result.status, planners::PlanStatus::Incomplete);
+    EXPECT_NE(b.message.find("max_guides (1)"), std::string::npos) << b.message;
+  }
+  // With the defaults the same query solves (the limits above were what ended it).
+  EXPECT_TRUE(planners::plan_refined(map, robot, base, options, cache, s, g).result.solved());
+}
+
+}  // namespace
