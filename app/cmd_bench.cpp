@@ -7,7 +7,9 @@
 
 #include "commands.hpp"
 #include "mvnplan/geometry/error.hpp"
+#include "mvnplan/harness/registry.hpp"
 #include "mvnplan/harness/report.hpp"
+#include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/harness/verify.hpp"
 #include "mvnplan/harness/runner.hpp"
 #include "mvnplan/harness/suite.hpp"
@@ -19,6 +21,7 @@ struct BenchVerbs {
   CLI::App* bench = nullptr;
   CLI::App* merge = nullptr;
   CLI::App* report = nullptr;
+  CLI::App* planners = nullptr;
   std::string suite, shard = "1/1", out = "bench-results";
   int jobs = 0;
   bool quiet = false;
@@ -60,6 +63,8 @@ void register_bench(CLI::App& cli) {
   v.bench->add_option("--jobs", v.jobs, "worker processes (0: every core)")->capture_default_str();
   v.bench->add_flag("--quiet", v.quiet, "no progress on stderr");
 
+  v.planners = cli.add_subcommand("planners", "list the planners (for plan --planner and suites) with their parameters");
+
   v.merge = cli.add_subcommand("bench-merge", "merge the results folders of a suite's shards into one");
   v.merge->add_option("parts", v.parts, "results folders of the shards")->required();
   v.merge->add_option("--out", v.merge_out, "merged results folder")->required();
@@ -77,6 +82,19 @@ void register_bench(CLI::App& cli) {
 
 std::optional<int> run_bench_if_selected() {
   BenchVerbs& v = verbs();
+  if (v.planners && v.planners->parsed()) {
+    // The harness registry: the catalog's planners (with their declared parameters), then the
+    // others (their suite keys are in docs/bench.md).
+    for (const auto& e : harness::planner_table()) {
+      std::printf("%s\n  %s\n", e.name.c_str(), e.help.c_str());
+      if (const auto kind = planners::planner_from_name(e.name)) {
+        for (const auto& p : planners::parameters(*kind)) {
+          std::printf("    --param %s=%s  %s\n", p.name.c_str(), p.range.c_str(), p.help.c_str());
+        }
+      }
+    }
+    return 0;
+  }
   if (v.bench && v.bench->parsed()) {
     const auto [index, count] = parse_shard(v.shard);
     if (v.jobs < 0 || v.jobs > 1024) throw geometry::InputError("command line", "--jobs", "must be 0 to 1024");

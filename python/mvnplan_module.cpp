@@ -245,7 +245,7 @@ py::array_t<double> model_boxes(const Model& model) {
 // ---- plan ----
 
 bool is_mvn_family(const std::string& planner) {
-  return planner == "mvn" || planner == "mvn-holonomic" || planner == "mvn-robust";
+  return planners::planner_from_name(planner).has_value() || planner == "mvn-robust";
 }
 
 std::string known_planners() {
@@ -768,7 +768,7 @@ PYBIND11_MODULE(mvnplan, m) {
         "message.");
   m.def("load_robot", &load_robot, py::arg("path"), "Reads a robot (mvnplan-robot/1 JSON).");
   m.def("plan", &plan, py::arg("map").none(false), py::arg("robot").none(false), py::arg("start"), py::arg("goal"),
-        py::arg("planner") = "mvn", py::arg("model") = py::none(),
+        py::arg("planner") = "turn-points+mvn+refine", py::arg("model") = py::none(),
         "Plans from start to goal. Poses are (x, y, theta) (radians) or the command line's 'x,y,theta[deg]'. mvn, mvn-holonomic, "
         "mvn-robust run `mvnplan plan`'s code: keywords angles, resolution, construction, max_memory (without "
         "model=), refine, shortcut, probability, sigma_d, sigma_drift, sigma_rot, initial_sigma, params={...}; "

@@ -317,6 +317,7 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
   for (uint32_t v = *found; v != 0; v = graph.node(v).parent) chain.push_back(&graph.node(v));
   std::reverse(chain.begin(), chain.end());
   finish(engine, chain, Drawing::Waypoints, model, frame, options.check, options.smooth, result, clock);
+  if (result.solved()) result.stats.method = "codes";  // 7.1: A* over CONFIG codes
   clock.total();
   return result;
 }

@@ -194,7 +194,7 @@ def run_like_the_cli(args, out_dir):
                 kw["shortcut"] = True
             m = mvnplan.load_map(opts["--map"], cell_size=float(opts.get("--cell-size", 1)))
             r = mvnplan.load_robot(opts["--robot"])
-            mvnplan.plan(m, r, opts["--start"], opts["--goal"], planner=opts.get("--planner", "mvn"), **kw)
+            mvnplan.plan(m, r, opts["--start"], opts["--goal"], planner=opts.get("--planner", "turn-points+mvn+refine"), **kw)
         elif verb == "cspace":
             m = mvnplan.load_map(opts["--map"], cell_size=float(opts.get("--cell-size", 1)))
             r = mvnplan.load_robot(opts["--robot"])
@@ -226,8 +226,10 @@ def test_corpus_messages_are_the_command_lines(case, tmp_path):
     message = run_like_the_cli(args, tmp_path)
     assert message is not None, f"{name}: the module accepted what the command line refuses ({err})"
     expected = err[len("mvnplan: "):] if not regex else err
-    # The module plans with every planner of the benchmark registry, the command line with three.
-    expected = expected.replace("(known: mvn, mvn-holonomic, mvn-robust)",
+    # The module plans with every planner of the benchmark registry, the command line with the
+    # catalog's and mvn-robust.
+    expected = expected.replace("(known: mvn, mvn+refine, turn-points, turn-points+mvn, turn-points+mvn+refine, "
+                                "mvn-holonomic, mvn-robust)",
                                 "(known: " + ", ".join(p["name"] for p in mvnplan.planners()) + ")")
     if regex:
         assert re.fullmatch(expected, "mvnplan: " + message), message
@@ -295,13 +297,13 @@ def test_plan_is_the_command_lines(planner, world, robot, model, tmp_path):
 def test_plan_parameters_and_flags(world, robot, model, tmp_path):
     out = tmp_path / "p.json"
     cli("plan", "--map", APARTMENT, "--robot", WHEELCHAIR, "--start", "1.2,1.6,0", "--goal", "9.5,4.0,1.5708",
-        "--param", "turn_cost=4", "--param", "smooth=0", "--shortcut", "--refine", "0", "--angles", "32",
+        "--param", "turn_cost=4", "--param", "smooth=0", "--shortcut", "--planner", "turn-points+mvn", "--angles", "32",
         "--out", out, "--reproducible", check=0)
-    r = mvnplan.plan(world, robot, ACROSS_START, ACROSS_GOAL, turn_cost=4, smooth=False, shortcut=True, refine=0,
-                     angles=32)
+    r = mvnplan.plan(world, robot, ACROSS_START, ACROSS_GOAL, turn_cost=4, smooth=False, shortcut=True,
+                     planner="turn-points+mvn", angles=32)
     assert r.to_json(reproducible=True) == out.read_text()
     r2 = mvnplan.plan(world, robot, ACROSS_START, ACROSS_GOAL, params={"turn_cost": 4, "smooth": 0},
-                      shortcut=True, refine=0, angles=32)
+                      shortcut=True, planner="turn-points+mvn", angles=32)
     assert r2.poses == r.poses
     with pytest.raises(ValueError, match="cannot be combined with model="):
         mvnplan.plan(world, robot, ACROSS_START, ACROSS_GOAL, model=model, angles=32)

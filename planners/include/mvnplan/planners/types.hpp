@@ -78,8 +78,9 @@ struct PlanStats {
   double length_m = 0.0;          ///< total driven distance
   std::size_t drives = 0;         ///< straight drive steps
   bool drawing_fallback = false;  ///< mvn: the straight drawing failed, the waypoint drawing was used
-  /// mvn: which stage produced the path: "turn-points" (the turn-point layer), "windows"
-  /// (PLANNING(S, G), the window search), or "" (no path / no search).
+  /// The search that produced the path: "windows" (PLANNING(S, G), the window search of 7.2-7.4),
+  /// "turn-points" (the turn-point layer), "codes" (7.1, A* over CONFIG codes), "refine(...)"
+  /// (the refinement, with the searches of its pieces), or "" (no path).
   std::string method;
   std::size_t turn_layer_expanded = 0;  ///< mvn: turn points closed by the turn-point layer
   std::size_t turn_layer_edges = 0;     ///< mvn: edges the turn-point layer checked (lazily)
