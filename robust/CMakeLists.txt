@@ -3,7 +3,10 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED)
 add_library(mvnplan_robust
+  src/paper.cpp
+  src/paper_track.cpp
   src/planner.cpp
+  src/supercover.cpp
   src/track_check.cpp
   src/uncertainty.cpp
 )

@@ -178,7 +178,11 @@ class Step2 {
     int tries = 0;
     bool risk_done = false;
     int guard = 0;
-    while (m + 1 < w_.poses.size() && guard++ < 4000) {
+    while (m + 1 < w_.poses.size()) {
+      if (guard++ >= o_.max_step2_iterations) {
+        ++stats_.limits_hit.step2_iterations;  // the cap ended this pass; named in the message
+        break;
+      }
       if ((guard & 15) == 0 && o_.mvn.limits.stop.reached()) break;  // plan_robust reports the timeout
       if (m > 0 && w_.reloc[m]) c = initial;
       Covariance c_end;
@@ -333,7 +337,11 @@ class Step2 {
     } else {
       known->risk = weight = std::min(known->risk, risk);
     }
-    if (stats_.replans >= o_.max_replans || model_.codes.size() > o_.max_codes_for_replan) return std::nullopt;
+    if (stats_.replans >= o_.max_replans) return std::nullopt;
+    if (model_.codes.size() > o_.max_codes_for_replan) {
+      ++stats_.limits_hit.replans_skipped_by_size;  // named in the message
+      return std::nullopt;
+    }
     // The prefix ends where the drive toward X_i starts.
     std::size_t from = m;
     if (is_rotation(a, b)) {
@@ -434,42 +442,43 @@ std::array<double, 2> wilson(uint64_t successes, uint64_t runs, double z) {
 constexpr int kLooks = 5;
 constexpr double kLookZ = 2.5758293035489;
 
-Certificate certify(const validation::ExactWorld& world, const Work& w, const RobustOptions& o,
-                    std::vector<uint64_t>* first_collisions) {
+Certificate certify_runs(const validation::ExactWorld& world, const std::vector<Pose>& path,
+                         const std::vector<int>& relocalize, const Noise& model_noise, double probability,
+                         uint64_t runs, uint64_t seed, const planners::StopCondition& stop,
+                         std::vector<uint64_t>* first_collisions) {
   std::vector<geometry::Pose> poses;
-  for (const auto& p : w.poses) poses.push_back({p.x, p.y, p.theta});
-  const validation::NoiseModel noise{.sigma_d = o.noise.sigma_d,
-                                     .sigma_drift = o.noise.sigma_drift,
-                                     .sigma_rot = o.noise.sigma_rot,
-                                     .initial_sigma = o.noise.initial_sigma,
-                                     .step = o.noise.step};
-  const auto relocalize = reloc_indices(w);
+  for (const auto& p : path) poses.push_back({p.x, p.y, p.theta});
+  const validation::NoiseModel noise{.sigma_d = model_noise.sigma_d,
+                                     .sigma_drift = model_noise.sigma_drift,
+                                     .sigma_rot = model_noise.sigma_rot,
+                                     .initial_sigma = model_noise.initial_sigma,
+                                     .step = model_noise.step};
   // Enough runs that a path never failing can be certified: n >= 2 z^2 / (1 - p).
-  const auto needed = static_cast<uint64_t>(std::ceil(2 * kLookZ * kLookZ / (1 - o.probability)));
-  const uint64_t total = std::min<uint64_t>(std::max(o.certificate_runs, needed), 200'000);
+  const auto needed = static_cast<uint64_t>(std::ceil(2 * kLookZ * kLookZ / (1 - probability)));
+  const uint64_t total = std::min<uint64_t>(std::max(runs, needed), 200'000);
   // Cumulative runs after each look: 10, 25, 50, 75 and 100 % of the total (a clear path is
   // certified after the first look).
   constexpr double kShare[kLooks] = {0.10, 0.25, 0.50, 0.75, 1.0};
   Certificate c;
   c.run = true;
-  c.seed = o.seed;
+  c.seed = seed;
   bool certified = false;
   first_collisions->clear();
   for (int look = 0; look < kLooks; ++look) {
-    if (look > 0 && o.mvn.limits.stop.reached()) break;  // the claim then rests on the runs made
+    if (look > 0 && stop.reached()) break;  // the claim then rests on the runs made
     const uint64_t until = std::max<uint64_t>(c.runs + 1, static_cast<uint64_t>(std::ceil(kShare[look] * static_cast<double>(total))));
     const auto r = validation::simulate(world, poses, relocalize, noise, until - c.runs,
-                                        o.seed + 7919ULL * static_cast<uint64_t>(look));
+                                        seed + 7919ULL * static_cast<uint64_t>(look));
     c.runs += r.runs;
     c.successes += r.successes;
     first_collisions->resize(r.first_collision_at.size(), 0);
     for (std::size_t i = 0; i < r.first_collision_at.size(); ++i) (*first_collisions)[i] += r.first_collision_at[i];
     const auto bounds = wilson(c.successes, c.runs, kLookZ);
-    if (bounds[0] >= o.probability) {
+    if (bounds[0] >= probability) {
       certified = true;
       break;
     }
-    if (bounds[1] < o.probability) break;
+    if (bounds[1] < probability) break;
   }
   c.success_rate = static_cast<double>(c.successes) / static_cast<double>(c.runs);
   c.wilson95 = validation::wilson_interval(c.successes, c.runs);
@@ -477,7 +486,21 @@ Certificate certify(const validation::ExactWorld& world, const Work& w, const Ro
   return c;
 }
 
+Certificate certify(const validation::ExactWorld& world, const Work& w, const RobustOptions& o,
+                    std::vector<uint64_t>* first_collisions) {
+  return certify_runs(world, w.poses, reloc_indices(w), o.noise, o.probability, o.certificate_runs, o.seed,
+                      o.mvn.limits.stop, first_collisions);
+}
+
 }  // namespace
+
+Certificate certify_path(const validation::ExactWorld& world, const std::vector<Pose>& poses,
+                         const std::vector<int>& relocalize, const Noise& noise, double probability, uint64_t runs,
+                         uint64_t seed, const planners::StopCondition& stop) {
+  if (!(probability > 0 && probability < 1)) throw std::invalid_argument("certify_path: the probability must be in (0, 1)");
+  std::vector<uint64_t> first;
+  return certify_runs(world, poses, relocalize, noise, probability, runs, seed, stop, &first);
+}
 
 double k_for(KRule rule, double probability, std::size_t n_tracks) {
   if (rule == KRule::Paper || n_tracks <= 1) return std::sqrt(chi_square_quantile(probability, 2));
@@ -626,7 +649,9 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     out.claimed_probability =
         out.certified ? options.probability : std::floor(wilson(st.certificate.successes, st.certificate.runs, kLookZ)[0] * 1000.0) / 1000.0;
   } else {
-    out.claimed_probability = options.probability;
+    // Uncertified: no claim is made (claimed_probability stays 0, certified false).
+    out.certified = false;
+    out.claimed_probability = 0;
   }
   st.k_used = k;
   // The whole path must still pass the model check (every motion was checked when it was made).
@@ -642,6 +667,20 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     // The time limit ended the repairs: the path so far with the claim its runs support.
     out.status = planners::PlanStatus::Timeout;
     out.message = "timeout: the time limit ended the robust planning; the claim is the certificate's lower bound";
+  }
+  // Limits that ended or skipped something, named.
+  if (st.limits_hit.step2_iterations > 0) {
+    out.message += std::string(out.message.empty() ? "" : "; ") + "step 2 ended " +
+                   std::to_string(st.limits_hit.step2_iterations) + " pass(es) at its iteration cap (" +
+                   std::to_string(options.max_step2_iterations) + ")";
+  }
+  if (st.limits_hit.replans_skipped_by_size > 0) {
+    out.message += std::string(out.message.empty() ? "" : "; ") + std::to_string(st.limits_hit.replans_skipped_by_size) +
+                   " Case 2 re-plan(s) skipped: the model has more than max_codes_for_replan = " +
+                   std::to_string(options.max_codes_for_replan) + " codes";
+  }
+  if (!options.certify) {
+    out.message += std::string(out.message.empty() ? "" : "; ") + "uncertified (certify = false): no probability claimed";
   }
   out.poses = w.poses;
   out.relocalize = reloc_indices(w);

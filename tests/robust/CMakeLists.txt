@@ -11,3 +11,4 @@ add_executable(robust_bench EXCLUDE_FROM_ALL bench_main.cpp)
 target_link_libraries(robust_bench PRIVATE mvnplan::robust mvnplan::cspace_geometry mvnplan::validation mvnplan_warnings)
 target_compile_definitions(robust_bench PRIVATE MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            MVNPLAN_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps")
+mvnplan_add_test(NAME robust_paper_test SOURCES robust_paper_test.cpp LIBS mvnplan::robust mvnplan::cspace_geometry)

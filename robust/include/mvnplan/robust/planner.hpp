@@ -1,4 +1,5 @@
-// The robust planner of paper section 8.3 (`mvnplan plan --planner mvn-robust`), in two steps:
+// The extended robust planner (`mvnplan plan --planner mvn-robust`), after paper section 8.3, in two steps
+// plus a certificate (the paper's own variant, without relocalisations or certificate: paper.hpp):
 //
 // Step 1: plan a path with the section 7 planner (planners::plan_mvn).
 // Step 2: check every track (section 8.2: the quadrilateral / hull of the uncertainty ellipses
@@ -18,6 +19,7 @@
 // success rate is below the requested probability, the path is repaired (relocalisation where
 // the runs fail first, k raised, the track step run again). `claimed_probability` is the
 // requested probability only when the certificate holds; otherwise the certified lower bound.
+// With certify = false nothing is certified and nothing claimed (claimed_probability 0).
 #pragma once
 
 #include <cstdint>
@@ -47,10 +49,14 @@ struct RobustOptions {
   int max_intermediate_per_motion = 2;
   /// Re-plans from the prefix after a risk coefficient (Case 2), per query.
   int max_replans = 2;
-  /// Codes above which a re-plan (which builds a model without the risk codes) is skipped.
+  /// Codes above which a re-plan (which builds a model without the risk codes) is skipped
+  /// (counted in RobustStats::limits_hit, named in the message).
   std::size_t max_codes_for_replan = 400'000;
-  /// The certificate: Monte Carlo runs, seed, repair rounds. certify = false skips it (the
-  /// claim is then the requested probability, unverified: only for the paper variant's tests).
+  /// Iterations of one pass of step 2; reaching it ends the pass (counted, named).
+  int max_step2_iterations = 4000;
+  /// The certificate: Monte Carlo runs, seed, repair rounds. certify = false skips it: the
+  /// result is then uncertified (certified = false, claimed_probability 0: no claim is made).
+  /// The paper's own variant is plan_robust_paper (paper.hpp).
   bool certify = true;
   /// At most this many runs (raised to 2 z^2 / (1 - p) when p needs more), in 5 sequential looks.
   uint64_t certificate_runs = 1000;
@@ -86,6 +92,12 @@ struct Certificate {
   std::array<double, 2> wilson95{0, 0};  ///< 95 % Wilson interval of all runs made
 };
 
+/// Limits of step 2 that ended or skipped something (named in RobustResult::message).
+struct RobustLimitsHit {
+  int step2_iterations = 0;         ///< passes of step 2 ended by max_step2_iterations
+  int replans_skipped_by_size = 0;  ///< Case 2 re-plans skipped: more than max_codes_for_replan codes
+};
+
 struct RobustStats {
   double plain_ms = 0, robust_ms = 0, certificate_ms = 0, time_ms = 0;
   int cases[4] = {0, 0, 0, 0};  ///< tracks met per TrackCase (Free counts the free ones of the last pass)
@@ -101,6 +113,7 @@ struct RobustStats {
   std::size_t plain_poses = 0;
   int unresolved_tracks = 0;  ///< tracks still blocked on the model after the last pass
   Certificate certificate;
+  RobustLimitsHit limits_hit;
 };
 
 struct RobustResult {
@@ -117,6 +130,17 @@ struct RobustResult {
   std::string message;
   [[nodiscard]] bool solved() const { return status == planners::PlanStatus::Solved; }
 };
+
+/// The certificate's stated error: the probability that it certifies a path whose success
+/// probability is below the one asked (5 looks, one-sided 0.5 % each).
+inline constexpr double kCertificateError = 0.025;
+
+/// The certificate alone, as plan_robust runs it on its path: `simulate` in up to 5 looks
+/// (10, 25, 50, 75, 100 % of max(runs, 2 z^2 / (1 - p)), at most 200000), certified when the
+/// Wilson lower bound at z = 2.576 reaches `probability`.
+[[nodiscard]] Certificate certify_path(const validation::ExactWorld& world, const std::vector<planners::Pose>& poses,
+                                       const std::vector<int>& relocalize, const Noise& noise, double probability,
+                                       uint64_t runs, uint64_t seed, const planners::StopCondition& stop = {});
 
 /// k for the rule (n_tracks: the tracks of the path, for the union bound).
 [[nodiscard]] double k_for(KRule rule, double probability, std::size_t n_tracks);
