@@ -12,3 +12,5 @@ target_link_libraries(robust_bench PRIVATE mvnplan::robust mvnplan::cspace_geome
 target_compile_definitions(robust_bench PRIVATE MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            MVNPLAN_MAPS_DIR="${PROJECT_SOURCE_DIR}/data/maps")
 mvnplan_add_test(NAME robust_paper_test SOURCES robust_paper_test.cpp LIBS mvnplan::robust mvnplan::cspace_geometry)
+# The certificate's rate of wrong certifications (about 11 s in Release).
+mvnplan_add_test(NAME robust_certificate_test SOURCES certificate_test.cpp LIBS mvnplan::robust mvnplan::validation)

@@ -1,7 +1,9 @@
 // `mvnplan plan --planner mvn-robust` end to end: the file carries `uncertainty` and
 // `relocalize` (CONTRACT.md), `mvnplan validate` accepts the path, `mvnplan simulate` (2000 runs)
-// and the independent checker (`tools/check_path.py --mc`, fewer runs: it is slower) do not put the
-// success below the claim; bad input exits 2 with one line.
+// and the independent checker (`tools/check_path.py --mc`, fewer runs: it is slower) confirm the
+// claim: the lower end of their 95 % Wilson interval reaches the claim minus a stated tolerance
+// (their own "holds" only asks the upper end to reach it, which a path below the claim passes);
+// bad input exits 2 with one line.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -44,6 +46,11 @@ Outcome run(const std::string& command) {
 
 nlohmann::json json_tail(const std::string& text) { return nlohmann::json::parse(text.substr(text.find('{'))); }
 
+// The lower 95 % bound must reach claim - tolerance: 0.01 at 2000 runs (under a 0.9 claim a path
+// whose true rate is 0.887 passes with probability 0.8 %, one at 0.92 with 99.6 %), 0.03 at the
+// checker's 300 runs (0.887 passes with 12 %, 0.95 with 99.9 %: 300 runs tell less apart).
+constexpr double kTolerance2000 = 0.01, kTolerance300 = 0.03;
+
 TEST(RobustCli, PlanValidateSimulateVerify) {
   const std::string path = scratch() + "/robust_cli_path.json";
   const std::string common = " --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json";
@@ -67,7 +74,7 @@ TEST(RobustCli, PlanValidateSimulateVerify) {
   const Outcome simulate = run(kBin + " simulate" + common + " --path " + path + " --runs 2000 --seed 31");
   ASSERT_EQ(simulate.status, 0) << simulate.out;
   const auto sim = json_tail(simulate.out);
-  EXPECT_TRUE(sim["holds"].get<bool>()) << simulate.out;
+  EXPECT_GE(sim["wilson95"][0].get<double>(), claim - kTolerance2000) << simulate.out;
 
   // The independent checker (Shapely), 300 runs: a claim above the truth would show.
   if (std::system("/usr/bin/python3 -c 'import shapely, numpy' > /dev/null 2>&1") != 0) GTEST_SKIP() << "no shapely";
@@ -76,7 +83,7 @@ TEST(RobustCli, PlanValidateSimulateVerify) {
   EXPECT_EQ(verify.status, 0) << verify.out;
   const auto v = json_tail(verify.out);
   EXPECT_TRUE(v["valid"].get<bool>()) << verify.out;
-  EXPECT_TRUE(v["monte_carlo"]["holds"].get<bool>()) << verify.out;
+  EXPECT_GE(v["monte_carlo"]["wilson95"][0].get<double>(), claim - kTolerance300) << verify.out;
 }
 
 // More queries (the wheelchair's own noise): both exact checkers accept each robust path, and
@@ -96,7 +103,10 @@ TEST(RobustCli, MoreQueriesBothCheckers) {
     EXPECT_EQ(validate.status, 0) << q[0] << " -> " << q[1] << ": " << validate.out;
     const Outcome simulate = run(kBin + " simulate" + common + " --path " + path + " --runs 2000 --seed 11");
     ASSERT_EQ(simulate.status, 0) << simulate.out;
-    EXPECT_TRUE(json_tail(simulate.out)["holds"].get<bool>()) << q[0] << " -> " << q[1] << ": " << simulate.out;
+    std::ifstream doc_in(path);
+    const double claim = nlohmann::json::parse(doc_in)["uncertainty"]["probability"];
+    EXPECT_GE(json_tail(simulate.out)["wilson95"][0].get<double>(), claim - kTolerance2000)
+        << q[0] << " -> " << q[1] << ": " << simulate.out;
     if (!shapely) continue;
     const Outcome verify = run("/usr/bin/python3 " MVNPLAN_CHECKER + common + " --path " +
                                path + " --start " + q[0] + " --goal " + q[1]);

@@ -1,7 +1,8 @@
-// Section 8.3, the robust planner: on generated solvable queries every robust path passes the
-// model check and the exact check, and an independent Monte Carlo (2000 runs, another seed)
-// does not put its success below the claimed probability (95 % Wilson interval). The paper's
-// variant (per-pose chi-square k, no certificate) stays selectable.
+// The extended robust planner (planner.hpp): on generated solvable queries every robust path
+// passes the model check and the exact check, and an independent Monte Carlo (2000 runs,
+// another seed) confirms the claimed probability: the lower end of its 95 % Wilson interval
+// must reach the claim minus kClaimTolerance. Uncertified runs (certify = false) claim nothing;
+// the limits of step 2 are counted and named.
 #include "mvnplan/robust/planner.hpp"
 
 #include <gtest/gtest.h>
@@ -23,6 +24,12 @@ std::vector<geometry::Pose> to_geometry(const std::vector<planners::Pose>& poses
   for (const auto& p : poses) out.push_back({p.x, p.y, p.theta});
   return out;
 }
+
+// A claim is confirmed when the independent Monte Carlo's 95 % lower bound reaches claim - 0.01.
+// At 2000 runs, under a 0.9 claim, a path whose true rate is 0.887 passes with probability 0.8 %
+// (its lower bound is near 0.873), one at 0.92 with 99.6 % (exact binomial). Checking the upper
+// bound against the claim instead would let the 0.887 path pass.
+constexpr double kClaimTolerance = 0.01;
 
 validation::NoiseModel noise_model(const Noise& n) {
   return {.sigma_d = n.sigma_d, .sigma_drift = n.sigma_drift, .sigma_rot = n.sigma_rot,
@@ -93,7 +100,7 @@ TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
     }
     // The claim against an independent Monte Carlo.
     const auto mc = validation::simulate(a.world, to_geometry(r.poses), r.relocalize, noise_model(options.noise), 2000, 777);
-    EXPECT_GE(mc.wilson95[1], r.claimed_probability) << "query " << q << ": " << mc.successes << "/2000";
+    EXPECT_GE(mc.wilson95[0], r.claimed_probability - kClaimTolerance) << "query " << q << ": " << mc.successes << "/2000";
     const auto plain = validation::simulate(a.world, to_geometry(r.plain.poses), {}, noise_model(options.noise), 500, 777);
     plain_below += plain.wilson95[1] < options.probability;
     std::printf("query %zu: plain %zu poses, MC %.3f; robust %zu poses, %zu relocalisations, %d intermediate, "
@@ -118,14 +125,14 @@ TEST(RobustPlanner, PruningKeepsTheClaim) {
   EXPECT_EQ(pruned.stats.confirmed, pruned.stats.pruned_relocalisations > 0 || pruned.stats.rounds > 0);
   EXPECT_TRUE(validation::check_path(a.world, to_geometry(pruned.poses)).valid);
   const auto mc = validation::simulate(a.world, to_geometry(pruned.poses), pruned.relocalize, noise_model(options.noise), 2000, 4242);
-  EXPECT_GE(mc.wilson95[1], pruned.claimed_probability) << mc.successes << "/2000";
+  EXPECT_GE(mc.wilson95[0], pruned.claimed_probability - kClaimTolerance) << mc.successes << "/2000";
   std::printf("relocalisations %zu -> %zu (pruned %d), MC %.3f, claim %.3f\n", plain.relocalize.size(),
               pruned.relocalize.size(), pruned.stats.pruned_relocalisations, mc.success_rate, pruned.claimed_probability);
 }
 
-// The paper's variant: per-pose chi-square k, step 2 only, no certificate; its tracks are
-// reported; the claim is the requested probability (unverified).
-TEST(RobustPlanner, PaperVariantSelectable) {
+// Uncertified (certify = false): per-pose chi-square k, step 2 only, no certificate; its tracks
+// are reported; nothing is claimed (the paper's own variant is plan_robust_paper).
+TEST(RobustPlanner, UncertifiedClaimsNothing) {
   const Apartment a;
   RobustOptions options;
   options.certify = false;
@@ -134,6 +141,8 @@ TEST(RobustPlanner, PaperVariantSelectable) {
   ASSERT_TRUE(r.solved()) << r.message;
   EXPECT_FALSE(r.stats.certificate.run);
   EXPECT_FALSE(r.certified);
+  EXPECT_EQ(r.claimed_probability, 0.0);
+  EXPECT_NE(r.message.find("uncertified"), std::string::npos) << r.message;
   EXPECT_DOUBLE_EQ(r.stats.k_used, k_for(KRule::Paper, 0.9, 1));
   EXPECT_FALSE(r.tracks.empty());
   EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses));
@@ -163,7 +172,7 @@ TEST(RobustPlanner, WallFollowingGetsAnIntermediatePoint) {
   const auto plain = validation::simulate(world, to_geometry(r.plain.poses), {}, noise_model(options.noise), 1000, 5);
   const auto robust = validation::simulate(world, to_geometry(r.poses), r.relocalize, noise_model(options.noise), 2000, 5);
   EXPECT_LT(plain.wilson95[1], 0.9);
-  EXPECT_GE(robust.wilson95[1], r.claimed_probability);
+  EXPECT_GE(robust.wilson95[0], r.claimed_probability - kClaimTolerance) << robust.successes << "/2000";
   EXPECT_TRUE(r.certified);
 }
 
@@ -189,6 +198,64 @@ TEST(RobustPlanner, StopConditionEndsItWithTimeout) {
   const auto free_run = plan_robust(a.cache, a.world, s, g, options);
   EXPECT_TRUE(free_run.solved()) << free_run.message;
   EXPECT_TRUE(free_run.certified);
+}
+
+}  // namespace
+}  // namespace mvnplan::robust
+
+namespace mvnplan::robust {
+namespace {
+
+geometry::Polygon block(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+// A 0.4 m door on the straight way, a wide one up the wall, the goal behind a block; a disc
+// robot of radius 0.1 m: Case 2 at the narrow door, so step 2 reaches its re-plan.
+struct Doors {
+  geometry::Map map = geometry::Map::from_polygons(
+      "doors", {0, 0, 7, 5}, {block(3.0, 0.0, 3.2, 1.3), block(3.0, 1.7, 3.2, 3.4), block(3.0, 4.6, 3.2, 5.0), block(5.0, 0.0, 7.0, 1.0)});
+  geometry::Robot robot = geometry::Robot::from_footprint("disc", [] {
+    std::vector<geometry::Vec2> out;
+    for (int i = 0; i < 12; ++i) out.push_back({0.1 * std::cos(2 * std::numbers::pi * i / 12), 0.1 * std::sin(2 * std::numbers::pi * i / 12)});
+    return out;
+  }());
+  cspace::BuiltModel built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 16, .resolution = 0.05,
+                                                                                  .construction = cspace::Construction::Dilation,
+                                                                                  .max_log2_side = 12});
+  validation::ExactWorld world{map, robot};
+  planners::ModelCache cache{built.model, built.frame};
+};
+
+// The size cut-off of the Case 2 re-plan, forced (0 codes): counted and named, not silent.
+TEST(RobustPlanner, ReplanSizeCutoffIsCountedAndNamed) {
+  const Doors d;
+  RobustOptions options;
+  options.certify = false;  // step 2 only
+  options.max_codes_for_replan = 0;
+  const auto r = plan_robust(d.cache, d.world, {1.0, 1.5, 0.0}, {6.0, 2.5, std::numbers::pi / 2}, options);
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_GE(r.stats.cases[static_cast<int>(TrackCase::BothSides)], 1);
+  EXPECT_GE(r.stats.limits_hit.replans_skipped_by_size, 1);
+  EXPECT_EQ(r.stats.replans, 0);
+  EXPECT_NE(r.message.find("max_codes_for_replan"), std::string::npos) << r.message;
+  options.max_codes_for_replan = 400'000;
+  const auto free_run = plan_robust(d.cache, d.world, {1.0, 1.5, 0.0}, {6.0, 2.5, std::numbers::pi / 2}, options);
+  EXPECT_EQ(free_run.stats.limits_hit.replans_skipped_by_size, 0);
+  EXPECT_EQ(free_run.message.find("max_codes_for_replan"), std::string::npos) << free_run.message;
+}
+
+// The iteration cap of step 2, forced (1 iteration): counted and named.
+TEST(RobustPlanner, Step2IterationCapIsCountedAndNamed) {
+  const Doors d;
+  RobustOptions options;
+  options.certify = false;
+  options.max_step2_iterations = 1;
+  const auto r = plan_robust(d.cache, d.world, {1.0, 1.5, 0.0}, {6.0, 2.5, std::numbers::pi / 2}, options);
+  ASSERT_TRUE(r.solved()) << r.message;
+  EXPECT_GE(r.stats.limits_hit.step2_iterations, 1);
+  EXPECT_NE(r.message.find("iteration cap"), std::string::npos) << r.message;
+  options.max_step2_iterations = 4000;
+  const auto free_run = plan_robust(d.cache, d.world, {1.0, 1.5, 0.0}, {6.0, 2.5, std::numbers::pi / 2}, options);
+  EXPECT_EQ(free_run.stats.limits_hit.step2_iterations, 0);
 }
 
 }  // namespace
