@@ -1,7 +1,9 @@
 // The section 8 part of `mvnplan reproduce`: Fig. 13 (a doorway, a circular robot) and Fig. 14
 // (wall following, a rectangular robot) rebuilt with the paper's noise (sigma_D 2 cm,
-// sigma_theta 2 degrees, 90 %, initial position within 1 cm), the plain and the robust path
-// each executed 2000 times open loop; and the oracle comparison of the track checks.
+// sigma_theta 2 degrees, 90 %, initial position within 1 cm), each with both robust variants:
+// the paper's (section 8 as written, plan_robust_paper) and the extended one (plan_robust, with
+// relocalisations and a Monte Carlo certificate); the plain and both robust paths executed 2000
+// times open loop; and the oracle comparison of the track checks.
 #include "reproduce_robust.hpp"
 
 #include <chrono>
@@ -13,6 +15,7 @@
 
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/planners/planners.hpp"
+#include "mvnplan/robust/paper.hpp"
 #include "mvnplan/robust/planner.hpp"
 #include "mvnplan/validation/exact.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
@@ -50,9 +53,10 @@ struct Scene {
 };
 
 struct Outcome {
-  robust::RobustResult result;
-  validation::MonteCarloReport plain_mc, robust_mc;
-  bool plain_exact = false, robust_exact = false;
+  robust::RobustResult result;            // the extended variant
+  robust::PaperRobustResult paper;        // the paper's variant
+  validation::MonteCarloReport plain_mc, robust_mc, paper_mc;
+  bool plain_exact = false, robust_exact = false, paper_exact = false;
   double model_ms = 0;
 };
 
@@ -71,13 +75,22 @@ Outcome run_scene(const Scene& s) {
   robust::RobustOptions options;
   options.probability = 0.9;
   options.noise = paper_noise();
-  out.result = robust::plan_robust(cache, world, s.start, s.goal, options);
-  if (!out.result.solved()) return out;
   const auto to_geometry = [](const std::vector<planners::Pose>& poses) {
     std::vector<geometry::Pose> g;
     for (const auto& p : poses) g.push_back({p.x, p.y, p.theta});
     return g;
   };
+  robust::PaperRobustOptions paper_options;
+  paper_options.probability = 0.9;
+  paper_options.noise = paper_noise();
+  out.paper = robust::plan_robust_paper(cache, s.start, s.goal, paper_options);
+  if (out.paper.has_path()) {
+    const auto paper_poses = to_geometry(out.paper.poses);
+    out.paper_exact = validation::check_path(world, paper_poses).valid;
+    out.paper_mc = validation::simulate(world, paper_poses, out.paper.relocalize, noise_model(options.noise), 2000, 2);
+  }
+  out.result = robust::plan_robust(cache, world, s.start, s.goal, options);
+  if (!out.result.solved()) return out;
   const auto plain = to_geometry(out.result.plain.poses), robust_poses = to_geometry(out.result.poses);
   out.plain_exact = validation::check_path(world, plain).valid;
   out.robust_exact = validation::check_path(world, robust_poses).valid;
@@ -188,8 +201,12 @@ std::string reproduce_robust_section() {
         "90 %: sigma "
      << fixed(paper_noise().initial_sigma[0] * 1000, 2)
      << " mm per axis) and the heading within 1 degree (sigma). Model: 0.05 m cells, 64 sectors.\n"
-        "`mvn` is the plain path (section 7); `mvn-robust` the robust one (section 8.3 with its Monte\n"
-        "Carlo certificate, docs/robust.md). Both paths executed 2000 times open loop under that noise\n"
+        "Each figure with both robust variants (docs/robust.md), one row each: `mvn` is the plain path\n"
+        "(section 7); **paper variant** is section 8 as the paper describes it (`plan_robust_paper`:\n"
+        "relocalisation at start and goal only, per-pose k, Cases 1-3, intermediate points, the risk\n"
+        "coefficient and the risk-weighted A*; it certifies nothing: its p is per pose, not a claim);\n"
+        "**extended** is `mvn-robust` (`plan_robust`: the same cases plus added relocalisations and a Monte\n"
+        "Carlo certificate of the whole path). Every path executed 2000 times open loop under that noise\n"
         "(seed 2, not the certificate's seed), every motion checked exactly; 95 % Wilson intervals.\n\n";
   for (const auto& s : scenes) {
     const Outcome o = run_scene(s);
@@ -201,14 +218,39 @@ std::string reproduce_robust_section() {
       md << "No path: " << r.message << "\n\n";
       continue;
     }
-    md << "| path | poses | length m | `relocalize` entries (added) | exact check | Monte Carlo success (2000 runs) | claim |\n"
+    const auto& pr = o.paper;
+    md << "| variant | poses | length m | `relocalize` entries (added) | exact check | Monte Carlo success (2000 runs) | claim |\n"
           "| --- | --- | --- | --- | --- | --- | --- |\n";
-    md << "| mvn (plain) | " << r.plain.poses.size() << " | " << fixed(r.stats.plain_length_m, 2) << " | start | "
+    md << "| mvn (plain, section 7) | " << r.plain.poses.size() << " | " << fixed(r.stats.plain_length_m, 2) << " | start | "
        << (o.plain_exact ? "valid" : "INVALID") << " | " << rate(o.plain_mc) << " | - |\n";
-    md << "| mvn-robust | " << r.poses.size() << " | " << fixed(r.stats.length_m, 2) << " | " << r.relocalize.size()
+    if (pr.has_path()) {
+      md << "| paper variant (section 8) | " << pr.poses.size() << " | " << fixed(pr.stats.length_m, 2) << " | "
+         << pr.relocalize.size() << " (start and goal) | " << (o.paper_exact ? "valid" : "INVALID") << " | "
+         << rate(o.paper_mc) << " | none (p = " << fixed(pr.requested_probability, 2) << " per pose, not certified) |\n";
+    } else {
+      md << "| paper variant (section 8) | - | - | - | - | - | " << robust::to_string(pr.status) << " |\n";
+    }
+    md << "| extended (mvn-robust) | " << r.poses.size() << " | " << fixed(r.stats.length_m, 2) << " | " << r.relocalize.size()
        << " (" << r.stats.relocalisations << " added) | " << (o.robust_exact ? "valid" : "INVALID") << " | "
        << rate(o.robust_mc) << " | " << fixed(r.claimed_probability, 3) << (r.certified ? " (certified)" : "") << " |\n\n";
-    md << "Step 2 met: " << r.stats.cases[1] << " x Case 1, " << r.stats.cases[2] << " x Case 2, " << r.stats.cases[3]
+    const auto& ps = pr.stats;
+    md << "Paper variant: " << robust::to_string(pr.status) << "; " << ps.cases[1] << " x Case 1, " << ps.cases[2]
+       << " x Case 2, " << ps.cases[3] << " x Case 3, " << ps.cases[4] << " x an obstacle across Q1/Q2 only ("
+       << ps.cases[0] << " free track checks, " << ps.iterations << " iterations); " << ps.intermediate_points
+       << " intermediate points (" << ps.intermediate_rejected << " rejected by the model check), "
+       << pr.risk_nodes.size() << " risk nodes";
+    if (!pr.risk_nodes.empty()) {
+      md << " (R =";
+      for (const auto& n : pr.risk_nodes) md << " " << fixed(n.risk, 2);
+      md << ")";
+    }
+    md << ", " << ps.replans << " risk-weighted A* re-plans (" << ps.replans_applied << " applied, "
+       << ps.replans_kept_route << " kept the route through N, " << ps.replans_no_route + ps.replans_draw_failed
+       << " without a route or drawing); k " << fixed(ps.k, 2) << " at every pose; " << ps.final_blocked_tracks << " of "
+       << pr.tracks.size() << " tracks of the returned path still blocked on the model";
+    if (pr.limit != robust::PaperLimit::None) md << "; limit met: " << robust::to_string(pr.limit);
+    md << ". Time: step 1 " << fixed(ps.plain_ms, 1) << " ms, step 2 " << fixed(ps.step2_ms, 1) << " ms.\n\n";
+    md << "Extended: step 2 met: " << r.stats.cases[1] << " x Case 1, " << r.stats.cases[2] << " x Case 2, " << r.stats.cases[3]
        << " x Case 3 (" << r.stats.cases[0] << " free tracks); " << r.stats.intermediate_points
        << " intermediate points, " << r.risk_nodes.size() << " risk nodes";
     if (!r.risk_nodes.empty()) {
@@ -221,9 +263,10 @@ std::string reproduce_robust_section() {
        << r.stats.certificate.successes << "/" << r.stats.certificate.runs << " (lower bound "
        << fixed(r.stats.certificate.wilson95[0], 3) << "). Times: plain " << fixed(r.stats.plain_ms, 1)
        << " ms, step 2 " << fixed(r.stats.robust_ms, 1) << " ms, certificate " << fixed(r.stats.certificate_ms, 0)
-       << " ms. Plain path fails the 90 % check: "
-       << (o.plain_mc.wilson95[1] < 0.9 ? "yes" : "no") << "; robust path passes it: "
-       << (o.robust_mc.wilson95[1] >= 0.9 ? "yes" : "no") << ".\n\n";
+       << " ms. 90 % whole-path success, by the 2000 runs' 95 % interval: plain path below it (upper bound < 0.9): "
+       << (o.plain_mc.wilson95[1] < 0.9 ? "yes" : "no") << "; paper variant at or above it (lower bound >= 0.9): "
+       << (pr.has_path() && o.paper_mc.wilson95[0] >= 0.9 ? "yes" : "no") << "; extended at or above it: "
+       << (o.robust_mc.wilson95[0] >= 0.9 ? "yes" : "no") << ".\n\n";
   }
   md << "The same with the command line, on the apartment (the plain path, the robust one, both\n"
         "executed 2000 times by our simulator and by the independent checker):\n\n"

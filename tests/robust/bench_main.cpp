@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
                                        .initial_sigma = odo.initial_sigma, .step = 0.05};
     std::vector<double> plain_ms, robust_ms, ratio, step2_ms, cert_ms, plain_mc, robust_mc, added, relocs, inter, risk,
         overhead;
-    int solved = 0, certified = 0, holds = 0, made = 0;
+    int solved = 0, certified = 0, holds = 0, confirmed = 0, made = 0;
     for (int trial = 0; trial < 200000 && made < queries; ++trial) {
       const planners::Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
       const double d = std::hypot(g.x - s.x, g.y - s.y);
@@ -142,7 +142,8 @@ int main(int argc, char** argv) {
       const auto mc_robust = validation::simulate(world, to_geometry(r.poses), r.relocalize, noise, runs, seed + 1000);
       plain_mc.push_back(mc_plain.success_rate);
       robust_mc.push_back(mc_robust.success_rate);
-      holds += mc_robust.wilson95[1] >= r.claimed_probability;
+      holds += mc_robust.wilson95[1] >= r.claimed_probability;  // one-sided: a path below the claim can pass
+      confirmed += mc_robust.wilson95[0] >= r.claimed_probability - 0.01;  // the claim confirmed (lower bound)
       added.push_back(static_cast<double>(r.poses.size()) - static_cast<double>(r.stats.plain_poses));
       relocs.push_back(static_cast<double>(r.relocalize.size()) - 2);
       inter.push_back(r.stats.intermediate_points);
@@ -154,6 +155,8 @@ int main(int argc, char** argv) {
                    r.stats.certificate_ms, mc_robust.success_rate, r.claimed_probability,
                    r.poses.size() - r.stats.plain_poses, r.relocalize.size());
     }
+    std::fprintf(stderr, "%s: claim confirmed (Monte Carlo lower 95 %% bound >= claim - 0.01) on %d of %d\n",
+                 spec.name.c_str(), confirmed, solved);
     std::printf("| %s | %s | %d | %d | %d | %.1f | %.0f | %.0fx | %.0f | %.0f | %.3f | %.3f | %d/%d | %.1f | %.1f | %.1f | %.1f | %.1f %% |\n",
                 spec.name.c_str(), spec.robot_note.c_str(), made, solved, certified, median(plain_ms), median(robust_ms),
                 median(ratio), mean(step2_ms), mean(cert_ms), mean(plain_mc), mean(robust_mc), holds, solved, mean(added),
