@@ -1,6 +1,7 @@
-// Not a test: the robust planner against the plain one (section 8.3 against section 7) on the
-// shared maps: planning time, Monte Carlo success of both paths, waypoints and relocalisations
-// added, length overhead (docs/robust.md, "Benchmark").
+// Not a test: the robust planners against the plain one (section 8 against section 7) on the
+// shared maps: planning time, Monte Carlo success of the paths, waypoints and relocalisations
+// added, length overhead (docs/robust.md, "Benchmark"); the extended planner's table first, then
+// the paper's variant (plan_robust_paper) on the same queries.
 //
 //   build/tests/robust/robust_bench [--maps tb3,depot,8room,arena2] [--queries N] [--seed S]
 //                                   [--max-distance M] [--runs R]
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/robust/paper.hpp"
 #include "mvnplan/robust/planner.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
@@ -77,12 +79,13 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::string maps = MVNPLAN_MAPS_DIR "/";
+  const std::string dir = MVNPLAN_MAPS_DIR "/";
   const std::vector<MapSpec> specs{
-      {"tb3", maps + "nav2/tb3_sandbox.yaml", "0.3 x 0.3 m robot (P at its centre)", 1.0, std::nullopt, true},
-      {"depot", maps + "nav2/depot.yaml", "wheelchair", 1.0, std::nullopt, false},
-      {"8room", maps + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
-      {"arena2", maps + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
+      {"tb3", dir + "nav2/tb3_sandbox.yaml", "0.3 x 0.3 m robot (P at its centre)", 1.0, std::nullopt, true},
+      {"depot", dir + "nav2/depot.yaml", "wheelchair", 1.0, std::nullopt, false},
+      {"8room", dir + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
+      {"arena2", dir + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
+  std::vector<std::string> paper_rows;
   std::printf("| map | robot | queries | robust solved | certified | plain ms (median) | robust ms (median) | "
               "ratio (median) | step 2 ms | certificate ms | plain MC | robust MC | claim holds | waypoints added | "
               "relocalisations | intermediate | risk | length overhead |\n");
@@ -120,6 +123,8 @@ int main(int argc, char** argv) {
     std::vector<double> plain_ms, robust_ms, ratio, step2_ms, cert_ms, plain_mc, robust_mc, added, relocs, inter, risk,
         overhead;
     int solved = 0, certified = 0, holds = 0, confirmed = 0, made = 0;
+    int paper_status[7] = {0, 0, 0, 0, 0, 0, 0};
+    std::vector<double> paper_ms, paper_mc, paper_blocked, paper_inter, paper_replans, paper_overhead, paper_plain_mc;
     for (int trial = 0; trial < 200000 && made < queries; ++trial) {
       const planners::Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
       const double d = std::hypot(g.x - s.x, g.y - s.y);
@@ -129,6 +134,26 @@ int main(int argc, char** argv) {
       const double p_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!plain.solved()) continue;
       ++made;
+      {
+        robust::PaperRobustOptions po;
+        po.noise = options.noise;
+        const auto pr = robust::plan_robust_paper(cache, s, g, po);
+        ++paper_status[static_cast<int>(pr.status)];
+        paper_ms.push_back(pr.stats.time_ms);
+        if (pr.has_path()) {
+          const auto mc = validation::simulate(world, to_geometry(pr.poses), pr.relocalize, noise, runs, seed + 1000);
+          const auto mcp = validation::simulate(world, to_geometry(pr.plain.poses), {}, noise, runs, seed + 1000);
+          paper_mc.push_back(mc.success_rate);
+          paper_plain_mc.push_back(mcp.success_rate);
+          paper_blocked.push_back(pr.tracks.empty() ? 0.0 : static_cast<double>(pr.stats.final_blocked_tracks) / static_cast<double>(pr.tracks.size()));
+          paper_inter.push_back(pr.stats.intermediate_points);
+          paper_replans.push_back(pr.stats.replans);
+          paper_overhead.push_back(pr.stats.plain_length_m > 0 ? pr.stats.length_m / pr.stats.plain_length_m - 1 : 0);
+        }
+        std::fprintf(stderr, "%s query %d: paper variant %s (%s), %.0f ms, %d/%zu tracks blocked\n", spec.name.c_str(), made,
+                     robust::to_string(pr.status), robust::to_string(pr.limit), pr.stats.time_ms, pr.stats.final_blocked_tracks,
+                     pr.tracks.size());
+      }
       const auto r = robust::plan_robust(cache, world, s, g, options);
       if (!r.solved()) continue;
       ++solved;
@@ -162,6 +187,17 @@ int main(int argc, char** argv) {
                 median(ratio), mean(step2_ms), mean(cert_ms), mean(plain_mc), mean(robust_mc), holds, solved, mean(added),
                 mean(relocs), mean(inter), mean(risk), 100 * mean(overhead));
     std::fflush(stdout);
+    char row[512];
+    std::snprintf(row, sizeof row, "| %s | %d | %d | %d | %d | %d | %.0f | %.3f | %.3f | %.1f %% | %.1f | %.1f | %.1f %% |",
+                  spec.name.c_str(), made, paper_status[0], paper_status[1], paper_status[2], paper_status[3], median(paper_ms),
+                  mean(paper_plain_mc), mean(paper_mc), 100 * mean(paper_blocked), mean(paper_inter), mean(paper_replans),
+                  100 * mean(paper_overhead));
+    paper_rows.emplace_back(row);
   }
+  std::printf("\nThe paper's variant (plan_robust_paper) on the same queries:\n\n"
+              "| map | queries | robust | not robust | incomplete | timeout | ms (median) | plain MC | paper MC | "
+              "tracks blocked | intermediate | re-plans | length overhead |\n"
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  for (const auto& row : paper_rows) std::printf("%s\n", row.c_str());
   return 0;
 }
