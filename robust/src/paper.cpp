@@ -676,7 +676,7 @@ PaperRobustResult plan_robust_paper(const planners::ModelCache& cache, const Pos
   auto& st = out.stats;
   st.k = std::sqrt(chi_square_quantile(options.probability, 2));
   planners::MvnOptions mvn = options.mvn;
-  if (options.stop.limited()) mvn.limits.stop = options.stop;
+  if (options.stop.limited() && !mvn.limits.stop.limited()) mvn.limits.stop = options.stop;
   out.plain = planners::plan_mvn(cache, start, goal, mvn);
   st.plain_ms = ms_since(t0);
   out.message = out.plain.message;

@@ -388,6 +388,25 @@ TEST(PaperLimits, StopConditionGivesTimeout) {
   EXPECT_EQ(timed.limit, PaperLimit::Time);
 }
 
+// The stop condition reached after step 1 (step 1 has its own, never reached): step 2 ends at
+// once with Timeout and the path it had, step 1's.
+TEST(PaperLimits, StopConditionEndsStep2) {
+  const auto s = case1_scene();
+  std::atomic<bool> step1_cancel{false}, cancelled{true};
+  PaperRobustOptions o;
+  o.mvn.limits.stop.cancel = &step1_cancel;
+  o.stop.cancel = &cancelled;
+  const auto r = plan_robust_paper(s.cache, kStart, kGoal, o);
+  EXPECT_EQ(r.status, PaperStatus::Timeout) << r.message;
+  EXPECT_EQ(r.limit, PaperLimit::Time);
+  EXPECT_EQ(r.stats.limits.time, 1);
+  EXPECT_EQ(r.stats.iterations, 0U);
+  ASSERT_TRUE(r.has_path());
+  EXPECT_EQ(r.poses, r.plain.poses);
+  EXPECT_NE(r.message.find("time limit"), std::string::npos) << r.message;
+  EXPECT_EQ(as_plan_status(r.status, r.has_path()), planners::PlanStatus::Timeout);
+}
+
 TEST(PaperRobust, RejectsBadProbability) {
   const auto s = case1_scene();
   PaperRobustOptions o;

@@ -75,7 +75,9 @@ struct PaperRobustOptions {
   Noise noise{};
   /// Step 1's planner and the drawing of the re-planned corridor (their limits are its own).
   planners::MvnOptions mvn{};
-  /// Time limit and cancellation for the whole query (also handed to step 1).
+  /// Time limit and cancellation for the whole query: checked by step 2 at every iteration and
+  /// every 256 A* expansions, and handed to step 1 and to the drawing of a re-planned route
+  /// unless mvn.limits.stop is set (then step 1 uses that one).
   planners::StopCondition stop{};
   /// Step 2 iterations (one track check and its treatment each). Reaching it ends step 2:
   /// status Incomplete, limit Iterations.
