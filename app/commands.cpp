@@ -93,7 +93,8 @@ void register_commands(CLI::App& cli) {
   r.plan_cmd->add_option("--out", r.plan.out, "path file to write (mvnplan-path/1)")->required();
   r.plan_cmd->add_option("--planner", r.plan.planner,
                          "mvn (paper 7.2-7.4 only), mvn+refine, turn-points, turn-points+mvn, turn-points+mvn+refine, "
-                         "mvn-holonomic (7.1), mvn-robust (8); `mvnplan planners` says what each runs")
+                         "mvn-holonomic (7.1), mvn-robust-paper (8 as written), mvn-robust (8 extended, certified); "
+                         "`mvnplan planners` says what each runs")
       ->capture_default_str();
   r.plan_cmd->add_option("--svg", r.plan.svg, "write a picture of the map, the cells used and the path");
   r.plan_cmd->add_flag("--shortcut", r.plan.shortcut, "post-process: shortcut the path (keeps it exactly collision-free)");
@@ -105,7 +106,7 @@ void register_commands(CLI::App& cli) {
                          "(0: no limit)")
       ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
-  r.plan_cmd->add_option("--probability", r.plan.probability, "mvn-robust: whole-path success probability")
+  r.plan_cmd->add_option("--probability", r.plan.probability, "mvn-robust: whole-path success probability (certified); mvn-robust-paper: per pose")
       ->capture_default_str();
   add_noise_flags(*r.plan_cmd, r.plan.noise);
   r.plan_cmd->add_flag("--reproducible", r.plan_reproducible,

@@ -7,6 +7,7 @@
 
 #include "core.hpp"
 #include "mvnplan/planners/catalog.hpp"
+#include "mvnplan/robust/paper.hpp"
 #include "mvnplan/validation/exact.hpp"
 
 namespace mvnplan::app {
@@ -65,8 +66,9 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
   if (r.status == planners::PlanStatus::StartInvalid) throw not_free("--start", start);
   if (r.status == planners::PlanStatus::GoalInvalid) throw not_free("--goal", goal);
   // A claim below 0.001 is no claim: reported as no path. A path the time limit ended keeps no
-  // claim it did not certify: no path, the reason says timeout.
-  const bool solved = r.solved() && r.claimed_probability >= 0.001;
+  // claim it did not certify: no path, the reason says timeout. certify = 0: a path without a
+  // claim (no `uncertainty` block: its probability would be a claim).
+  const bool solved = r.solved() && (!options.certify || r.claimed_probability >= 0.001);
   if (!solved) {
     run.reason = r.status == planners::PlanStatus::Timeout ? r.message
                  : r.solved()                             ? "no claim: the certified success probability is below 0.001"
@@ -78,7 +80,7 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
   if (solved) {
     for (const auto& p : r.poses) doc.poses.push_back({p.x, p.y, p.theta});
     doc.relocalize = r.relocalize;
-    doc.uncertainty = Uncertainty{r.claimed_probability, odo};
+    if (options.certify) doc.uncertainty = Uncertainty{r.claimed_probability, odo};
   }
   auto& st = doc.stats;
   st["planner"] = "mvn-robust";
@@ -99,12 +101,122 @@ PlanRun plan_robust_query(const PlanOptions& o, const geometry::Map& map, const 
   return run;
 }
 
+// `--planner mvn-robust-paper`: section 8 as the paper describes it (robust/paper.hpp). It
+// certifies nothing: the file carries relocalisations at the start and the goal, the requested
+// per-pose probability under stats.robust_paper, and no `uncertainty` block (whose probability
+// is a claim, CONTRACT.md).
+PlanRun plan_robust_paper_query(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,
+                                const geometry::Pose& start, const geometry::Pose& goal, const GivenModel* given) {
+  PlanRun run;
+  geometry::Odometry odo = robot.odometry();
+  apply_noise_flags(o.noise, odo);
+  if (!(o.probability > 0 && o.probability < 1)) {
+    throw geometry::InputError("command line", "--probability",
+                               "must be strictly between 0 and 1, got " + std::to_string(o.probability));
+  }
+  robust::PaperRobustOptions options;
+  options.probability = o.probability;
+  options.noise.sigma_d = odo.sigma_d;
+  options.noise.sigma_drift = odo.sigma_drift;
+  options.noise.sigma_rot = odo.sigma_rot;
+  options.noise.initial_sigma = odo.initial_sigma;
+  (void)use_model(run, o, map, robot, given);
+  for (const auto& [name, value] : o.params) {
+    const auto bad = [&](const std::string& what) {
+      return geometry::InputError("command line", "--param " + name, what + ", got " + shortest(value));
+    };
+    const auto integer = [&](double lo, double hi) {
+      if (!(value >= lo && value <= hi) || value != std::floor(value)) {
+        throw bad("must be an integer in " + shortest(lo) + ":" + shortest(hi));
+      }
+      return value;
+    };
+    if (name == "max_iterations") {
+      options.max_iterations = static_cast<std::size_t>(integer(1, 1e9));
+    } else if (name == "max_replans") {
+      options.max_replans = static_cast<int>(integer(0, 1000));
+    } else if (name == "max_intermediate_per_motion") {
+      options.max_intermediate_per_motion = static_cast<int>(integer(0, 1000));
+    } else {
+      bool known = false;
+      try {
+        // Step 1 is mvn: its declared parameters only.
+        planners::PlannerSettings step1;
+        step1.mvn = options.mvn;
+        known = planners::set_parameter(planners::PlannerKind::Mvn, step1, name, value);
+        options.mvn = step1.mvn;
+      } catch (const std::invalid_argument& e) {
+        throw out_of_range(name, value, e);
+      }
+      if (!known) {
+        throw geometry::InputError("command line", "--param", "unknown parameter '" + name + "' of mvn-robust-paper");
+      }
+    }
+  }
+  options.stop = planners::StopCondition::after_seconds(o.time_limit_s);
+  const cspace::BuiltModel& built = *run.built;
+  std::optional<planners::ModelCache> own_cache;
+  const planners::ModelCache& cache =
+      given && given->cache ? *given->cache : own_cache.emplace(built.model, built.frame);
+  const robust::PaperRobustResult r =
+      robust::plan_robust_paper(cache, {start.x, start.y, start.theta}, {goal.x, goal.y, goal.theta}, options);
+  if (r.status == robust::PaperStatus::StartInvalid) throw not_free("--start", start);
+  if (r.status == robust::PaperStatus::GoalInvalid) throw not_free("--goal", goal);
+  const bool solved = robust::as_plan_status(r.status, r.has_path()) == planners::PlanStatus::Solved;
+  PathDoc& doc = run.doc;
+  doc.status = solved ? "solved" : "no_path";
+  if (solved) {
+    for (const auto& p : r.poses) doc.poses.push_back({p.x, p.y, p.theta});
+    doc.relocalize = r.relocalize;
+  }
+  auto& st = doc.stats;
+  st["planner"] = "mvn-robust-paper";
+  st["time_ms"] = r.stats.time_ms;
+  st["model_ms"] = run.model_ms;
+  nlohmann::ordered_json cases;
+  for (int c = 0; c < 5; ++c) cases[robust::to_string(static_cast<robust::PaperCase>(c))] = r.stats.cases[c];
+  st["robust_paper"] = {{"status", robust::to_string(r.status)},
+                        {"certified", false},
+                        {"requested_probability", r.requested_probability},
+                        {"k", r.stats.k},
+                        {"noise",
+                         {{"sigma_d", odo.sigma_d},
+                          {"sigma_drift", odo.sigma_drift},
+                          {"sigma_rot", odo.sigma_rot},
+                          {"initial_sigma", odo.initial_sigma}}},
+                        {"cases", cases},
+                        {"intermediate_points", r.stats.intermediate_points},
+                        {"replans", r.stats.replans},
+                        {"replans_applied", r.stats.replans_applied},
+                        {"unresolved_tracks", r.stats.unresolved_tracks},
+                        {"final_blocked_tracks", r.stats.final_blocked_tracks},
+                        {"iterations", r.stats.iterations},
+                        {"limit", robust::to_string(r.limit)},
+                        {"plain", {{"time_ms", r.stats.plain_ms}, {"length_m", r.stats.plain_length_m}}},
+                        {"step2_ms", r.stats.step2_ms}};
+  st["grid"] = {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
+  st["sectors"] = built.frame.sectors;
+  if (!r.message.empty()) st["message"] = r.message;
+  if (!solved) {
+    run.reason = r.message.empty() ? std::string("no path") : r.message;
+    st["reason"] = run.reason;
+  }
+  run.solved = solved;
+  run.poses = doc.poses;
+  run.stats.planner = "mvn-robust-paper";
+  run.stats.time_ms = r.stats.time_ms;
+  std::vector<planners::Pose> poses(r.poses.begin(), r.poses.end());
+  if (solved) planners::measure_path(poses, run.stats);
+  run.odometry = odo;
+  return run;
+}
+
 }  // namespace
 
 std::string known_planners() {
   std::string names;
   for (const planners::PlannerKind k : planners::all_planners()) names.append(planners::planner_name(k)).append(", ");
-  return names + "mvn-robust";
+  return names + "mvn-robust, mvn-robust-paper";
 }
 
 robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odometry& odo) {
@@ -172,6 +284,8 @@ nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r) {
   j["relocalisations_added"] = s.relocalisations;
   j["drive_splits"] = s.drive_splits;
   j["unresolved_tracks"] = s.unresolved_tracks;
+  j["limits_hit"] = {{"step2_iterations", s.limits_hit.step2_iterations},
+                     {"replans_skipped_by_size", s.limits_hit.replans_skipped_by_size}};
   j["k_paper"] = s.k_paper;
   j["k_used"] = s.k_used;
   j["certified"] = r.certified;
@@ -196,6 +310,7 @@ nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r) {
 PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,
                    const geometry::Pose& start, const geometry::Pose& goal, const GivenModel* given) {
   if (o.planner == "mvn-robust") return plan_robust_query(o, map, robot, start, goal, given);
+  if (o.planner == "mvn-robust-paper") return plan_robust_paper_query(o, map, robot, start, goal, given);
   const auto kind = planners::planner_from_name(o.planner);
   if (!kind) {
     throw geometry::InputError("command line", "--planner",

@@ -245,7 +245,7 @@ py::array_t<double> model_boxes(const Model& model) {
 // ---- plan ----
 
 bool is_mvn_family(const std::string& planner) {
-  return planners::planner_from_name(planner).has_value() || planner == "mvn-robust";
+  return planners::planner_from_name(planner).has_value() || planner == "mvn-robust" || planner == "mvn-robust-paper";
 }
 
 std::string known_planners() {

@@ -9,6 +9,7 @@
 #include "mvnplan/baselines/lower_bound.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/planners/catalog.hpp"
+#include "mvnplan/robust/paper.hpp"
 #include "mvnplan/robust/planner.hpp"
 
 namespace mvnplan::harness {
@@ -139,7 +140,119 @@ class CatalogPlanner final : public BenchPlanner {
   std::vector<std::pair<std::string, std::string>> recorded_;
 };
 
-// ---- mvn-robust (paper section 8.3, docs/robust.md) ----
+// ---- mvn-robust-paper (section 8 as the paper describes it, robust/paper.hpp) ----
+
+/// The paper's robust planner: relocalisation at the start and the goal only, nothing
+/// certified (RobustOutcome::certified false, no claimed probability); the harness's Monte
+/// Carlo measures its paths like every other. Keys: probability (per pose), time_limit_s,
+/// params (max_iterations, max_replans, max_intermediate_per_motion and mvn's).
+class PaperRobustPlanner final : public BenchPlanner {
+ public:
+  PaperRobustPlanner(const SuitePlanner& config, const std::string& file, const std::string& place) {
+    const json& j = config.settings;
+    reject_unknown_keys(config, {"probability", "time_limit_s", "params"}, file, place);
+    if (j.contains("probability")) {
+      const json& v = j.at("probability");
+      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() < 1)) {
+        throw geometry::InputError(file, place + ".probability", "must be a number strictly between 0 and 1");
+      }
+      options_.probability = v.get<double>();
+    }
+    if (j.contains("time_limit_s")) {
+      const json& v = j.at("time_limit_s");
+      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
+        throw geometry::InputError(file, place + ".time_limit_s", "must be a number of seconds in (0, 86400]");
+      }
+      time_limit_s_ = v.get<double>();
+      settings_.emplace_back("time_limit_s", format_number(*time_limit_s_));
+    }
+    settings_.emplace_back("probability", format_number(options_.probability));
+    if (!j.contains("params")) return;
+    const json& params = j.at("params");
+    if (!params.is_object()) throw geometry::InputError(file, place + ".params", "must be an object of numbers");
+    for (const auto& [name, value] : params.items()) {
+      const std::string where = place + ".params." + name;
+      if (!value.is_number()) throw geometry::InputError(file, where, "must be a number");
+      const double v = value.get<double>();
+      const auto integer = [&](double lo, double hi) {
+        if (!(v >= lo && v <= hi) || v != std::floor(v)) {
+          throw geometry::InputError(file, where, "must be an integer in " + format_number(lo) + ":" + format_number(hi));
+        }
+        return v;
+      };
+      if (name == "max_iterations") {
+        options_.max_iterations = static_cast<std::size_t>(integer(1, 1e9));
+      } else if (name == "max_replans") {
+        options_.max_replans = static_cast<int>(integer(0, 1000));
+      } else if (name == "max_intermediate_per_motion") {
+        options_.max_intermediate_per_motion = static_cast<int>(integer(0, 1000));
+      } else {
+        planners::PlannerSettings step1;
+        step1.mvn = options_.mvn;
+        try {
+          if (!planners::set_parameter(planners::PlannerKind::Mvn, step1, name, v)) {
+            throw geometry::InputError(file, where, "unknown parameter of mvn-robust-paper");
+          }
+        } catch (const std::invalid_argument& e) {
+          throw geometry::InputError(file, where, e.what());
+        }
+        options_.mvn = step1.mvn;
+      }
+      settings_.emplace_back(name, format_number(v));
+    }
+  }
+  [[nodiscard]] PlannerTraits traits() const override {
+    return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
+  }
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
+  [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const override {
+    RunOutcome out;
+    const planners::ModelCache& cache = context.cache();
+    out.model_ms = context.model_ms();
+    robust::PaperRobustOptions options = options_;
+    const auto& odometry = context.robot().odometry();
+    options.noise.sigma_d = odometry.sigma_d;
+    options.noise.sigma_drift = odometry.sigma_drift;
+    options.noise.sigma_rot = odometry.sigma_rot;
+    options.noise.initial_sigma = odometry.initial_sigma;
+    options.stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
+    const auto t0 = Clock::now();
+    const robust::PaperRobustResult r =
+        robust::plan_robust_paper(cache, {query.start.x, query.start.y, query.start.theta},
+                                  {query.goal.x, query.goal.y, query.goal.theta}, options);
+    out.time_total_s = seconds_since(t0);
+    const planners::PlanStatus status = robust::as_plan_status(r.status, r.has_path());
+    out.status = status_word(status);
+    out.detail = std::string(robust::to_string(r.status)) + (r.message.empty() ? std::string() : ": " + r.message);
+    RobustOutcome info;
+    info.requested_probability = options.probability;
+    info.claimed_probability = 0;  // nothing claimed
+    info.certified = false;
+    info.intermediate_points = r.stats.intermediate_points;
+    info.waypoints_added = static_cast<int>(r.poses.size()) - static_cast<int>(r.stats.plain_poses);
+    info.replans = r.stats.replans;
+    info.risk_nodes = static_cast<int>(r.risk_nodes.size());
+    info.unresolved_tracks = r.stats.final_blocked_tracks;
+    info.plain_time_s = r.stats.plain_ms / 1000;
+    info.plain_length_m = r.stats.plain_length_m;
+    out.robust = info;
+    if (status == planners::PlanStatus::Solved) {
+      for (const auto& p : r.poses) out.poses.push_back({p.x, p.y, p.theta});
+      out.relocalize = r.relocalize;
+      out.time_first_s = out.time_final_s = out.time_total_s;
+      out.cost = r.stats.length_m;
+      out.progress.emplace_back(out.time_total_s, r.stats.length_m);
+    }
+    return out;
+  }
+
+ private:
+  robust::PaperRobustOptions options_{};
+  std::optional<double> time_limit_s_;
+  std::vector<std::pair<std::string, std::string>> settings_;
+};
+
+// ---- mvn-robust (the extended robust planner, docs/robust.md) ----
 
 /// The robust planner on the worker's model cache and the map's exact world (for its
 /// certificate, whose seed stays the planner's own fixed one). Parameters by the names of
@@ -199,7 +312,9 @@ class RobustPlanner final : public BenchPlanner {
     out.time_total_s = seconds_since(t0);
     // As `mvnplan plan`: a claim below 0.001 is no claim.
     const bool timed_out = r.status == planners::PlanStatus::Timeout;
-    const bool solved = (r.solved() || timed_out) && r.claimed_probability >= 0.001 && !r.poses.empty();
+    // certify = 0: a path without a claim (certified false, nothing claimed).
+    const bool solved =
+        (r.solved() || timed_out) && (!options.certify || r.claimed_probability >= 0.001) && !r.poses.empty();
     out.status = status_word(r.status);
     if (r.solved() && !solved) out.status = "no_path";
     out.detail = r.message.empty() ? (r.certified ? "certified" : "not certified") : r.message;
@@ -472,8 +587,13 @@ const std::vector<PlannerEntry>& planner_table() {
                    }});
     }
     t.push_back({"mvn-robust",
-                 "paper 8.3: the mvn path made robust to odometry noise, its claim certified (probability, timeout_s, params)",
+                 "extended section 8: tracks checked as in 8.3 plus added relocalisations and waypoints, the whole-path "
+                 "probability certified by Monte Carlo (probability, timeout_s, params)",
                  make<RobustPlanner>()});
+    t.push_back({"mvn-robust-paper",
+                 "paper section 8 as written: relocalise at start and goal only, Cases 1-3, risk-weighted re-plan; "
+                 "certifies nothing (probability per pose, time_limit_s, params)",
+                 make<PaperRobustPlanner>()});
     t.push_back({"ompl", "an OMPL baseline: space (reeds_shepp, dubins, turn_in_place), algorithm (RRTConnect, ...), params",
                  make<OmplPlanner>()});
     t.push_back({"grid-lower-bound", "8-connected grid A* of a point: a length no path can beat", make<LowerBoundPlanner>()});

@@ -229,7 +229,7 @@ def test_corpus_messages_are_the_command_lines(case, tmp_path):
     # The module plans with every planner of the benchmark registry, the command line with the
     # catalog's and mvn-robust.
     expected = expected.replace("(known: mvn, mvn+refine, turn-points, turn-points+mvn, turn-points+mvn+refine, "
-                                "mvn-holonomic, mvn-robust)",
+                                "mvn-holonomic, mvn-robust, mvn-robust-paper)",
                                 "(known: " + ", ".join(p["name"] for p in mvnplan.planners()) + ")")
     if regex:
         assert re.fullmatch(expected, "mvnplan: " + message), message
