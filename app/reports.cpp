@@ -65,7 +65,10 @@ nlohmann::ordered_json simulate_report(const geometry::Map& map, const geometry:
   j["first_collision_at_primitive"] = r.first_collision_at;
   if (path.uncertainty) {
     j["claimed"] = path.uncertainty->probability;
+    // holds: the 95 % interval reaches the claim (the runs do not refute it); confirmed: its
+    // lower end does (the runs support it).
     j["holds"] = r.wilson95[1] >= path.uncertainty->probability;
+    j["confirmed"] = r.wilson95[0] >= path.uncertainty->probability;
   }
   return j;
 }

@@ -455,12 +455,13 @@ std::string robust_section(const Data& d) {
   }
   // Per map: medians, and how often the measured rate is compatible with the claim.
   s << "\nPer map (medians over the solved robust runs; \"claim holds\": the harness's 95 % interval reaches\n"
-       "the claim):\n\n| planner | map | solved | certified | ratio to mvn | claimed p | Monte Carlo | mvn Monte "
-       "Carlo | claim holds | relocalisations added | waypoints added | length / mvn |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "the claim, i.e. the Monte Carlo does not refute it; \"confirmed\": its lower end reaches the claim):\n\n"
+       "| planner | map | solved | certified | ratio to mvn | claimed p | Monte Carlo | mvn Monte "
+       "Carlo | claim holds | confirmed | relocalisations added | waypoints added | length / mvn |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& id : robust_ids) {
     for (const auto& map : d.maps) {
-      int total = 0, solved = 0, certified = 0, holds = 0;
+      int total = 0, solved = 0, certified = 0, holds = 0, confirmed = 0;
       std::vector<double> ratio, claim, mc, plain_mc, reloc, added, length;
       for (const auto* r : runs_of(d, map, id)) {
         ++total;
@@ -470,6 +471,7 @@ std::string robust_section(const Data& d) {
         claim.push_back(r->claimed_probability);
         mc.push_back(r->mc_rate);
         holds += r->mc_runs > 0 && r->mc_hi >= r->claimed_probability;
+        confirmed += r->mc_runs > 0 && r->claimed_probability > 0 && r->mc_lo >= r->claimed_probability;
         reloc.push_back(r->relocalisations_added);
         added.push_back(r->waypoints_added);
         const RunRecord* plain = have_mvn ? record_of(d, "mvn", r->map, r->query) : nullptr;
@@ -482,7 +484,8 @@ std::string robust_section(const Data& d) {
       if (total == 0) continue;
       s << "| " << id << " | " << map << " | " << solved << "/" << total << " | " << certified << " | "
         << fmt(median(ratio), "%.1fx") << " | " << fmt(median(claim), "%.3f") << " | " << fmt(median(mc), "%.2f")
-        << " | " << fmt(median(plain_mc), "%.2f") << " | " << holds << "/" << solved << " | "
+        << " | " << fmt(median(plain_mc), "%.2f") << " | " << holds << "/" << solved << " | " << confirmed << "/"
+        << solved << " | "
         << fmt(median(reloc), "%.0f") << " | " << fmt(median(added), "%.0f") << " | " << fmt(median(length), "%.3f")
         << " |\n";
     }
