@@ -209,11 +209,12 @@ void section_planning(std::ostream& md) {
   };
   row("mvn-holonomic (7.1)", planners::plan_holonomic(cache, s, g));
   planners::MvnOptions paper_only;
-  paper_only.turn_points = false;
-  paper_only.jumps = false;
   paper_only.smooth = false;
-  row("mvn, the paper's window search and drawing alone (7.2-7.4)", planners::plan_mvn(cache, s, g, paper_only));
-  row("mvn with the turn-point layer, jumps and smoothing (defaults)", planners::plan_mvn(cache, s, g));
+  row("mvn without its smoothing: the paper's window search and drawing alone (7.2-7.4)",
+      planners::plan_mvn(cache, s, g, paper_only));
+  row("mvn (7.2-7.4, the straight drawing smoothed)", planners::plan_mvn(cache, s, g));
+  row("turn-points+mvn (the turn-point layer, jumps, smoothing)",
+      planners::plan_mvn(cache, s, g, planners::MvnOptions::with_turn_points()));
   md << "\nModel build " << fmt(model_ms, 0) << " ms, " << built.model.codes.size()
      << " codes. The ordering of the turn counts is the paper's claim; the accelerations (docs/planners.md)\n"
         "are ours. Planner comparisons with OMPL on the public maps: docs/results/README.md.\n\n";
