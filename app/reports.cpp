@@ -96,9 +96,16 @@ nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometr
                  {"free_fraction", static_cast<double>(stats.free_voxels) / static_cast<double>(total)}};
   if (construction == "paper") {
     j["paper"] = {{"contour_codes", stats.contour_codes},
+                  {"contour_row_intervals", stats.contour_runs},
                   {"robot_codes", stats.robot_codes},
-                  {"track_boxes", stats.track_codes}};
+                  {"robot_runs", stats.robot_runs},
+                  {"track_boxes", stats.track_boxes},
+                  {"track_intervals", stats.track_intervals}};
   }
+  // How each step ran: on what representation, its time and the codes it produced.
+  nlohmann::ordered_json steps;
+  for (const auto& s : stats.steps) steps[s.step] = {{"method", s.method}, {"ms", s.ms}, {"codes", s.codes}};
+  j["steps"] = steps;
   nlohmann::ordered_json times;
   times["rasterize"] = built.rasterize_ms;
   times["robot_masks"] = built.masks_ms;

@@ -5,6 +5,7 @@ add_library(mvnplan_mvn
   src/setops.cpp
   src/bitmap.cpp
   src/tree.cpp
+  src/rows.cpp
 )
 add_library(mvnplan::mvn ALIAS mvnplan_mvn)
 target_include_directories(mvnplan_mvn PUBLIC

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "mvnplan/mvn/create.hpp"
+#include "mvnplan/mvn/rows.hpp"
 
 namespace mvnplan::cspace {
 namespace {
@@ -266,6 +267,70 @@ RobotModel robot_model(const std::vector<SectorMask>& masks) {
   return model;
 }
 
+namespace {
+
+// Runs `work(i)` for i in [0, count) on up to `workers` threads.
+template <class Work>
+void parallel_for(size_t count, unsigned workers, Work&& work) {
+  std::atomic<size_t> next{0};
+  const auto run = [&] {
+    for (size_t i = next++; i < count; i = next++) work(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::min<size_t>(workers, count); ++t) pool.emplace_back(run);
+  run();
+  for (auto& t : pool) t.join();
+}
+
+unsigned worker_count(const BuildOptions& options) {
+  return options.threads != 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1U, 8U);
+}
+
+// A piece of a contour face or of a robot part, as a run of cells: for horizontal runs
+// `at` is the row and [lo, hi] the columns; for vertical runs `at` is the column.
+struct Run {
+  int32_t at, lo, hi;
+};
+
+// Merges runs that share `at` and touch or overlap (codes of one contour face are disjoint).
+std::vector<Run> merge_runs(std::vector<Run> runs) {
+  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.at != b.at ? a.at < b.at : a.lo < b.lo; });
+  std::vector<Run> out;
+  for (const Run& r : runs) {
+    if (!out.empty() && out.back().at == r.at && out.back().hi + 1 >= r.lo) {
+      out.back().hi = std::max(out.back().hi, r.hi);
+    } else {
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+// The theta trie node of a code's dyadic theta interval, numbered as a heap: the root is 1,
+// node v has children 2v and 2v + 1; the leaves (one sector each) are 2^k .. 2^(k+1) - 1.
+uint32_t theta_node(const Code& c, int k) {
+  const int level = c.free_bits(2);
+  return (uint32_t{1} << (k - level)) + (c.min(2) >> level);
+}
+
+// Adds an interval to a normalised row (sorted, neither overlapping nor touching).
+void add_interval(std::vector<mvn::XInterval>& row, mvn::XInterval iv) {
+  // First interval that overlaps or touches iv, or lies after it.
+  auto it = std::lower_bound(row.begin(), row.end(), iv.lo,
+                             [](const mvn::XInterval& r, uint32_t lo) { return uint64_t{r.hi} + 1 < lo; });
+  if (it == row.end() || uint64_t{iv.hi} + 1 < it->lo) {
+    row.insert(it, iv);
+    return;
+  }
+  auto last = it;
+  while (last + 1 != row.end() && (last + 1)->lo <= uint64_t{iv.hi} + 1) ++last;
+  it->lo = std::min(it->lo, iv.lo);
+  it->hi = std::max(last->hi, iv.hi);
+  row.erase(it + 1, last + 1);
+}
+
+}  // namespace
+
 Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const BuildOptions& options) {
   validate(grid, masks);
   const int n = grid.log2_side, side = grid.side();
@@ -273,13 +338,23 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
   Model model;
   model.space = Space({n, n, k}, {false, false, true});
   Stopwatch watch(model.stats);
+  auto step_clock = std::chrono::steady_clock::now();
+  const auto step = [&](const char* name, const char* method, size_t codes) {
+    const auto now = std::chrono::steady_clock::now();
+    model.stats.steps.push_back({name, method, std::chrono::duration<double, std::milli>(now - step_clock).count(), codes});
+    step_clock = now;
+  };
+  const unsigned workers = side >= 64 ? worker_count(options) : 1U;
   std::vector<Code> config;
 
   if (options.construction == Construction::Dilation) {
     const Bitmap free = free_voxels_by_dilation(grid, masks);
     watch.lap("dilation");
+    step("dilation", "bitmap", 0);
     config = mvn::code_bitmap(free);
     watch.lap("coding");
+    step("coding", "bitmap", config.size());
+    model.stats.codes_before_fusion = config.size();
   } else {
     for (size_t s = 0; s < masks.size(); ++s) {
       if (!orthogonally_star_shaped(masks[s])) {
@@ -288,7 +363,8 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
                                     "would miss collisions (use the dilation construction)");
       }
     }
-    // Step 1: C_SPACE, the 2D free space with the whole theta interval validated.
+    // Step 1: C_SPACE, the 2D free space with the whole theta interval validated. The input
+    // is a grid, so its codes come from coding that grid once.
     const Space plane({n, n});
     Bitmap free2(plane);
     for (int j = 0; j < side; ++j) {
@@ -296,26 +372,37 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
         if (!grid.at(i, j)) free2.set({static_cast<uint32_t>(i), static_cast<uint32_t>(j), 0});
       }
     }
+    const std::vector<Code> c_space2 = mvn::code_bitmap(free2);
     std::vector<Code> c_space;
-    for (const Code& c : mvn::code_bitmap(free2)) {
+    for (const Code& c : c_space2) {
       const std::array<uint16_t, 3> code{c.code(0), c.code(1), 0}, valid{c.validation(0), c.validation(1), 0};
       const std::array<uint8_t, 3> width{static_cast<uint8_t>(n), static_cast<uint8_t>(n), static_cast<uint8_t>(k)};
       c_space.emplace_back(code, valid, width);
     }
     watch.lap("c_space");
+    step("c_space", "codes", c_space.size());
     // Step 2: C_CONTOUR, split by the side on which the neighbour is not free.
     model.contour = mvn::detect_edges(c_space, model.space);
     for (Face f : {Face::West, Face::East, Face::South, Face::North}) model.stats.contour_codes += model.contour[f].size();
     watch.lap("contour");
+    step("contour", "codes", model.stats.contour_codes);
     // Step 3: the robot model and its parts.
     const RobotModel robot = robot_model(masks);
     model.stats.robot_codes = robot.codes.size();
     watch.lap("robot_model");
+    step("robot_model", "codes", robot.codes.size());
+
     // Step 4: TRACK, the reflected robot part placed along each contour: R_SOUTH with
     // C_NORTH, R_NORTH with C_SOUTH, R_WEST with C_EAST, R_EAST with C_WEST. A contour cell c
     // of C_NORTH has its blocked neighbour at c + (0, 1); the track is (c + (0, 1)) + r for
     // r in R_SOUTH, the interval widened by the contour code's extent (the paper's
     // Create Code(Xmin + Trans X, Xmax + Trans X + card(C I), ...)).
+    // Held as row intervals: a code's cells in row y are [Xmin, Xmax], so TRACK row Y at a
+    // theta trie node (robot codes are dyadic in theta; TRACK is not translated in theta) is
+    // the union over robot rows b of C_row(Y - dy - b) + R_b + dx: each contour interval
+    // widened by the robot part's interval in row b. Robot part codes are merged per node and
+    // row first, so R_b is a few intervals; the sums come out sorted, so the union is merged
+    // in linear time, with no sort.
     struct Pairing {
       Face contour;
       const std::vector<Code>* part;
@@ -325,52 +412,111 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
                                 {Face::South, &robot.north, 0, -1},
                                 {Face::East, &robot.west, 1, 0},
                                 {Face::West, &robot.east, -1, 0}};
-    std::vector<Code> track;
-    Bitmap track_bits;
-    if (!options.complement_on_codes) track_bits = Bitmap(model.space);
-    const int64_t size = side;
-    for (const Pairing& p : pairings) {
-      for (const Code& c : model.contour[p.contour]) {
-        for (const Code& r : *p.part) {
-          std::array<int64_t, 3> lo{int64_t{c.min(0)} + p.dx + r.min(0) - robot.centre,
-                                    int64_t{c.min(1)} + p.dy + r.min(1) - robot.centre, r.min(2)};
-          std::array<int64_t, 3> hi{int64_t{c.max(0)} + p.dx + r.max(0) - robot.centre,
-                                    int64_t{c.max(1)} + p.dy + r.max(1) - robot.centre, r.max(2)};
-          if (options.complement_on_codes) {
-            mvn::append_codes_clipped(model.space, lo, hi, track);
-            continue;
-          }
-          for (int d = 0; d < 2; ++d) {
-            lo[d] = std::max<int64_t>(lo[d], 0);
-            hi[d] = std::min<int64_t>(hi[d], size - 1);
-          }
-          if (lo[0] > hi[0] || lo[1] > hi[1]) continue;
-          track_bits.fill(mvn::Box{{static_cast<uint32_t>(lo[0]), static_cast<uint32_t>(lo[1]), static_cast<uint32_t>(lo[2])},
-                                   {static_cast<uint32_t>(hi[0]), static_cast<uint32_t>(hi[1]), static_cast<uint32_t>(hi[2])}});
-          ++model.stats.track_codes;
+    const size_t nodes = size_t{2} << k;  // heap numbering, index 0 unused
+    std::array<mvn::RowSlice, 4> contour_rows;
+    std::array<std::vector<std::vector<Run>>, 4> robot_runs;  // [pairing][node]: at = row offset b
+    for (int p = 0; p < 4; ++p) {
+      std::vector<uint32_t> row_of;
+      std::vector<mvn::XInterval> ivs;
+      for (const Code& c : model.contour[pairings[p].contour]) {
+        for (uint32_t y = c.min(1); y <= c.max(1); ++y) {
+          row_of.push_back(y);
+          ivs.push_back({c.min(0), c.max(0)});
         }
       }
+      contour_rows[p] = mvn::RowSlice::from_unsorted(static_cast<uint32_t>(side), row_of, ivs);
+      model.stats.contour_runs += contour_rows[p].intervals();
+      robot_runs[p].assign(nodes, {});
+      for (const Code& r : *pairings[p].part) {
+        auto& list = robot_runs[p][theta_node(r, k)];
+        for (uint32_t v = r.min(1); v <= r.max(1); ++v) {
+          list.push_back({static_cast<int32_t>(v) - robot.centre, static_cast<int32_t>(r.min(0)) - robot.centre,
+                          static_cast<int32_t>(r.max(0)) - robot.centre});
+        }
+      }
+      for (auto& list : robot_runs[p]) {
+        list = merge_runs(std::move(list));
+        model.stats.robot_runs += list.size();
+      }
     }
-    if (options.complement_on_codes) model.stats.track_codes = track.size();
+    // Per theta node, the union of its TRACK rows.
+    std::vector<mvn::RowSlice> track(nodes);
+    std::vector<size_t> boxes(nodes, 0);
+    parallel_for(nodes - 1, workers, [&](size_t i) {
+      const size_t node = i + 1;
+      mvn::RowSlice out(static_cast<uint32_t>(side));
+      std::vector<mvn::XInterval> acc;
+      size_t placed = 0;
+      for (int y = 0; y < side; ++y) {
+        acc.clear();
+        for (int p = 0; p < 4; ++p) {
+          const auto& runs = robot_runs[p][node];
+          for (size_t g = 0; g < runs.size();) {
+            size_t e = g;
+            while (e < runs.size() && runs[e].at == runs[g].at) ++e;
+            const int src = y - pairings[p].dy - runs[g].at;
+            const auto contour = src >= 0 && src < side ? contour_rows[p].row(static_cast<uint32_t>(src))
+                                                        : std::span<const mvn::XInterval>{};
+            for (; g < e && !contour.empty(); ++g) {
+              // The boxes (c + (dx, dy)) + r of this row, clipped, added to the row's union.
+              placed += contour.size();
+              const int64_t lo_shift = int64_t{pairings[p].dx} + runs[g].lo, hi_shift = int64_t{pairings[p].dx} + runs[g].hi;
+              for (const mvn::XInterval& c : contour) {
+                const int64_t lo = std::max<int64_t>(c.lo + lo_shift, 0);
+                const int64_t hi = std::min<int64_t>(c.hi + hi_shift, side - 1);
+                if (lo <= hi) add_interval(acc, {static_cast<uint32_t>(lo), static_cast<uint32_t>(hi)});
+              }
+            }
+            g = e;
+          }
+        }
+        for (const mvn::XInterval& iv : acc) out.push(iv);
+        out.end_row();
+      }
+      track[node] = std::move(out);
+      boxes[node] = placed;
+    });
+    for (size_t v = 1; v < nodes; ++v) {
+      model.stats.track_boxes += boxes[v];
+      model.stats.track_intervals += track[v].intervals();
+    }
     watch.lap("track");
-    // Step 5: CONFIG = COMPLEMENT(TRACK, C_SPACE).
-    if (options.complement_on_codes) {
-      config = mvn::difference(c_space, track, model.space);
-    } else {
-      Bitmap config_bits = mvn::rasterize(c_space, model.space);
-      auto out = config_bits.words();
-      const auto t = track_bits.words();
-      for (size_t w = 0; w < out.size(); ++w) out[w] &= ~t[w];
-      config = mvn::code_bitmap(config_bits);
+    step("track", "codes", model.stats.track_boxes);
+
+    // Step 5: CONFIG = COMPLEMENT(TRACK, C_SPACE), per sector slab and row: a sector s is
+    // blocked by the TRACK of every theta node holding it (its ancestors), and its CONFIG
+    // rows are the C_SPACE rows minus those intervals; each slab is then coded (y, then x).
+    const mvn::RowSlice c_rows = std::move(mvn::slices_of(c_space2, plane).front());
+    for (size_t v = 2; v < nodes; ++v) track[v] = track[v].unite(track[v / 2]);  // parents first
+    std::vector<std::vector<Code>> per_sector(masks.size());
+    const std::array<uint8_t, 3> widths{static_cast<uint8_t>(n), static_cast<uint8_t>(n), static_cast<uint8_t>(k)};
+    parallel_for(masks.size(), workers, [&](size_t s) {
+      const mvn::RowSlice free_rows = c_rows.subtract(track[(size_t{1} << k) + s]);
+      mvn::for_each_slice_code(free_rows, n, [&](uint32_t x, int xl, uint32_t y, int yl) {
+        const auto valid = [&](int level) { return static_cast<uint16_t>(((1U << n) - 1) & ~((1U << level) - 1)); };
+        const std::array<uint16_t, 3> c{static_cast<uint16_t>(x), static_cast<uint16_t>(y), static_cast<uint16_t>(s)};
+        const std::array<uint16_t, 3> v{valid(xl), valid(yl), static_cast<uint16_t>((1U << k) - 1)};
+        per_sector[s].emplace_back(c, v, widths);
+      });
+    });
+    track.clear();
+    size_t total = 0;
+    for (const auto& codes : per_sector) total += codes.size();
+    config.reserve(total);
+    for (auto& codes : per_sector) {
+      config.insert(config.end(), codes.begin(), codes.end());
+      std::vector<Code>().swap(codes);
     }
+    model.stats.codes_before_fusion = config.size();
     watch.lap("complement");
-  }
-  model.stats.codes_before_fusion = config.size();
-  // Step 6: fusion. Codes that come out of bitmap coding are already maximal (no two are
-  // buddies, none contains another), so fusion only has work after the complement on codes.
-  if (options.fuse && options.construction == Construction::Paper && options.complement_on_codes) {
-    config = mvn::fuse(config, model.space).codes;
-    watch.lap("fusion");
+    step("complement", "codes", config.size());
+    // Step 6: fusion. The complement's codes are one sector thick; fusion recodes them theta
+    // first, so a code holds every sector in which its (x, y) box is free (mvn/rows.hpp).
+    if (options.fuse) {
+      config = mvn::fuse_on_rows(config, model.space);
+      watch.lap("fusion");
+      step("fusion", "codes", config.size());
+    }
   }
   // Inserting in trie order keeps the tree's nodes in depth-first order in memory.
   mvn::sort_in_trie_order(config);

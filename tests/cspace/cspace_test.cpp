@@ -76,15 +76,11 @@ TEST(Cspace, PaperConstructionGivesTheSameVoxelsAsDilation) {
     const auto grid = random_grid(rng, n);
     const auto masks = rotating_masks(rng, 1 << (trial % 4), 1.0 + trial % 6);
     const Model dilation = build(grid, masks, {.construction = Construction::Dilation});
-    const Model on_bitmap = build(grid, masks, {.construction = Construction::Paper, .complement_on_codes = false});
+    const Model paper = build(grid, masks, {.construction = Construction::Paper});
     const auto want = mvn::rasterize(dilation.codes, dilation.space);
     EXPECT_EQ(want, brute_voxels(grid, masks, dilation.space)) << "trial " << trial;
-    EXPECT_EQ(mvn::rasterize(on_bitmap.codes, on_bitmap.space), want) << "trial " << trial;
-    if (n <= 5) {
-      const Model on_codes = build(grid, masks, {.construction = Construction::Paper, .complement_on_codes = true});
-      EXPECT_EQ(mvn::rasterize(on_codes.codes, on_codes.space), want) << "trial " << trial;
-      EXPECT_GT(on_codes.stats.track_codes, 0U);
-    }
+    EXPECT_EQ(mvn::rasterize(paper.codes, paper.space), want) << "trial " << trial;
+    EXPECT_GT(paper.stats.track_boxes, 0U);
     EXPECT_EQ(dilation.stats.free_voxels, want.count());
     EXPECT_EQ(dilation.tree.size(), dilation.codes.size());
   }

@@ -9,7 +9,8 @@
 //
 // Two constructions give that voxel set:
 // - `Construction::Paper`, section 6.2 steps 1-6: C_SPACE, its contour split N/S/E/W, the
-//   robot model split likewise, TRACK, CONFIG = COMPLEMENT(TRACK, C_SPACE), fusion;
+//   robot model split likewise, TRACK, CONFIG = COMPLEMENT(TRACK, C_SPACE), fusion, all on
+//   codes (TRACK and the complement as row intervals of codes, mvn/rows.hpp; no bitmap);
 // - `Construction::Dilation`, the direct way: dilate the blocked bitmap by each sector's
 //   mask, then code the free voxels.
 // Both are exact for masks that contain (0, 0) and are row-convex and orthogonally
@@ -51,11 +52,10 @@ enum class Construction { Paper, Dilation };
 
 struct BuildOptions {
   Construction construction = Construction::Dilation;
-  /// Paper construction: compute COMPLEMENT(TRACK, C_SPACE) on codes (true) or through a
-  /// bitmap of TRACK (false, faster on large maps). Both give the same voxels.
-  bool complement_on_codes = false;
-  /// Run the fusion step (6) on CONFIG.
+  /// Run the fusion step (6) on CONFIG (paper construction).
   bool fuse = true;
+  /// Worker threads for the per-sector work (0: the hardware's, at most 8).
+  unsigned threads = 0;
 };
 
 struct StageTime {
@@ -63,17 +63,32 @@ struct StageTime {
   double ms = 0;
 };
 
+/// How one step of a construction ran: on what representation ("codes", "bitmap", "grid"),
+/// its time and how many codes (or boxes, for TRACK) it produced.
+struct StepStat {
+  std::string step;
+  std::string method;
+  double ms = 0;
+  size_t codes = 0;
+};
+
 /// What a build produced, and what it cost.
 struct BuildStats {
   size_t contour_codes = 0;        ///< paper: C_NORTH + C_SOUTH + C_EAST + C_WEST
+  size_t contour_runs = 0;         ///< paper: row intervals of the contour faces
   size_t robot_codes = 0;          ///< paper: codes of the robot model over all sectors
-  size_t track_codes = 0;          ///< paper: TRACK codes
+  size_t robot_runs = 0;           ///< paper: robot part codes merged per theta node and row
+  size_t track_boxes = 0;          ///< paper: TRACK boxes placed (contour row interval + robot run)
+  size_t track_intervals = 0;      ///< paper: TRACK row intervals after the union per theta node
   size_t codes_before_fusion = 0;  ///< CONFIG before step 6
   size_t codes_after_fusion = 0;
   size_t tree_nodes = 0;
   uint64_t free_voxels = 0;
   uint64_t ntree_leaves = 0;  ///< octree leaves of the same voxel set
   std::vector<StageTime> stages;
+  /// Paper construction: steps 1-6 (c_space, contour, robot_model, track, complement, fusion);
+  /// dilation: dilation, coding.
+  std::vector<StepStat> steps;
 };
 
 /// The coded configuration space: CONFIG codes over (x cell, y cell, sector), theta periodic,
