@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <ctime>
 #include <atomic>
 #include <stdexcept>
 #include <thread>
@@ -33,6 +34,12 @@ class Stopwatch {
 };
 
 int log2_exact(size_t n) { return std::countr_zero(n); }
+
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
 
 void validate(const BlockedGrid& grid, const std::vector<SectorMask>& masks) {
   if (grid.log2_side < 0 || grid.log2_side > mvn::kMaxWidth) {
@@ -339,10 +346,14 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
   model.space = Space({n, n, k}, {false, false, true});
   Stopwatch watch(model.stats);
   auto step_clock = std::chrono::steady_clock::now();
+  double step_cpu = process_cpu_ms();
   const auto step = [&](const char* name, const char* method, size_t codes) {
     const auto now = std::chrono::steady_clock::now();
-    model.stats.steps.push_back({name, method, std::chrono::duration<double, std::milli>(now - step_clock).count(), codes});
+    const double cpu = process_cpu_ms();
+    model.stats.steps.push_back(
+        {name, method, std::chrono::duration<double, std::milli>(now - step_clock).count(), cpu - step_cpu, codes});
     step_clock = now;
+    step_cpu = cpu;
   };
   const unsigned workers = side >= 64 ? worker_count(options) : 1U;
   std::vector<Code> config;

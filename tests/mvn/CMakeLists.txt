@@ -7,3 +7,4 @@ mvnplan_add_test(NAME mvn_edges_test SOURCES edges_test.cpp reference.hpp LIBS m
 mvnplan_add_test(NAME mvn_fusion_test SOURCES fusion_test.cpp reference.hpp LIBS mvnplan::mvn LABELS mvn)
 mvnplan_add_test(NAME mvn_bitmap_test SOURCES bitmap_test.cpp reference.hpp LIBS mvnplan::mvn LABELS mvn)
 mvnplan_add_test(NAME mvn_tree_test SOURCES tree_test.cpp reference.hpp LIBS mvnplan::mvn LABELS mvn)
+mvnplan_add_test(NAME mvn_rows_test SOURCES rows_test.cpp reference.hpp LIBS mvnplan::mvn LABELS mvn)

@@ -69,6 +69,7 @@ struct StepStat {
   std::string step;
   std::string method;
   double ms = 0;
+  double cpu_ms = 0;  ///< CPU time of the whole process (all threads) during the step
   size_t codes = 0;
 };
 
