@@ -10,3 +10,9 @@ add_executable(mvn_bench
   fuse_bench.cpp
 )
 target_link_libraries(mvn_bench PRIVATE mvnplan::mvn benchmark::benchmark mvnplan_warnings)
+
+# cspace_bench: the configuration-space constructions, paper (section 6.2 on codes) beside
+# dilation, on the repository's maps (docs/performance.md).
+add_executable(cspace_bench main.cpp cspace_bench.cpp)
+target_link_libraries(cspace_bench PRIVATE mvnplan::cspace_geometry benchmark::benchmark mvnplan_warnings)
+target_compile_definitions(cspace_bench PRIVATE MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

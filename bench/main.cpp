@@ -1,4 +1,4 @@
-// mvn_bench: Google Benchmark micro-benchmarks of the MVN core (docs/performance.md, "MVN").
+// mvn_bench and cspace_bench: Google Benchmark micro-benchmarks (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 BENCHMARK_MAIN();

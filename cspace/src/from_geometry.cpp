@@ -93,7 +93,7 @@ std::uint64_t estimate_model_bytes(int log2_side, int sectors, Construction cons
   bytes += 3 * cells;                                      // blocked grid: rasterised, copied, padded rows
   bytes += (side + 2 * row_bytes * 8) * row_bytes;         // padded source rows
   bytes += workers * side * row_bytes;                     // each worker's dilated rows
-  bytes += voxel_bytes * (construction == Construction::Paper ? 2 : 1);
+  bytes += voxel_bytes * (construction == Construction::Paper ? 2 : 1);  // paper: rows and codes of steps 4-6
   bytes += 2 * voxel_bytes;                                // codes and tree (see docs/errors.md)
   return bytes;
 }

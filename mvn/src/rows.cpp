@@ -53,7 +53,9 @@ void unite_rows(std::span<const XInterval> a, std::span<const XInterval> b, std:
 // new count.
 size_t normalise(XInterval* first, size_t n) {
   if (n == 0) return 0;
-  if (n <= 16) {  // rows are short: insertion sort
+  if (std::is_sorted(first, first + n, [](const XInterval& a, const XInterval& b) { return a.lo < b.lo; })) {
+    // already in order: only merge
+  } else if (n <= 16) {  // rows are short: insertion sort
     for (size_t i = 1; i < n; ++i) {
       const XInterval v = first[i];
       size_t j = i;
@@ -153,39 +155,78 @@ RowSlice RowSlice::from_unsorted(uint32_t rows, std::span<const uint32_t> row_of
 
 std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space) {
   require_rows_space(space, "slices_of");
+  const int wy = space.width(1);
   const uint32_t rows = space.size(1);
   const bool three = space.dims() == 3;
   const size_t slices = three ? space.size(2) : 1;
-  const size_t total = slices * rows;
-  // Counting sort by (theta, y): count the rows of every code, then place its intervals.
-  std::vector<uint32_t> start(total + 1, 0);
-  for (const Code& c : set) {
-    if (!c.fits(space)) throw MvnError("mvn::slices_of: code " + c.to_string() + " does not fit the space");
-    const uint32_t t0 = three ? c.min(2) : 0, t1 = three ? c.max(2) : 0;
-    for (uint32_t t = t0; t <= t1; ++t) {
-      for (uint32_t y = c.min(1); y <= c.max(1); ++y) ++start[t * rows + y + 1];
+  // A code's y interval is a node of the y trie (heap numbering: node (1 << (wy - level)) + k
+  // holds rows k * 2^level .. (k + 1) * 2^level - 1). Codes are bucketed by (theta cell,
+  // y node), in order of Xmin; then each theta cell's rows are the union, down the y trie,
+  // of the intervals stored at a node and at its ancestors: the work follows the merged
+  // intervals per row, not the rows every code spans.
+  const size_t nodes = size_t{2} << wy;  // index 0 unused
+  const size_t buckets = slices * nodes;
+  std::vector<uint32_t> by_x(set.size());
+  {
+    std::vector<uint32_t> at(size_t{space.size(0)} + 1, 0);
+    for (const Code& c : set) {
+      if (!c.fits(space)) throw MvnError("mvn::slices_of: code " + c.to_string() + " does not fit the space");
+      ++at[c.min(0) + 1];
     }
+    for (size_t x = 0; x < space.size(0); ++x) at[x + 1] += at[x];
+    for (size_t i = 0; i < set.size(); ++i) by_x[at[set[i].min(0)]++] = static_cast<uint32_t>(i);
   }
-  for (size_t r = 0; r < total; ++r) start[r + 1] += start[r];
-  std::vector<XInterval> sorted(start[total]);
+  const auto node_of = [&](const Code& c) {
+    const int level = c.free_bits(1);
+    return (size_t{1} << (wy - level)) + (c.min(1) >> level);
+  };
+  std::vector<uint32_t> start(buckets + 1, 0);
+  for (const Code& c : set) {
+    const uint32_t t0 = three ? c.min(2) : 0, t1 = three ? c.max(2) : 0;
+    for (uint32_t t = t0; t <= t1; ++t) ++start[t * nodes + node_of(c) + 1];
+  }
+  for (size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  std::vector<XInterval> bucketed(start[buckets]);
   {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (const Code& c : set) {
+    for (const uint32_t i : by_x) {
+      const Code& c = set[i];
       const uint32_t t0 = three ? c.min(2) : 0, t1 = three ? c.max(2) : 0;
-      const XInterval iv{c.min(0), c.max(0)};
-      for (uint32_t t = t0; t <= t1; ++t) {
-        for (uint32_t y = c.min(1); y <= c.max(1); ++y) sorted[fill[t * rows + y]++] = iv;
-      }
+      for (uint32_t t = t0; t <= t1; ++t) bucketed[fill[t * nodes + node_of(c)]++] = {c.min(0), c.max(0)};
     }
   }
   std::vector<RowSlice> out;
   out.reserve(slices);
+  // Two levels of the y trie at a time, each as rows of a compact array.
+  std::vector<uint32_t> parent_start, child_start;
+  std::vector<XInterval> parent_items, child_items, own;
   for (size_t s = 0; s < slices; ++s) {
+    const size_t base = s * nodes;
+    parent_start.assign(1, 0);
+    parent_items.clear();
+    for (int level = wy; level >= 0; --level) {
+      const size_t first = size_t{1} << (wy - level), count = first;
+      child_start.assign(1, 0);
+      child_items.clear();
+      for (size_t k = 0; k < count; ++k) {
+        const size_t b = base + first + k;
+        own.assign(bucketed.begin() + start[b], bucketed.begin() + start[b + 1]);
+        own.resize(normalise(own.data(), own.size()));
+        if (level == wy) {
+          child_items.insert(child_items.end(), own.begin(), own.end());
+        } else {
+          const size_t p = k / 2;
+          rows_detail::unite_rows(own, {parent_items.data() + parent_start[p], parent_items.data() + parent_start[p + 1]},
+                                  child_items);
+        }
+        child_start.push_back(static_cast<uint32_t>(child_items.size()));
+      }
+      parent_start.swap(child_start);
+      parent_items.swap(child_items);
+    }
     RowSlice slice(rows);
     for (uint32_t y = 0; y < rows; ++y) {
-      const size_t r = s * rows + y;
-      const size_t n = normalise(sorted.data() + start[r], start[r + 1] - start[r]);
-      for (size_t i = 0; i < n; ++i) slice.push(sorted[start[r] + i]);
+      for (uint32_t i = parent_start[y]; i < parent_start[y + 1]; ++i) slice.push(parent_items[i]);
       slice.end_row();
     }
     out.push_back(std::move(slice));

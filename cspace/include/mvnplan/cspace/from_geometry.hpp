@@ -31,7 +31,8 @@ struct ModelOptions {
 /// An estimate, in bytes, of the peak memory build_model needs for a 2^log2_side grid with
 /// `sectors` orientation sectors and a robot reaching `reach_cells` cells from P: 16 MiB for
 /// the program itself, the blocked grid (one byte per cell, three copies), the voxel bitmap (one bit per voxel;
-/// twice for the paper construction, which also holds its TRACK bitmap), each worker's
+/// the paper construction has none, but twice that is allowed for its TRACK rows, CONFIG
+/// before fusion and the fusion's buckets), each worker's
 /// dilated rows, and the codes (bounded by a multiple of the voxel bitmap, as measured
 /// in docs/errors.md "Resource limits").
 [[nodiscard]] std::uint64_t estimate_model_bytes(int log2_side, int sectors, Construction construction,

@@ -90,26 +90,39 @@ void unite_rows(std::span<const XInterval> a, std::span<const XInterval> b, std:
 
 template <class Emit>
 void for_each_slice_code(const RowSlice& slice, int width_y, Emit&& emit) {
-  // level[k]: the cells every row of the dyadic y interval k * 2^l .. (k + 1) * 2^l - 1 holds.
-  std::vector<std::vector<XInterval>> level(slice.rows()), up;
+  // Level l holds, for each dyadic y interval k * 2^l .. (k + 1) * 2^l - 1, the cells every
+  // row of it holds: row k is items[start[k], start[k + 1]).
+  struct Level {
+    std::vector<uint32_t> start{0};
+    std::vector<XInterval> items;
+    std::span<const XInterval> row(size_t k) const { return {items.data() + start[k], items.data() + start[k + 1]}; }
+  };
+  Level level, up;
   for (uint32_t y = 0; y < slice.rows(); ++y) {
     const auto r = slice.row(y);
-    level[y].assign(r.begin(), r.end());
+    level.items.insert(level.items.end(), r.begin(), r.end());
+    level.start.push_back(static_cast<uint32_t>(level.items.size()));
   }
   std::vector<XInterval> z;
   for (int l = 0; l <= width_y; ++l) {
     const size_t count = size_t{1} << (width_y - l);
-    up.assign(l < width_y ? count / 2 : 0, {});
-    for (size_t k = 0; k + 1 < count; k += 2) rows_detail::intersect_rows(level[k], level[k + 1], up[k / 2]);
-    for (size_t k = 0; k < count; ++k) {
-      if (level[k].empty()) continue;
-      const std::vector<XInterval>* keep = &level[k];
-      if (l < width_y && !up[k / 2].empty()) {
-        z.clear();
-        rows_detail::subtract_rows(level[k], up[k / 2], z);
-        keep = &z;
+    up.start.assign(1, 0);
+    up.items.clear();
+    if (l < width_y) {
+      for (size_t k = 0; k < count; k += 2) {
+        rows_detail::intersect_rows(level.row(k), level.row(k + 1), up.items);
+        up.start.push_back(static_cast<uint32_t>(up.items.size()));
       }
-      for (const XInterval& iv : *keep) {
+    }
+    for (size_t k = 0; k < count; ++k) {
+      std::span<const XInterval> keep = level.row(k);
+      if (keep.empty()) continue;
+      if (l < width_y && !up.row(k / 2).empty()) {
+        z.clear();
+        rows_detail::subtract_rows(keep, up.row(k / 2), z);
+        keep = z;
+      }
+      for (const XInterval& iv : keep) {
         uint64_t q = iv.lo;
         while (q <= iv.hi) {  // Create Code (section 5.1) on the run
           int u = q == 0 ? 31 : std::countr_zero(static_cast<uint32_t>(q));
@@ -119,7 +132,7 @@ void for_each_slice_code(const RowSlice& slice, int width_y, Emit&& emit) {
         }
       }
     }
-    level.swap(up);
+    std::swap(level, up);
   }
 }
 
