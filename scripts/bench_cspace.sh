@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Configuration-space benchmarks (docs/performance.md, "Configuration space"): build time,
+# Configuration-space benchmarks (docs/performance.md, "Configuration space" and "Paper
+# construction on codes (section 6.2)"): build time,
 # memory, codes against octree leaves on the public maps of data/maps, scaling with the grid side and the
 # sector count, and the exact oracle on every map the loaders read. Prints Markdown.
 #   bash scripts/bench_cspace.sh [--quick]   (after scripts/setup.sh has built build/)
+#   bash scripts/bench_cspace.sh --paper     (only the paper-versus-dilation table)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${MVNPLAN_BUILD:-$root/build}/app/mvnplan"
@@ -14,6 +16,24 @@ row() {  # label, then mvnplan cspace arguments
   local label="$1"; shift
   "$bin" cspace --robot "$robot" "$@" | python3 "$root/scripts/cspace_row.py" "$label"
 }
+
+paper_table() {
+  echo "### Paper construction against dilation (64 sectors, wheelchair; step times in ms)"
+  echo
+  echo "| map | side | sectors | construction | steps | sort ms | tree ms | codes before fusion | codes | build ms | peak MiB |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+  local berlin="$maps/bench-mr/moving_ai_scenarios/Berlin_0_256.map"
+  for c in dilation paper; do
+    for res in 0.5 0.125 0.0625; do
+      "$bin" cspace --robot "$robot" --map "$berlin" --cell-size 0.5 --resolution "$res" --construction "$c" |
+        python3 "$root/scripts/cspace_steps_row.py" "Berlin_0_256"
+    done
+    "$bin" cspace --robot "$robot" --map "$maps/nav2/depot.yaml" --construction "$c" |
+      python3 "$root/scripts/cspace_steps_row.py" "nav2 depot"
+  done
+  echo
+}
+if [ "$quick" = "--paper" ]; then paper_table; exit 0; fi
 
 header="| map | side | m/cell | sectors | codes | tree nodes | octree leaves | leaves/codes | free % | build ms | peak MiB |"
 rule="| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
@@ -52,3 +72,5 @@ for m in movingai/arena2.map movingai/8room_000.map bench-mr/moving_ai_scenarios
   row "$m (1.2 m cells)" --map "$maps/$m" --cell-size 1.2 --resolution 0.3 --angles 16 --check --check-codes "$limit"
 done
 row "apartment (shipped)" --map "$root/data/apartment.json" --angles 16 --check
+echo
+paper_table

@@ -132,7 +132,15 @@ TEST(Cli, PaperConstructionAgreesWithDilation) {
   ASSERT_EQ(b.status, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_EQ(ja["voxels"]["free"], jb["voxels"]["free"]);
+  EXPECT_EQ(ja["codes"]["after_fusion"], jb["codes"]["after_fusion"]);
   EXPECT_GT(jb["paper"]["track_boxes"].get<int>(), 0);
+  // Section 6.2 steps 4-6 run on codes, and the statistics say so.
+  for (const char* step : {"contour", "track", "complement", "fusion"}) {
+    EXPECT_EQ(jb["steps"][step]["method"], "codes") << step;
+    EXPECT_GE(jb["steps"][step]["ms"].get<double>(), 0.0) << step;
+  }
+  EXPECT_EQ(jb["steps"]["fusion"]["codes"], jb["codes"]["after_fusion"]);
+  EXPECT_EQ(ja["steps"]["dilation"]["method"], "bitmap");
 }
 
 TEST(Cli, OracleFindsNoViolation) {
