@@ -11,4 +11,5 @@ add_library(mvnplan::mvn ALIAS mvnplan_mvn)
 target_include_directories(mvnplan_mvn PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(mvnplan_mvn PUBLIC cxx_std_20)
-target_link_libraries(mvnplan_mvn PRIVATE mvnplan_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(mvnplan_mvn PRIVATE Threads::Threads mvnplan_warnings)

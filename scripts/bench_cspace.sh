@@ -20,8 +20,8 @@ row() {  # label, then mvnplan cspace arguments
 paper_table() {
   echo "### Paper construction against dilation (64 sectors, wheelchair; step times in ms)"
   echo
-  echo "| map | side | sectors | construction | steps | sort ms | tree ms | codes before fusion | codes | build ms | peak MiB |"
-  echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+  echo "| map | side | sectors | construction | steps | sort ms | tree ms | codes before fusion | codes | steps CPU ms | build ms | peak MiB |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
   local berlin="$maps/bench-mr/moving_ai_scenarios/Berlin_0_256.map"
   for c in dilation paper; do
     for res in 0.5 0.125 0.0625; do

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """One Markdown table row of per-step times from `mvnplan cspace` JSON on stdin
 (scripts/bench_cspace.sh, "Paper construction on codes"): the construction's steps with
-their method and time in ms, the codes before and after fusion, the build time and the peak
-resident memory."""
+their method and time in ms, the codes before and after fusion, the CPU time of the steps (all
+threads), the build time and the peak resident memory."""
 import json
 import sys
 
@@ -17,5 +17,5 @@ for name in order:
 t = d["time_ms"]
 cells = [sys.argv[1], d["grid"]["side"], d["sectors"], d["construction"], "; ".join(parts),
          "%.0f" % t.get("sort", 0), "%.0f" % t.get("tree", 0), d["codes"]["before_fusion"], d["codes"]["after_fusion"],
-         "%.0f" % t["build_total"], "%.0f" % d["peak_memory_mib"]]
+         "%.0f" % sum(s["cpu_ms"] for s in steps.values()), "%.0f" % t["build_total"], "%.0f" % d["peak_memory_mib"]]
 print("| " + " | ".join(str(c) for c in cells) + " |")

@@ -524,7 +524,7 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
     // Step 6: fusion. The complement's codes are one sector thick; fusion recodes them theta
     // first, so a code holds every sector in which its (x, y) box is free (mvn/rows.hpp).
     if (options.fuse) {
-      config = mvn::fuse_on_rows(config, model.space);
+      config = mvn::fuse_on_rows(config, model.space, workers);
       watch.lap("fusion");
       step("fusion", "codes", config.size());
     }

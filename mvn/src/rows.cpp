@@ -1,7 +1,9 @@
 #include "mvnplan/mvn/rows.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <string>
+#include <thread>
 
 namespace mvnplan::mvn {
 namespace rows_detail {
@@ -123,6 +125,19 @@ std::vector<RowSlice> build_slices(size_t slices, uint32_t rows, std::span<const
   return out;
 }
 
+// Runs work(i) for i in [0, count) on up to `threads` threads.
+template <class Work>
+void parallel_for(size_t count, unsigned threads, Work&& work) {
+  std::atomic<size_t> next{0};
+  const auto run = [&] {
+    for (size_t i = next++; i < count; i = next++) work(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < std::min<size_t>(threads, count); ++t) pool.emplace_back(run);
+  run();
+  for (auto& t : pool) t.join();
+}
+
 uint16_t valid_word(int width, int level) {
   return static_cast<uint16_t>(((uint32_t{1} << width) - 1) & ~((uint32_t{1} << level) - 1));
 }
@@ -153,7 +168,7 @@ RowSlice RowSlice::from_unsorted(uint32_t rows, std::span<const uint32_t> row_of
   return std::move(build_slices(1, rows, row_of, ivs).front());
 }
 
-std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space) {
+std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space, unsigned threads) {
   require_rows_space(space, "slices_of");
   const int wy = space.width(1);
   const uint32_t rows = space.size(1);
@@ -195,15 +210,13 @@ std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space) {
       for (uint32_t t = t0; t <= t1; ++t) bucketed[fill[t * nodes + node_of(c)]++] = {c.min(0), c.max(0)};
     }
   }
-  std::vector<RowSlice> out;
-  out.reserve(slices);
+  std::vector<RowSlice> out(slices);
   // Two levels of the y trie at a time, each as rows of a compact array.
-  std::vector<uint32_t> parent_start, child_start;
-  std::vector<XInterval> parent_items, child_items, own;
-  for (size_t s = 0; s < slices; ++s) {
+  parallel_for(slices, threads, [&](size_t s) {
+    std::vector<uint32_t> parent_start, child_start;
+    std::vector<XInterval> parent_items, child_items, own;
     const size_t base = s * nodes;
     parent_start.assign(1, 0);
-    parent_items.clear();
     for (int level = wy; level >= 0; --level) {
       const size_t first = size_t{1} << (wy - level), count = first;
       child_start.assign(1, 0);
@@ -229,12 +242,12 @@ std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space) {
       for (uint32_t i = parent_start[y]; i < parent_start[y + 1]; ++i) slice.push(parent_items[i]);
       slice.end_row();
     }
-    out.push_back(std::move(slice));
-  }
+    out[s] = std::move(slice);
+  });
   return out;
 }
 
-std::vector<Code> code_slices(std::span<const RowSlice> slices, const Space& space) {
+std::vector<Code> code_slices(std::span<const RowSlice> slices, const Space& space, unsigned threads) {
   require_rows_space(space, "code_slices");
   const int dims = space.dims();
   const size_t count = dims == 3 ? space.size(2) : 1;
@@ -246,46 +259,46 @@ std::vector<Code> code_slices(std::span<const RowSlice> slices, const Space& spa
                                              static_cast<uint8_t>(dims == 3 ? space.width(2) : 0)};
   std::vector<Code> out;
   const auto n = static_cast<size_t>(dims);
-  const auto code_one = [&](const RowSlice& slice, uint32_t t_lo, int t_level) {
+  const auto code_one = [&](const RowSlice& slice, uint32_t t_lo, int t_level, std::vector<Code>& sink) {
     for_each_slice_code(slice, space.width(1), [&](uint32_t x, int xl, uint32_t y, int yl) {
       const std::array<uint16_t, kMaxDims> c{static_cast<uint16_t>(x), static_cast<uint16_t>(y), static_cast<uint16_t>(t_lo)};
       const std::array<uint16_t, kMaxDims> v{valid_word(space.width(0), xl), valid_word(space.width(1), yl),
                                              dims == 3 ? valid_word(space.width(2), t_level) : uint16_t{0}};
-      out.emplace_back(std::span<const uint16_t>(c.data(), n), std::span<const uint16_t>(v.data(), n),
+      sink.emplace_back(std::span<const uint16_t>(c.data(), n), std::span<const uint16_t>(v.data(), n),
                        std::span<const uint8_t>(widths.data(), n));
     });
   };
   if (dims == 2) {
-    code_one(slices[0], 0, 0);
+    code_one(slices[0], 0, 0, out);
     return out;
   }
   // Theta first: Y(node) = the cells every theta cell of the node holds; a node codes
   // Y(node) minus Y(parent) (what its parent does not already code).
   const int width_t = space.width(2);
   std::vector<RowSlice> level(slices.begin(), slices.end()), up;
+  std::vector<std::vector<Code>> per_node;
   for (int l = 0; l <= width_t; ++l) {
     const size_t nodes = size_t{1} << (width_t - l);
-    up.clear();
-    if (l < width_t) {
-      up.reserve(nodes / 2);
-      for (size_t k = 0; k < nodes; k += 2) up.push_back(level[k].intersect(level[k + 1]));
-    }
-    for (size_t k = 0; k < nodes; ++k) {
-      if (level[k].empty()) continue;
+    up.assign(l < width_t ? nodes / 2 : 0, RowSlice());
+    parallel_for(up.size(), threads, [&](size_t k) { up[k] = level[2 * k].intersect(level[2 * k + 1]); });
+    per_node.assign(nodes, {});
+    parallel_for(nodes, threads, [&](size_t k) {
+      if (level[k].empty()) return;
       if (l < width_t && !up[k / 2].empty()) {
-        code_one(level[k].subtract(up[k / 2]), static_cast<uint32_t>(k << l), l);
+        code_one(level[k].subtract(up[k / 2]), static_cast<uint32_t>(k << l), l, per_node[k]);
       } else {
-        code_one(level[k], static_cast<uint32_t>(k << l), l);
+        code_one(level[k], static_cast<uint32_t>(k << l), l, per_node[k]);
       }
-    }
+    });
+    for (const auto& codes : per_node) out.insert(out.end(), codes.begin(), codes.end());
     level.swap(up);
   }
   return out;
 }
 
-std::vector<Code> fuse_on_rows(std::span<const Code> set, const Space& space) {
-  const auto slices = slices_of(set, space);
-  return code_slices(slices, space);
+std::vector<Code> fuse_on_rows(std::span<const Code> set, const Space& space, unsigned threads) {
+  const auto slices = slices_of(set, space, threads);
+  return code_slices(slices, space, threads);
 }
 
 }  // namespace mvnplan::mvn

@@ -86,6 +86,7 @@ TEST(Rows, FusionOnRowsEqualsBitmapCoding) {
     const Bitmap bits = rasterize(set, space);
     EXPECT_EQ(rasterize(fused, space), bits) << seed;
     EXPECT_EQ(sorted(fused), sorted(code_bitmap(bits))) << seed;
+    EXPECT_EQ(fuse_on_rows(set, space, 3), fused) << seed << ": threads change the result";
   }
 }
 

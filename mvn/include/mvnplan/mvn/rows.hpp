@@ -68,15 +68,17 @@ void for_each_slice_code(const RowSlice& slice, int width_y, Emit&& emit);
 /// Y(right child) is an intersection of interval lists, and each node keeps what its parent
 /// does not hold. Equal, as a set of codes, to code_bitmap(rasterize(set, space)); the work is
 /// proportional to the rows of the codes, not to the cells. Needs 2 or 3 dimensions.
-[[nodiscard]] std::vector<Code> fuse_on_rows(std::span<const Code> set, const Space& space);
+/// `threads` workers share the theta nodes of each level (and the theta cells of slices_of);
+/// the result does not depend on it.
+[[nodiscard]] std::vector<Code> fuse_on_rows(std::span<const Code> set, const Space& space, unsigned threads = 1);
 
 /// The same from per-theta-cell slices (slices[t] = the set's cells with theta = t; in 2D,
 /// one slice).
-[[nodiscard]] std::vector<Code> code_slices(std::span<const RowSlice> slices, const Space& space);
+[[nodiscard]] std::vector<Code> code_slices(std::span<const RowSlice> slices, const Space& space, unsigned threads = 1);
 
 /// The slices of a code set: slices[t][y] = the union of the x intervals of the codes that
 /// hold row (y, t). One slice in 2D.
-[[nodiscard]] std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space);
+[[nodiscard]] std::vector<RowSlice> slices_of(std::span<const Code> set, const Space& space, unsigned threads = 1);
 
 // ---------------------------------------------------------------------------------------
 // Implementation of the template.
