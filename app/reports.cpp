@@ -104,7 +104,7 @@ nlohmann::ordered_json cspace_statistics(const geometry::Map& map, const geometr
   }
   // How each step ran: on what representation, its time and the codes it produced.
   nlohmann::ordered_json steps;
-  for (const auto& s : stats.steps) steps[s.step] = {{"method", s.method}, {"ms", s.ms}, {"cpu_ms", s.cpu_ms}, {"codes", s.codes}};
+  for (const auto& s : stats.steps) steps[s.step] = {{"method", s.method}, {"wall_ms", s.ms}, {"cpu_ms", s.cpu_ms}, {"codes", s.codes}};
   j["steps"] = steps;
   nlohmann::ordered_json times;
   times["rasterize"] = built.rasterize_ms;

@@ -13,7 +13,7 @@ parts = []
 for name in order:
     if name in steps:
         s = steps[name]
-        parts.append("%s %.0f (%s)" % (name, s["ms"], s["method"]))
+        parts.append("%s %.0f (%s)" % (name, s["wall_ms"], s["method"]))
 t = d["time_ms"]
 cells = [sys.argv[1], d["grid"]["side"], d["sectors"], d["construction"], "; ".join(parts),
          "%.0f" % t.get("sort", 0), "%.0f" % t.get("tree", 0), d["codes"]["before_fusion"], d["codes"]["after_fusion"],

@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "mvnplan/mvn/create.hpp"
 #include "mvnplan/mvn/rows.hpp"
 
 namespace mvnplan::cspace {
@@ -293,13 +292,12 @@ unsigned worker_count(const BuildOptions& options) {
   return options.threads != 0 ? options.threads : std::clamp(std::thread::hardware_concurrency(), 1U, 8U);
 }
 
-// A piece of a contour face or of a robot part, as a run of cells: for horizontal runs
-// `at` is the row and [lo, hi] the columns; for vertical runs `at` is the column.
+// A run of a robot part in one row: offsets [lo, hi] from P in x, `at` in y (step 4).
 struct Run {
   int32_t at, lo, hi;
 };
 
-// Merges runs that share `at` and touch or overlap (codes of one contour face are disjoint).
+// Merges runs that share `at` and touch or overlap.
 std::vector<Run> merge_runs(std::vector<Run> runs) {
   std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.at != b.at ? a.at < b.at : a.lo < b.lo; });
   std::vector<Run> out;
@@ -412,8 +410,8 @@ Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const
     // theta trie node (robot codes are dyadic in theta; TRACK is not translated in theta) is
     // the union over robot rows b of C_row(Y - dy - b) + R_b + dx: each contour interval
     // widened by the robot part's interval in row b. Robot part codes are merged per node and
-    // row first, so R_b is a few intervals; the sums come out sorted, so the union is merged
-    // in linear time, with no sort.
+    // row first, so R_b is a few intervals; each box is added to its row's union, a short
+    // sorted list, so the boxes are never stored or sorted.
     struct Pairing {
       Face contour;
       const std::vector<Code>* part;

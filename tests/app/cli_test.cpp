@@ -137,7 +137,7 @@ TEST(Cli, PaperConstructionAgreesWithDilation) {
   // Section 6.2 steps 4-6 run on codes, and the statistics say so.
   for (const char* step : {"contour", "track", "complement", "fusion"}) {
     EXPECT_EQ(jb["steps"][step]["method"], "codes") << step;
-    EXPECT_GE(jb["steps"][step]["ms"].get<double>(), 0.0) << step;
+    EXPECT_GE(jb["steps"][step]["wall_ms"].get<double>(), 0.0) << step;
   }
   EXPECT_EQ(jb["steps"]["fusion"]["codes"], jb["codes"]["after_fusion"]);
   EXPECT_EQ(ja["steps"]["dilation"]["method"], "bitmap");
