@@ -1,0 +1,133 @@
+// Planner queries on the generated apartments (data/generated, scripts/make_apartment.py; the
+// wheelchair, 64 sectors, 0.05 m cells): the pure window search of paper sections 7.2-7.4
+// (MvnOptions{.turn_points = false, .jumps = false}), today's default mvn (the turn-point layer
+// first), and OMPL's Reeds-Shepp RRTConnect (time to its first exact solution, one seed per
+// iteration). One case per query (the argument: the query's index over the maps in order); the
+// model and the per-model cache are built once per map, outside the timing, as the harness does.
+// Results and the commands: docs/performance.md, "Window search speed (sections 7.2-7.4)".
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "mvnplan/baselines/baselines.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/geometry/map.hpp"
+#include "mvnplan/geometry/robot.hpp"
+#include "mvnplan/planners/cache.hpp"
+#include "mvnplan/planners/planners.hpp"
+
+namespace mvnplan::bench {
+namespace {
+
+struct MapData {
+  std::unique_ptr<geometry::Map> map;
+  std::unique_ptr<cspace::BuiltModel> built;
+  std::unique_ptr<planners::ModelCache> cache;
+  std::unique_ptr<baselines::BaselineWorld> world;
+};
+
+struct Query {
+  std::string map;
+  planners::Pose start, goal;
+};
+
+const std::string& dir() {
+  static const std::string d = std::string(MVNPLAN_SOURCE_DIR) + "/data/generated/";
+  return d;
+}
+
+const geometry::Robot& robot() {
+  static const geometry::Robot r = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  return r;
+}
+
+const std::vector<Query>& queries() {
+  static const std::vector<Query> qs = [] {
+    std::vector<Query> out;
+    std::ifstream f(dir() + "queries.json");
+    const nlohmann::json j = nlohmann::json::parse(f);
+    for (const auto& [name, list] : j.items()) {  // (nlohmann keeps the keys sorted)
+      for (const auto& q : list) {
+        auto pose = [](const nlohmann::json& p) {
+          return planners::Pose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+        };
+        out.push_back({name, pose(q[0]), pose(q[1])});
+      }
+    }
+    return out;
+  }();
+  return qs;
+}
+
+MapData& map_data(const std::string& name, bool model) {
+  static std::map<std::string, MapData> maps;
+  MapData& m = maps[name];
+  if (!m.map) m.map = std::make_unique<geometry::Map>(geometry::Map::load(dir() + name + ".json"));
+  if (model && !m.built) {
+    m.built = std::make_unique<cspace::BuiltModel>(cspace::build_model(*m.map, robot(), {.sectors = 64, .resolution = 0.05}));
+    m.cache = std::make_unique<planners::ModelCache>(m.built->model, m.built->frame);
+  }
+  if (!model && !m.world) m.world = std::make_unique<baselines::BaselineWorld>(*m.map, robot());
+  return m;
+}
+
+void run_mvn(benchmark::State& state, const planners::MvnOptions& options) {
+  const Query& q = queries()[static_cast<size_t>(state.range(0))];
+  const MapData& m = map_data(q.map, true);
+  bool solved = false;
+  double expanded = 0;
+  for (auto _ : state) {
+    const planners::PlanResult r = planners::plan_mvn(*m.cache, q.start, q.goal, options);
+    solved = r.solved();
+    expanded = static_cast<double>(r.stats.expanded);
+    benchmark::DoNotOptimize(r.poses.data());
+  }
+  state.counters["solved"] = solved ? 1 : 0;
+  state.counters["expanded"] = expanded;
+  state.SetLabel(q.map);
+}
+
+// Paper 7.2-7.4 alone: PLANNING(S, G) over the image windows.
+void BM_MvnWindows(benchmark::State& state) {
+  run_mvn(state, planners::MvnOptions{.turn_points = false, .jumps = false});
+}
+// Today's default mvn: the turn-point layer, then the window search with jumps.
+void BM_MvnDefault(benchmark::State& state) { run_mvn(state, planners::MvnOptions{}); }
+
+// Reeds-Shepp RRTConnect (docs/baselines.md), the time to its first exact solution.
+void BM_RrtConnectRs(benchmark::State& state) {
+  const Query& q = queries()[static_cast<size_t>(state.range(0))];
+  const MapData& m = map_data(q.map, false);
+  baselines::BaselineOptions o;
+  o.space = "reeds_shepp";
+  o.planner = "RRTConnect";
+  o.time_limit_s = 1.0;
+  uint64_t seed = 1;
+  int solved = 0, runs = 0;
+  for (auto _ : state) {
+    o.seed = seed++;
+    const baselines::BaselineResult r =
+        baselines::plan_ompl(*m.world, {q.start.x, q.start.y, q.start.theta}, {q.goal.x, q.goal.y, q.goal.theta}, o);
+    ++runs;
+    if (r.success()) ++solved;
+    state.SetIterationTime(r.success() ? r.time_to_first_s : r.time_total_s);
+  }
+  state.counters["solved"] = runs > 0 ? static_cast<double>(solved) / runs : 0.0;
+  state.SetLabel(q.map);
+}
+
+void all_queries(benchmark::internal::Benchmark* b) {
+  for (size_t i = 0; i < queries().size(); ++i) b->Arg(static_cast<int64_t>(i));
+}
+
+BENCHMARK(BM_MvnWindows)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_MvnDefault)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_RrtConnectRs)->Apply(all_queries)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(20);
+
+}  // namespace
+}  // namespace mvnplan::bench
