@@ -96,6 +96,28 @@ void run_mvn(benchmark::State& state, const planners::MvnOptions& options) {
 void BM_MvnWindows(benchmark::State& state) {
   run_mvn(state, planners::MvnOptions{.turn_points = false, .jumps = false});
 }
+// The same, each iteration on a fresh per-model cache (built outside the timing): the lazily
+// filled parts (code infos, adjacency, components) are paid inside the query, as on the first
+// query of `mvnplan plan`.
+void BM_MvnWindowsCold(benchmark::State& state) {
+  const Query& q = queries()[static_cast<size_t>(state.range(0))];
+  const MapData& m = map_data(q.map, true);
+  const planners::MvnOptions options{.turn_points = false, .jumps = false};
+  bool solved = false;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto cache = std::make_unique<planners::ModelCache>(m.built->model, m.built->frame);
+    state.ResumeTiming();
+    const planners::PlanResult r = planners::plan_mvn(*cache, q.start, q.goal, options);
+    solved = r.solved();
+    benchmark::DoNotOptimize(r.poses.data());
+    state.PauseTiming();
+    cache.reset();
+    state.ResumeTiming();
+  }
+  state.counters["solved"] = solved ? 1 : 0;
+  state.SetLabel(q.map);
+}
 // Today's default mvn: the turn-point layer, then the window search with jumps.
 void BM_MvnDefault(benchmark::State& state) { run_mvn(state, planners::MvnOptions{}); }
 
@@ -126,6 +148,7 @@ void all_queries(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_MvnWindows)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_MvnWindowsCold)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_MvnDefault)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_RrtConnectRs)->Apply(all_queries)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(20);
 

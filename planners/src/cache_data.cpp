@@ -61,11 +61,34 @@ CacheData::CacheData(const cspace::Model& model, const cspace::GridFrame& frame)
       turn_points_.push_back(t);
     }
   }
+  // The codes over each cell, by a count and a fill pass (codes are disjoint, so a cell holds
+  // at most one code per sector).
+  cell_begin_.assign(cells + 1, 0);
+  for (const mvn::Code& c : model.codes) {
+    for (uint32_t j = c.min(1); j <= c.max(1); ++j) {
+      for (uint32_t i = c.min(0); i <= c.max(0); ++i) ++cell_begin_[static_cast<size_t>(j) * static_cast<size_t>(side_) + i + 1];
+    }
+  }
+  std::partial_sum(cell_begin_.begin(), cell_begin_.end(), cell_begin_.begin());
+  cell_codes_.resize(cell_begin_.back());
+  {
+    std::vector<uint32_t> at(cell_begin_.begin(), cell_begin_.end() - 1);
+    for (size_t k = 0; k < model.codes.size(); ++k) {
+      const mvn::Code& c = model.codes[k];
+      for (uint32_t j = c.min(1); j <= c.max(1); ++j) {
+        for (uint32_t i = c.min(0); i <= c.max(0); ++i) {
+          cell_codes_[at[static_cast<size_t>(j) * static_cast<size_t>(side_) + i]++] = static_cast<uint32_t>(k);
+        }
+      }
+    }
+  }
   full_.assign(cells, 0);
+  any_.assign(cells, 0);
   for (size_t c = 0; c < cells; ++c) {
     int n = 0;
     for (size_t q = 0; q < words_; ++q) n += std::popcount(bits_[c * words_ + q]);
     full_[c] = n == sectors_ ? 1 : 0;
+    any_[c] = n > 0 ? 1 : 0;
   }
 
   // Bucket grid of the turn points.
@@ -83,6 +106,8 @@ CacheData::CacheData(const cspace::Model& model, const cspace::GridFrame& frame)
   bucket_items_.resize(turn_points_.size());
   std::vector<uint32_t> fill(bucket_begin_.begin(), bucket_begin_.end() - 1);
   for (size_t k = 0; k < turn_points_.size(); ++k) bucket_items_[fill[bucket_of(turn_points_[k])]++] = static_cast<uint32_t>(k);
+  // Every search reads the infos of the codes it meets: built with the cache.
+  std::call_once(infos_once_, [this] { build_infos(); });
 }
 
 CodeInfo CacheData::make_info(uint32_t code) const {
@@ -107,20 +132,92 @@ void CacheData::build_infos() const {
   for (size_t k = 0; k < n; ++k) adjacent_ready_[k].store(0, std::memory_order_relaxed);
 }
 
+std::vector<Adjacent> CacheData::neighbours_of(uint32_t code) const {
+  // MvnTree::neighbours (faces in the order x low, x high, y low, y high, theta low, theta high;
+  // per face the codes meeting the one-cell strip just outside it, theta wrapping, in trie
+  // order = index order), read from the per-cell code lists: across an x or y face the codes
+  // over the strip's cells sharing a sector, across a theta face the codes over the code's
+  // cells holding the sector beyond.
+  const mvn::Code& c = model().codes[code];
+  const CodeInfo& ci = info_[code];
+  std::vector<Adjacent> out;
+  std::vector<uint32_t> face;
+  auto flush = [&](mvn::Face f) {
+    std::sort(face.begin(), face.end());
+    face.erase(std::unique(face.begin(), face.end()), face.end());
+    for (uint32_t v : face) out.push_back({v, f});
+    face.clear();
+  };
+  auto cell = [&](int64_t i, int64_t j) {
+    const size_t k = static_cast<size_t>(j) * static_cast<size_t>(side_) + static_cast<size_t>(i);
+    return std::pair<const uint32_t*, const uint32_t*>(cell_codes_.data() + cell_begin_[k], cell_codes_.data() + cell_begin_[k + 1]);
+  };
+  for (int d = 0; d < 2; ++d) {
+    const int64_t lo = c.min(d), hi = c.max(d);
+    if (hi - lo + 1 == side_) continue;
+    const int e = 1 - d;
+    for (const bool high : {false, true}) {
+      const int64_t at = high ? hi + 1 : lo - 1;
+      if (at >= 0 && at < side_) {
+        for (int64_t t = c.min(e); t <= c.max(e); ++t) {
+          const auto [b, end] = d == 0 ? cell(at, t) : cell(t, at);
+          for (const uint32_t* p = b; p != end; ++p) {
+            const CodeInfo& o = info_[*p];
+            if (o.s_lo <= ci.s_hi && ci.s_lo <= o.s_hi) face.push_back(*p);
+          }
+        }
+      }
+      flush(static_cast<mvn::Face>(mvn::face_index(d, high)));
+    }
+  }
+  if (ci.count < sectors_) {
+    for (const bool high : {false, true}) {
+      const int s = idx_.wrap_sector(high ? ci.s_hi + 1 : ci.s_lo - 1);
+      for (int64_t j = c.min(1); j <= c.max(1); ++j) {
+        for (int64_t i = c.min(0); i <= c.max(0); ++i) {
+          const auto [b, end] = cell(i, j);
+          for (const uint32_t* p = b; p != end; ++p) {
+            const CodeInfo& o = info_[*p];
+            if (o.s_lo <= s && s <= o.s_hi) face.push_back(*p);
+          }
+        }
+      }
+      flush(high ? mvn::Face::ThetaHigh : mvn::Face::ThetaLow);
+    }
+  }
+  return out;
+}
+
 const std::vector<Adjacent>& CacheData::adjacent(uint32_t code) const {
   std::call_once(infos_once_, [this] { build_infos(); });
   if (adjacent_ready_[code].load(std::memory_order_acquire) != 0) return adjacent_[code];
   const std::lock_guard<std::mutex> lock(adjacent_mutex_);
   if (adjacent_ready_[code].load(std::memory_order_relaxed) != 0) return adjacent_[code];
   std::vector<Adjacent> out;
-  for (const auto& n : model().tree.neighbours(model().codes[code])) {
-    if (n.value == code) continue;
+  for (const Adjacent& n : neighbours_of(code)) {
+    if (n.code == code) continue;
     const bool theta = mvn::face_dim(n.face) == 2;
     const bool dup = std::any_of(out.begin(), out.end(), [&](const Adjacent& a) {
-      return a.code == n.value && (a.face == n.face || (theta && mvn::face_dim(a.face) == 2));
+      return a.code == n.code && (a.face == n.face || (theta && mvn::face_dim(a.face) == 2));
     });
-    if (!dup) out.push_back({n.value, n.face});
+    if (!dup) out.push_back(n);
   }
+#ifdef MVNPLAN_CHECK_ADJACENCY
+  {
+    std::vector<Adjacent> ref;
+    for (const auto& n : model().tree.neighbours(model().codes[code])) {
+      if (n.value == code) continue;
+      const bool theta = mvn::face_dim(n.face) == 2;
+      const bool dup = std::any_of(ref.begin(), ref.end(), [&](const Adjacent& a) {
+        return a.code == n.value && (a.face == n.face || (theta && mvn::face_dim(a.face) == 2));
+      });
+      if (!dup) ref.push_back({n.value, n.face});
+    }
+    bool same = ref.size() == out.size();
+    for (size_t k = 0; same && k < ref.size(); ++k) same = ref[k].code == out[k].code && ref[k].face == out[k].face;
+    if (!same) std::abort();
+  }
+#endif
   adjacent_[code] = std::move(out);
   adjacent_ready_[code].store(1, std::memory_order_release);
   return adjacent_[code];
@@ -225,13 +322,9 @@ uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out,
   const int64_t side = field_side(fine);
   const size_t n = static_cast<size_t>(side);
   out.assign(n * n, kFar);
-  auto free_block = [&](size_t c) {
-    if (bs > 1) return block_free_[c] != 0;
-    for (size_t q = 0; q < words_; ++q) {
-      if (bits_[c * words_ + q] != 0) return true;
-    }
-    return false;
-  };
+  // One byte per block: some cell of it free in some sector.
+  const uint8_t* const free_of = bs > 1 ? block_free_.data() : any_.data();
+  auto free_block = [&](size_t c) { return free_of[c] != 0; };
   auto blocks_of = [&](V2 p, std::vector<size_t>& cells) {
     cells.clear();
     for (int64_t i = first_cell(p.x); i <= last_cell(p.x); ++i) {
@@ -247,7 +340,13 @@ uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out,
   blocks_of(from, targets);
   // Dial's algorithm: edge costs 2 and 3, so four rotating buckets.
   std::array<std::vector<uint32_t>, 4> bucket;
+  for (auto& b : bucket) b.reserve(4 * n);
   size_t pending = 0;
+  // Neighbour offsets and step costs (2 along an axis, 3 diagonally), for blocks away from the
+  // border; blocks on it take the checked loop.
+  const auto sn = static_cast<int64_t>(n);
+  const std::array<int64_t, 8> off{-sn - 1, -sn, -sn + 1, -1, 1, sn - 1, sn, sn + 1};
+  const std::array<uint32_t, 8> step{3, 2, 3, 2, 2, 3, 2, 3};
   for (size_t g : seeds) {
     out[g] = 0;
     bucket[0].push_back(static_cast<uint32_t>(g));
@@ -262,6 +361,17 @@ uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out,
       if (out[c] != d) continue;
       if (limit == kFar && std::find(targets.begin(), targets.end(), c) != targets.end()) limit = 2 * d + 64;
       const int64_t i = c % n, j = c / n;
+      if (i > 0 && j > 0 && i + 1 < side && j + 1 < side) {
+        for (size_t q = 0; q < 8; ++q) {
+          const auto e = static_cast<size_t>(static_cast<int64_t>(c) + off[q]);
+          const uint32_t nd = d + step[q];
+          if (nd >= out[e] || free_of[e] == 0) continue;
+          out[e] = nd;
+          bucket[nd % 4].push_back(static_cast<uint32_t>(e));
+          ++pending;
+        }
+        continue;
+      }
       for (int dj = -1; dj <= 1; ++dj) {
         for (int di = -1; di <= 1; ++di) {
           if (di == 0 && dj == 0) continue;
@@ -356,17 +466,29 @@ bool CacheData::strict_drive(V2 a, V2 b, double theta) const {
   return true;
 }
 
+namespace {
+// The field's buffer of the last search on this thread: a query's field is as large as the
+// grid, and a fresh allocation of that size is fresh pages (a page fault per 4 KiB) each time.
+thread_local std::vector<uint32_t> spare_field;
+}  // namespace
+
+DistanceField::~DistanceField() {
+  if (d.capacity() > spare_field.capacity()) spare_field = std::move(d);
+}
+
 void DistanceField::ensure() {
   if (ready) return;
   const auto t0 = std::chrono::steady_clock::now();
+  if (d.capacity() == 0) d = std::move(spare_field);
   far = 0.5 * cache->distance_field(goal, from, d, fine);
   ready = true;
   ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 size_t CacheData::bytes() const {
-  return bits_.size() * sizeof(uint64_t) + full_.size() +
-         turn_points_.size() * sizeof(TurnPoint) + (bucket_begin_.size() + bucket_items_.size()) * sizeof(uint32_t);
+  return bits_.size() * sizeof(uint64_t) + full_.size() + any_.size() +
+         turn_points_.size() * sizeof(TurnPoint) +
+         (bucket_begin_.size() + bucket_items_.size() + cell_begin_.size() + cell_codes_.size()) * sizeof(uint32_t);
 }
 
 }  // namespace mvnplan::planners::detail

@@ -135,6 +135,13 @@ class CacheData {
   mutable std::vector<CodeInfo> info_;
   std::vector<uint64_t> bits_;
   std::vector<uint8_t> full_;
+  std::vector<uint8_t> any_;  ///< per cell: some sector free (the distance field's one-cell blocks)
+
+  // The codes over each cell (sorted by index): cell_begin_[c] .. cell_begin_[c + 1] in
+  // cell_codes_. Face neighbours are read from the cells just outside a face (the one-cell
+  // strip of MvnTree::neighbours) instead of walking the tree for the strip.
+  std::vector<uint32_t> cell_begin_, cell_codes_;
+  [[nodiscard]] std::vector<Adjacent> neighbours_of(uint32_t code) const;
 
   // Lazy adjacency.
   mutable std::vector<std::vector<Adjacent>> adjacent_;
@@ -170,6 +177,10 @@ struct DistanceField {
   bool ready = false;
   bool fine = false;  ///< one-cell blocks whatever the grid size (CacheData::distance_field)
   double ms = 0;  ///< time spent computing it
+  DistanceField() = default;
+  DistanceField(const DistanceField&) = delete;
+  DistanceField& operator=(const DistanceField&) = delete;
+  ~DistanceField();
   void ensure();
   /// Cells from the point p (cell units) to the goal, p's cell clamped into the rectangle.
   [[nodiscard]] double at(V2 p, const Rect& r) const {

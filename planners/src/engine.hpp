@@ -98,7 +98,9 @@ class NodeStore {
   Node& emplace_back() { return push_back(Node{}); }
 
  private:
-  static constexpr size_t kShift = 10, kChunk = size_t{1} << kShift, kMask = kChunk - 1;
+  // 128 nodes a chunk (about 60 KiB): below malloc's mmap threshold, so a search reuses the
+  // heap's pages instead of faulting in fresh ones.
+  static constexpr size_t kShift = 7, kChunk = size_t{1} << kShift, kMask = kChunk - 1;
   std::vector<std::unique_ptr<Node[]>> chunks_;
   size_t size_ = 0;
 };

@@ -13,10 +13,17 @@ namespace mvnplan::planners::detail {
 namespace {
 
 double wrap_pi(double a) {
+  // The usual case (a difference of two wrapped angles) without the library call: there
+  // a -/+ 2 pi is exact (Sterbenz), so the result equals remainder's.
+  if (a > -std::numbers::pi && a <= std::numbers::pi) return a;
+  if (a > std::numbers::pi && a < kTwoPi) return a - kTwoPi;
+  if (a > -kTwoPi && a <= -std::numbers::pi) return a + kTwoPi;
   a = std::remainder(a, kTwoPi);
   return a <= -std::numbers::pi ? a + kTwoPi : a;
 }
 double mod_2pi(double a) {
+  if (a >= 0 && a < kTwoPi) return a;  // fmod's own result there
+  if (a < 0 && a > -kTwoPi) return a + kTwoPi;
   a = std::fmod(a, kTwoPi);
   return a < 0 ? a + kTwoPi : a;
 }
@@ -82,6 +89,8 @@ Region clip(const Region& r, double a, double b, double c) {
     out = {i0 ? r[0] : r[1], cut(r[0], r[1], f0, f1)};
     return hull(out);
   }
+  // A polygon wholly inside is its own hull already (a Region is one).
+  if (std::all_of(r.begin(), r.end(), [&](V2 p) { return f(p) <= kEps; })) return r;
   for (size_t i = 0; i < n; ++i) {
     const V2 p = r[i], q = r[(i + 1) % n];
     const double fp = f(p), fq = f(q);
@@ -93,10 +102,47 @@ Region clip(const Region& r, double a, double b, double c) {
 }
 
 Region clip(const Region& r, const Rect& rect) {
-  Region out = clip(r, -1.0, 0.0, -rect.x0);
-  out = clip(out, 1.0, 0.0, rect.x1);
-  out = clip(out, 0.0, -1.0, -rect.y0);
-  return clip(out, 0.0, 1.0, rect.y1);
+  if (r.size() <= 2) {
+    Region out = clip(r, -1.0, 0.0, -rect.x0);
+    out = clip(out, 1.0, 0.0, rect.x1);
+    out = clip(out, 0.0, -1.0, -rect.y0);
+    return clip(out, 0.0, 1.0, rect.y1);
+  }
+  auto inside = [&](V2 p) {
+    return p.x >= rect.x0 - kEps && p.x <= rect.x1 + kEps && p.y >= rect.y0 - kEps && p.y <= rect.y1 + kEps;
+  };
+  if (std::all_of(r.begin(), r.end(), inside)) return r;
+  // Sutherland-Hodgman against the four sides (the cut points exactly on the sides), one hull
+  // at the end: the polygon stays convex between the passes, with at most repeated vertices.
+  Points a(r.begin(), r.end()), b;
+  auto pass = [&](int side) {
+    b.clear();
+    auto f = [&](V2 p) {
+      switch (side) {
+        case 0: return rect.x0 - p.x;
+        case 1: return p.x - rect.x1;
+        case 2: return rect.y0 - p.y;
+        default: return p.y - rect.y1;
+      }
+    };
+    const size_t n = a.size();
+    for (size_t i = 0; i < n; ++i) {
+      const V2 p = a[i], q = a[(i + 1) % n];
+      const double fp = f(p), fq = f(q);
+      const bool ip = fp <= kEps, iq = fq <= kEps;
+      if (ip) b.push_back(p);
+      if (ip != iq) {
+        const double t = std::clamp(fp / (fp - fq), 0.0, 1.0);
+        V2 c = p + t * (q - p);
+        if (side < 2) c.x = side == 0 ? rect.x0 : rect.x1;
+        else c.y = side == 2 ? rect.y0 : rect.y1;
+        b.push_back(c);
+      }
+    }
+    std::swap(a, b);
+  };
+  for (int side = 0; side < 4 && !a.empty(); ++side) pass(side);
+  return hull(std::move(a));
 }
 
 bool contains(const Region& r, V2 p, double eps) {
