@@ -316,50 +316,57 @@ void CacheData::build_blocks() const {
   }
 }
 
-uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out, bool fine) const {
+void CacheData::flood_begin(V2 goal, V2 from, std::vector<uint32_t>& out, Flood& f, bool fine) const {
   const int bs = field_block(fine);
   if (bs > 1) std::call_once(blocks_once_, [this] { build_blocks(); });
-  const int64_t side = field_side(fine);
-  const size_t n = static_cast<size_t>(side);
+  const size_t n = static_cast<size_t>(field_side(fine));
   out.assign(n * n, kFar);
-  // One byte per block: some cell of it free in some sector.
+  f = Flood{};
+  f.fine = fine;
   const uint8_t* const free_of = bs > 1 ? block_free_.data() : any_.data();
-  auto free_block = [&](size_t c) { return free_of[c] != 0; };
   auto blocks_of = [&](V2 p, std::vector<size_t>& cells) {
     cells.clear();
     for (int64_t i = first_cell(p.x); i <= last_cell(p.x); ++i) {
       for (int64_t j = first_cell(p.y); j <= last_cell(p.y); ++j) {
         if (i < 0 || j < 0 || i >= side_ || j >= side_) continue;
         const size_t c = static_cast<size_t>(j / bs) * n + static_cast<size_t>(i / bs);
-        if (free_block(c) && std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
+        if (free_of[c] != 0 && std::find(cells.begin(), cells.end(), c) == cells.end()) cells.push_back(c);
       }
     }
   };
-  std::vector<size_t> seeds, targets;
+  std::vector<size_t> seeds;
   blocks_of(goal, seeds);
-  blocks_of(from, targets);
-  // Dial's algorithm: edge costs 2 and 3, so four rotating buckets.
-  std::array<std::vector<uint32_t>, 4> bucket;
-  for (auto& b : bucket) b.reserve(4 * n);
-  size_t pending = 0;
+  blocks_of(from, f.targets);
+  for (auto& b : f.bucket) b.reserve(4 * n);
+  for (size_t g : seeds) {
+    out[g] = 0;
+    f.bucket[0].push_back(static_cast<uint32_t>(g));
+    ++f.pending;
+  }
+  f.done = f.pending == 0;
+}
+
+void CacheData::flood_run(std::vector<uint32_t>& out, Flood& f, uint32_t through) const {
+  // Dial's algorithm: edge costs 2 and 3, so four rotating buckets; a call processes whole
+  // levels, `through` the last.
+  const bool fine = f.fine;
+  const int bs = field_block(fine);
+  const int64_t side = field_side(fine);
+  const size_t n = static_cast<size_t>(side);
+  const uint8_t* const free_of = bs > 1 ? block_free_.data() : any_.data();
   // Neighbour offsets and step costs (2 along an axis, 3 diagonally), for blocks away from the
   // border; blocks on it take the checked loop.
   const auto sn = static_cast<int64_t>(n);
   const std::array<int64_t, 8> off{-sn - 1, -sn, -sn + 1, -1, 1, sn - 1, sn, sn + 1};
   const std::array<uint32_t, 8> step{3, 2, 3, 2, 2, 3, 2, 3};
-  for (size_t g : seeds) {
-    out[g] = 0;
-    bucket[0].push_back(static_cast<uint32_t>(g));
-    ++pending;
-  }
-  uint32_t limit = kFar;
-  for (uint32_t d = 0; pending > 0 && d <= limit; ++d) {
-    auto& b = bucket[d % 4];
+  for (; f.pending > 0 && f.level <= f.limit && f.level <= through; ++f.level) {
+    const uint32_t d = f.level;
+    auto& b = f.bucket[d % 4];
     for (size_t k = 0; k < b.size(); ++k) {
       const uint32_t c = b[k];
-      --pending;
+      --f.pending;
       if (out[c] != d) continue;
-      if (limit == kFar && std::find(targets.begin(), targets.end(), c) != targets.end()) limit = 2 * d + 64;
+      if (f.limit == kFar && std::find(f.targets.begin(), f.targets.end(), c) != f.targets.end()) f.limit = 2 * d + 64;
       const int64_t i = c % n, j = c / n;
       if (i > 0 && j > 0 && i + 1 < side && j + 1 < side) {
         for (size_t q = 0; q < 8; ++q) {
@@ -367,8 +374,8 @@ uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out,
           const uint32_t nd = d + step[q];
           if (nd >= out[e] || free_of[e] == 0) continue;
           out[e] = nd;
-          bucket[nd % 4].push_back(static_cast<uint32_t>(e));
-          ++pending;
+          f.bucket[nd % 4].push_back(static_cast<uint32_t>(e));
+          ++f.pending;
         }
         continue;
       }
@@ -379,16 +386,23 @@ uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out,
           if (a < 0 || bj < 0 || a >= side || bj >= side) continue;
           const size_t e = static_cast<size_t>(bj) * n + static_cast<size_t>(a);
           const uint32_t nd = d + (di != 0 && dj != 0 ? 3U : 2U);
-          if (nd >= out[e] || !free_block(e)) continue;
+          if (nd >= out[e] || free_of[e] == 0) continue;
           out[e] = nd;
-          bucket[nd % 4].push_back(static_cast<uint32_t>(e));
-          ++pending;
+          f.bucket[nd % 4].push_back(static_cast<uint32_t>(e));
+          ++f.pending;
         }
       }
     }
     b.clear();
   }
-  return limit == kFar ? 0 : limit;
+  if (!(f.pending > 0 && f.level <= f.limit)) f.done = true;
+}
+
+uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out, bool fine) const {
+  Flood f;
+  flood_begin(goal, from, out, f, fine);
+  flood_run(out, f, kFar);
+  return f.limit == kFar ? 0 : f.limit;
 }
 
 void CacheData::turn_points_near(V2 p, double radius, std::vector<uint32_t>& out) const {
@@ -480,9 +494,21 @@ void DistanceField::ensure() {
   if (ready) return;
   const auto t0 = std::chrono::steady_clock::now();
   if (d.capacity() == 0) d = std::move(spare_field);
-  far = 0.5 * cache->distance_field(goal, from, d, fine);
+  cache->flood_begin(goal, from, d, flood, fine);
   ready = true;
-  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void DistanceField::settle(size_t k) const {
+  // A value v is final once every level below v - 1 is processed (a later level L >= v - 1
+  // offers at least L + 2 > v); a block not reached yet may be reached by any later level.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!flood.done && (d[k] == CacheData::kFar || d[k] > flood.level + 1)) {
+    const uint32_t through = d[k] == CacheData::kFar ? flood.level : d[k] - 2;
+    cache->flood_run(d, flood, through);
+  }
+  if (flood.done) far = 0.5 * (flood.limit == CacheData::kFar ? 0 : flood.limit);
+  ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 size_t CacheData::bytes() const {

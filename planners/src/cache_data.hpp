@@ -14,6 +14,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -93,6 +94,21 @@ class CacheData {
   static constexpr uint32_t kFar = 0xFFFFFFFFu;
   /// With `fine`, blocks of one cell whatever the grid size.
   uint32_t distance_field(V2 goal, V2 from, std::vector<uint32_t>& out, bool fine = false) const;
+  /// The same search, resumable: flood_begin seeds it (every block kFar, the goal's 0),
+  /// flood_run processes its levels up to `through` (whole levels, in order; Flood::done when
+  /// the search has ended as distance_field's does). A block's value is final once the levels
+  /// below it minus one are processed, and then equals distance_field's.
+  struct Flood {
+    std::array<std::vector<uint32_t>, 4> bucket;
+    std::vector<size_t> targets;  ///< the blocks holding `from`
+    size_t pending = 0;
+    uint32_t level = 0;     ///< levels below it are processed
+    uint32_t limit = kFar;  ///< set when a target is reached
+    bool done = false;
+    bool fine = false;
+  };
+  void flood_begin(V2 goal, V2 from, std::vector<uint32_t>& out, Flood& flood, bool fine = false) const;
+  void flood_run(std::vector<uint32_t>& out, Flood& flood, uint32_t through) const;
   [[nodiscard]] int field_block(bool fine = false) const { return fine ? 1 : std::max(1, side_ / 1024); }
   [[nodiscard]] int field_side(bool fine = false) const { return side_ / field_block(fine); }
 
@@ -167,16 +183,17 @@ class CacheData {
   std::vector<uint32_t> bucket_begin_, bucket_items_;
 };
 
-/// The searches' heuristic: CacheData::distance_field toward a goal, computed on first use
-/// (ensure()); until then the straight-line distance.
+/// The searches' heuristic: CacheData::distance_field toward a goal, started on first use
+/// (ensure(); until then the straight-line distance) and run only as far as the blocks asked
+/// for need (the same values as the whole field: a resumable search, CacheData::Flood).
 struct DistanceField {
   const CacheData* cache = nullptr;
   V2 goal, from;  ///< cell units
-  std::vector<uint32_t> d;
-  double far = 0;  ///< cells (the bound for the cells the field did not reach)
+  mutable std::vector<uint32_t> d;
+  mutable double far = 0;  ///< cells (the bound for the cells the field did not reach)
   bool ready = false;
   bool fine = false;  ///< one-cell blocks whatever the grid size (CacheData::distance_field)
-  double ms = 0;  ///< time spent computing it
+  mutable double ms = 0;  ///< time spent computing it
   DistanceField() = default;
   DistanceField(const DistanceField&) = delete;
   DistanceField& operator=(const DistanceField&) = delete;
@@ -188,9 +205,15 @@ struct DistanceField {
     const int b = cache->field_block(fine);
     const auto i = static_cast<int64_t>(std::clamp(std::floor(p.x), r.x0, r.x1 - 1)) / b;
     const auto j = static_cast<int64_t>(std::clamp(std::floor(p.y), r.y0, r.y1 - 1)) / b;
-    const uint32_t v = d[static_cast<size_t>(j) * static_cast<size_t>(cache->field_side(fine)) + static_cast<size_t>(i)];
+    const size_t k = static_cast<size_t>(j) * static_cast<size_t>(cache->field_side(fine)) + static_cast<size_t>(i);
+    if (!flood.done && (d[k] == CacheData::kFar || d[k] > flood.level + 1)) settle(k);
+    const uint32_t v = d[k];
     return (v == CacheData::kFar ? far : 0.5 * v) * b;
   }
+
+ private:
+  void settle(size_t k) const;
+  mutable CacheData::Flood flood;
 };
 
 }  // namespace mvnplan::planners::detail

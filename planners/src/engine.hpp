@@ -63,6 +63,7 @@ struct Node {
   Entry entry = Entry::Start;
   bool closed = false;
   bool superseded = false;  ///< an image stored later holds this window: never expanded
+  bool imaged = false;      ///< mvn: `image` computed (on first use)
   uint32_t next_in_code = 0xFFFFFFFFu;  ///< mvn: the node stored before it in the same code
   int theta_returns = 0;  ///< returns (kMaxThetaReturns) in the run of THETA windows ending here
 };
@@ -88,7 +89,7 @@ class NodeStore {
   [[nodiscard]] size_t size() const { return size_; }
   Node& operator[](size_t k) { return chunks_[k >> kShift][k & kMask]; }
   const Node& operator[](size_t k) const { return chunks_[k >> kShift][k & kMask]; }
-  Node& push_back(Node n) {
+  Node& push_back(Node&& n) {
     if ((size_ >> kShift) == chunks_.size()) chunks_.push_back(std::make_unique<Node[]>(kChunk));
     Node& slot = (*this)[size_];
     slot = std::move(n);

@@ -194,9 +194,20 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   const ModelIndex& idx = data.index();
 
   auto crossing_of = [](const Region& w) { return w.size() == 2 ? 0.5 * (w[0] + w[1]) : centroid(w); };
+  // Im(Wi) of a stored node, computed on first use (7.3): when the node is expanded, when a
+  // window of its code is offered or stored, or when its code's images go into the tree. Most
+  // codes the search meets get one window that is never expanded, so most images never are.
+  auto image_of = [&](uint32_t id) -> const Region& {
+    Node& n = nodes[id];
+    if (!n.imaged) {
+      n.image = engine.reach_of(n.code, n.window);
+      n.imaged = true;
+    }
+    return n.image;
+  };
   auto insert_image = [&](uint32_t id) {
     const Node& n = nodes[id];
-    region_codes(model.space, model.codes[n.code], engine.info(n.code), n.image, image_codes);
+    region_codes(model.space, model.codes[n.code], engine.info(n.code), image_of(id), image_codes);
     for (const mvn::Code& c : image_codes) images.insert(c, id);
     stats.image_codes += image_codes.size();
   };
@@ -214,14 +225,22 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     std::sort(seen.begin(), seen.end());
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
   };
-  auto store = [&](Node n) {
+  auto store = [&](Node&& n) {  // (by reference: a Node is large)
     const auto id = static_cast<uint32_t>(nodes.size());
-    n.image = engine.reach_of(n.code, n.window);
-    // Open nodes of the same code whose windows lie in the new image are redundant now.
-    stored_meeting(n.code, n.image);
-    for (uint32_t other : seen) {
-      Node& o = nodes[other];
-      if (o.code == n.code && !o.closed && !o.superseded && contains(n.image, o.window, 1e-9)) o.superseded = true;
+    // Open nodes of the same code whose windows lie in the new image are redundant now (the
+    // image is needed here only when the code holds such a node).
+    bool open_in_code = false;
+    for (uint32_t v = head[n.code]; v != kNoNode && !open_in_code; v = nodes[v].next_in_code) {
+      open_in_code = !nodes[v].closed && !nodes[v].superseded;
+    }
+    if (open_in_code) {
+      n.image = engine.reach_of(n.code, n.window);
+      n.imaged = true;
+      stored_meeting(n.code, n.image);
+      for (uint32_t other : seen) {
+        Node& o = nodes[other];
+        if (o.code == n.code && !o.closed && !o.superseded && contains(n.image, o.window, 1e-9)) o.superseded = true;
+      }
     }
     const uint32_t code = n.code;
     n.next_in_code = head[code];
@@ -265,7 +284,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     if (nodes[n_id].closed || nodes[n_id].superseded || f != nodes[n_id].f) continue;  // stale entry
     ++stats.expanded;
     // "IF G ∩ n THEN Return(Success)": the goal configuration lies in n' and its image holds it.
-    if (engine.meets_goal(nodes[n_id].code, nodes[n_id].image)) {
+    if (engine.meets_goal(nodes[n_id].code, image_of(n_id))) {
       success = n_id;
       break;
     }
@@ -280,7 +299,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // "FOR Each neighbour m of n' DO { Compute the Image window Im(n'); Compute the codes
     //  MVN[Im(n')];" -- Engine::children: Im(n') met with the output window toward each m.
     const uint32_t via = nodes[n_id].code;
-    engine.children(via, nodes[n_id].image, children);
+    engine.children(via, image_of(n_id), children);
     // "FOR each Code i of MVN[Im(n')] DO { f(i) = g*(n) + cost(n, i) + h*(i);
     //  IF i ∉ (C ∪ O) THEN { Add i to O with f*(i) = f; Attach a pointer from i to n; }
     //  ELSE IF f(i) < f*(i) DO { f*(i) = f(i); Modify the pointer toward n;
@@ -288,12 +307,12 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // i is in C ∪ O when a stored image of the same code holds its window (the image tree
     // finds the stored image codes meeting MVN[i]): every point of i is reachable through
     // that node already. A stored window equal to i takes the better f.
-    auto offer = [&](Node i) {
+    auto offer = [&](Node&& i) {
       if (per_code[i.code] > 0) {
         stored_meeting(i.code, i.window);
         for (uint32_t other : seen) {
           Node& o = nodes[other];
-          if (o.code != i.code || !contains(o.image, i.window, 1e-9)) continue;
+          if (o.code != i.code || !contains(image_of(other), i.window, 1e-9)) continue;
           if (!o.superseded && i.entry == o.entry && contains(i.window, o.window, 1e-9) &&
               contains(o.window, i.window, 1e-9) && i.f < o.f - 1e-9 && i.g < o.g - 1e-9) {
             o.g = i.g;

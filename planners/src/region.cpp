@@ -113,36 +113,51 @@ Region clip(const Region& r, const Rect& rect) {
   };
   if (std::all_of(r.begin(), r.end(), inside)) return r;
   // Sutherland-Hodgman against the four sides (the cut points exactly on the sides), one hull
-  // at the end: the polygon stays convex between the passes, with at most repeated vertices.
-  Points a(r.begin(), r.end()), b;
-  auto pass = [&](int side) {
-    b.clear();
-    auto f = [&](V2 p) {
-      switch (side) {
-        case 0: return rect.x0 - p.x;
-        case 1: return p.x - rect.x1;
-        case 2: return rect.y0 - p.y;
-        default: return p.y - rect.y1;
+  // at the end: the polygon stays convex between the passes, with at most repeated vertices,
+  // and a pass adds one vertex per crossing of the side (two, up to rounding).
+  constexpr size_t kMax = 64;
+  V2 buf0[2 * kMax], buf1[2 * kMax];
+  V2* a = buf0;
+  V2* b = buf1;
+  size_t n = r.size();
+  if (n > kMax) {
+    Region out = clip(r, -1.0, 0.0, -rect.x0);
+    out = clip(out, 1.0, 0.0, rect.x1);
+    out = clip(out, 0.0, -1.0, -rect.y0);
+    return clip(out, 0.0, 1.0, rect.y1);
+  }
+  std::copy(r.begin(), r.end(), a);
+  const double lim[4] = {-rect.x0, rect.x1, -rect.y0, rect.y1};
+  for (int side = 0; side < 4 && n > 0; ++side) {
+    if (n > kMax) {  // (never seen) the general clip for the sides left
+      Region out(a, a + n);
+      for (int rest = side; rest < 4; ++rest) {
+        out = rest < 2 ? clip(out, rest == 0 ? -1.0 : 1.0, 0.0, lim[rest]) : clip(out, 0.0, rest == 2 ? -1.0 : 1.0, lim[rest]);
       }
-    };
-    const size_t n = a.size();
+      return out;
+    }
+    const bool along_x = side < 2;
+    const double sign = side % 2 == 0 ? -1.0 : 1.0;
+    auto f = [&](V2 p) { return sign * (along_x ? p.x : p.y) - lim[side]; };
+    size_t m = 0;
+    double fp = f(a[0]);
     for (size_t i = 0; i < n; ++i) {
-      const V2 p = a[i], q = a[(i + 1) % n];
-      const double fp = f(p), fq = f(q);
+      const V2 p = a[i], q = a[i + 1 == n ? 0 : i + 1];
+      const double fq = f(q);
       const bool ip = fp <= kEps, iq = fq <= kEps;
-      if (ip) b.push_back(p);
+      if (ip) b[m++] = p;
       if (ip != iq) {
         const double t = std::clamp(fp / (fp - fq), 0.0, 1.0);
         V2 c = p + t * (q - p);
-        if (side < 2) c.x = side == 0 ? rect.x0 : rect.x1;
-        else c.y = side == 2 ? rect.y0 : rect.y1;
-        b.push_back(c);
+        (along_x ? c.x : c.y) = sign * lim[side];
+        b[m++] = c;
       }
+      fp = fq;
     }
     std::swap(a, b);
-  };
-  for (int side = 0; side < 4 && !a.empty(); ++side) pass(side);
-  return hull(std::move(a));
+    n = m;
+  }
+  return hull(Points(a, a + n));
 }
 
 bool contains(const Region& r, V2 p, double eps) {
