@@ -70,7 +70,7 @@ double arc_gap(const Arcs& a, const Arcs& b) {
   for (const Arc& x : a) {
     for (const Arc& y : b) {
       for (double p : {x.lo, x.hi()}) {
-        for (double q : {y.lo, y.hi()}) best = std::min(best, std::abs(cspace::GridFrame::wrap(p - q)));
+        for (double q : {y.lo, y.hi()}) best = std::min(best, std::abs(wrap_angle(p - q)));
       }
     }
   }

@@ -254,6 +254,8 @@ Region reach(const Region& e, const Rect& rect, const Arc& arc, int sectors, int
   return clip(hull(std::move(pts)), rect);
 }
 
+double wrap_angle(double a) { return wrap_pi(a); }
+
 Arc directions_to(const Region& r, V2 q) {
   if (contains(r, q, 1e-12)) return {0.0, kTwoPi};
   const double base = std::atan2(r[0].y - q.y, r[0].x - q.x);

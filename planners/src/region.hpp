@@ -67,6 +67,9 @@ using Arcs = boost::container::small_vector<Arc, 4>;
 /// wide cases exactly (half-plane at sectors * 2 == total, everything beyond).
 [[nodiscard]] Region reach(const Region& e, const Rect& rect, const Arc& arc, int sectors, int total);
 
+/// An angle wrapped to (-pi, pi] (cspace::GridFrame::wrap's result, without the library call
+/// for angles within two turns).
+[[nodiscard]] double wrap_angle(double a);
 /// Angles: the directions from q to the points of r (an arc narrower than pi unless q is in r,
 /// then the full circle).
 [[nodiscard]] Arc directions_to(const Region& r, V2 q);
