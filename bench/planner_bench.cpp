@@ -121,7 +121,8 @@ void BM_MvnWindowsCold(benchmark::State& state) {
 // Today's default mvn: the turn-point layer, then the window search with jumps.
 void BM_MvnDefault(benchmark::State& state) { run_mvn(state, planners::MvnOptions{}); }
 
-// Reeds-Shepp RRTConnect (docs/baselines.md), the time to its first exact solution.
+// Reeds-Shepp RRTConnect (docs/baselines.md), the time to its first exact solution; one run per
+// repetition, each with the next seed (1, 2, ...), so the repetitions' median is the query's.
 void BM_RrtConnectRs(benchmark::State& state) {
   const Query& q = queries()[static_cast<size_t>(state.range(0))];
   const MapData& m = map_data(q.map, false);
@@ -129,10 +130,11 @@ void BM_RrtConnectRs(benchmark::State& state) {
   o.space = "reeds_shepp";
   o.planner = "RRTConnect";
   o.time_limit_s = 1.0;
-  uint64_t seed = 1;
+  static std::map<int64_t, uint64_t> next_seed;
+  uint64_t& seed = next_seed[state.range(0)];
   int solved = 0, runs = 0;
   for (auto _ : state) {
-    o.seed = seed++;
+    o.seed = ++seed;
     const baselines::BaselineResult r =
         baselines::plan_ompl(*m.world, {q.start.x, q.start.y, q.start.theta}, {q.goal.x, q.goal.y, q.goal.theta}, o);
     ++runs;
@@ -150,7 +152,12 @@ void all_queries(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_MvnWindows)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_MvnWindowsCold)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_MvnDefault)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
-BENCHMARK(BM_RrtConnectRs)->Apply(all_queries)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(20);
+BENCHMARK(BM_RrtConnectRs)
+    ->Apply(all_queries)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Repetitions(15);
 
 }  // namespace
 }  // namespace mvnplan::bench

@@ -359,6 +359,8 @@ void CacheData::flood_run(std::vector<uint32_t>& out, Flood& f, uint32_t through
   const auto sn = static_cast<int64_t>(n);
   const std::array<int64_t, 8> off{-sn - 1, -sn, -sn + 1, -1, 1, sn - 1, sn, sn + 1};
   const std::array<uint32_t, 8> step{3, 2, 3, 2, 2, 3, 2, 3};
+  const bool pow2 = std::has_single_bit(n);
+  const int shift = std::countr_zero(n);
   for (; f.pending > 0 && f.level <= f.limit && f.level <= through; ++f.level) {
     const uint32_t d = f.level;
     auto& b = f.bucket[d % 4];
@@ -367,7 +369,8 @@ void CacheData::flood_run(std::vector<uint32_t>& out, Flood& f, uint32_t through
       --f.pending;
       if (out[c] != d) continue;
       if (f.limit == kFar && std::find(f.targets.begin(), f.targets.end(), c) != f.targets.end()) f.limit = 2 * d + 64;
-      const int64_t i = c % n, j = c / n;
+      // (n is a power of two, the grid's side over a power-of-two block, in every model)
+      const auto i = static_cast<int64_t>(pow2 ? c & (n - 1) : c % n), j = static_cast<int64_t>(pow2 ? c >> shift : c / n);
       if (i > 0 && j > 0 && i + 1 < side && j + 1 < side) {
         for (size_t q = 0; q < 8; ++q) {
           const auto e = static_cast<size_t>(static_cast<int64_t>(c) + off[q]);
