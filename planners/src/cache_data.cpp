@@ -320,9 +320,13 @@ void CacheData::flood_begin(V2 goal, V2 from, std::vector<uint32_t>& out, Flood&
   const int bs = field_block(fine);
   if (bs > 1) std::call_once(blocks_once_, [this] { build_blocks(); });
   const size_t n = static_cast<size_t>(field_side(fine));
-  out.assign(n * n, kFar);
+  // The blocks' values are set to kFar a page of them at a time, when the search first reaches
+  // that page (Flood::page_ready): a query writes only the part of the field it explores.
+  out.resize(n * n);
   f = Flood{};
   f.fine = fine;
+  f.page_ready.assign((n * n + Flood::kPage - 1) / Flood::kPage, 0);
+  f.size = n * n;
   const uint8_t* const free_of = bs > 1 ? block_free_.data() : any_.data();
   auto blocks_of = [&](V2 p, std::vector<size_t>& cells) {
     cells.clear();
@@ -339,6 +343,7 @@ void CacheData::flood_begin(V2 goal, V2 from, std::vector<uint32_t>& out, Flood&
   blocks_of(from, f.targets);
   for (auto& b : f.bucket) b.reserve(4 * n);
   for (size_t g : seeds) {
+    f.ready(out, g);
     out[g] = 0;
     f.bucket[0].push_back(static_cast<uint32_t>(g));
     ++f.pending;
@@ -375,7 +380,9 @@ void CacheData::flood_run(std::vector<uint32_t>& out, Flood& f, uint32_t through
         for (size_t q = 0; q < 8; ++q) {
           const auto e = static_cast<size_t>(static_cast<int64_t>(c) + off[q]);
           const uint32_t nd = d + step[q];
-          if (nd >= out[e] || free_of[e] == 0) continue;
+          if (free_of[e] == 0) continue;
+          f.ready(out, e);
+          if (nd >= out[e]) continue;
           out[e] = nd;
           f.bucket[nd % 4].push_back(static_cast<uint32_t>(e));
           ++f.pending;
@@ -389,7 +396,9 @@ void CacheData::flood_run(std::vector<uint32_t>& out, Flood& f, uint32_t through
           if (a < 0 || bj < 0 || a >= side || bj >= side) continue;
           const size_t e = static_cast<size_t>(bj) * n + static_cast<size_t>(a);
           const uint32_t nd = d + (di != 0 && dj != 0 ? 3U : 2U);
-          if (nd >= out[e] || free_of[e] == 0) continue;
+          if (free_of[e] == 0) continue;
+          f.ready(out, e);
+          if (nd >= out[e]) continue;
           out[e] = nd;
           f.bucket[nd % 4].push_back(static_cast<uint32_t>(e));
           ++f.pending;
@@ -405,6 +414,7 @@ uint32_t CacheData::distance_field(V2 goal, V2 from, std::vector<uint32_t>& out,
   Flood f;
   flood_begin(goal, from, out, f, fine);
   flood_run(out, f, kFar);
+  for (size_t k = 0; k < f.size; k += Flood::kPage) f.ready(out, k);
   return f.limit == kFar ? 0 : f.limit;
 }
 
@@ -506,8 +516,8 @@ void DistanceField::settle(size_t k) const {
   // A value v is final once every level below v - 1 is processed (a later level L >= v - 1
   // offers at least L + 2 > v); a block not reached yet may be reached by any later level.
   const auto t0 = std::chrono::steady_clock::now();
-  while (!flood.done && (d[k] == CacheData::kFar || d[k] > flood.level + 1)) {
-    const uint32_t through = d[k] == CacheData::kFar ? flood.level : d[k] - 2;
+  while (!flood.done && (flood.value(d, k) == CacheData::kFar || d[k] > flood.level + 1)) {
+    const uint32_t through = flood.value(d, k) == CacheData::kFar ? flood.level : d[k] - 2;
     cache->flood_run(d, flood, through);
   }
   if (flood.done) far = 0.5 * (flood.limit == CacheData::kFar ? 0 : flood.limit);

@@ -106,6 +106,20 @@ class CacheData {
     uint32_t limit = kFar;  ///< set when a target is reached
     bool done = false;
     bool fine = false;
+    // The pages of `out` written so far (kPage values each; the others hold stale values).
+    static constexpr size_t kPage = 1024;
+    std::vector<uint8_t> page_ready;
+    size_t size = 0;
+    void ready(std::vector<uint32_t>& out, size_t k) {
+      const size_t p = k / kPage;
+      if (page_ready[p] != 0) return;
+      page_ready[p] = 1;
+      std::fill(out.begin() + static_cast<std::ptrdiff_t>(p * kPage),
+                out.begin() + static_cast<std::ptrdiff_t>(std::min(size, (p + 1) * kPage)), kFar);
+    }
+    [[nodiscard]] uint32_t value(const std::vector<uint32_t>& out, size_t k) const {
+      return page_ready[k / kPage] != 0 ? out[k] : kFar;
+    }
   };
   void flood_begin(V2 goal, V2 from, std::vector<uint32_t>& out, Flood& flood, bool fine = false) const;
   void flood_run(std::vector<uint32_t>& out, Flood& flood, uint32_t through) const;
@@ -206,8 +220,8 @@ struct DistanceField {
     const auto i = static_cast<int64_t>(std::clamp(std::floor(p.x), r.x0, r.x1 - 1)) / b;
     const auto j = static_cast<int64_t>(std::clamp(std::floor(p.y), r.y0, r.y1 - 1)) / b;
     const size_t k = static_cast<size_t>(j) * static_cast<size_t>(cache->field_side(fine)) + static_cast<size_t>(i);
-    if (!flood.done && (d[k] == CacheData::kFar || d[k] > flood.level + 1)) settle(k);
-    const uint32_t v = d[k];
+    if (!flood.done && (flood.value(d, k) == CacheData::kFar || d[k] > flood.level + 1)) settle(k);
+    const uint32_t v = flood.value(d, k);
     return (v == CacheData::kFar ? far : 0.5 * v) * b;
   }
 

@@ -48,7 +48,10 @@ struct Node {
   uint32_t code = 0;
   uint32_t parent = kNoNode;
   Region window;
-  Region image;  ///< Reach(code, window): the image of the window in its code (7.3)
+  /// Reach(code, window), the image of the window in its code (7.3): its index in the search's
+  /// RegionStore (kNoNode: not computed yet). Kept out of the node, which is written for every
+  /// window generated while far fewer images are needed.
+  uint32_t image = 0xFFFFFFFFu;
   V2 crossing;
   double g = 0, f = 0;
   double in_dir = std::numeric_limits<double>::quiet_NaN();  ///< heading of the crossing leg into it
@@ -63,7 +66,6 @@ struct Node {
   Entry entry = Entry::Start;
   bool closed = false;
   bool superseded = false;  ///< an image stored later holds this window: never expanded
-  bool imaged = false;      ///< mvn: `image` computed (on first use)
   uint32_t next_in_code = 0xFFFFFFFFu;  ///< mvn: the node stored before it in the same code
   int theta_returns = 0;  ///< returns (kMaxThetaReturns) in the run of THETA windows ending here
 };
@@ -104,6 +106,84 @@ class NodeStore {
   static constexpr size_t kShift = 7, kChunk = size_t{1} << kShift, kMask = kChunk - 1;
   std::vector<std::unique_ptr<Node[]>> chunks_;
   size_t size_ = 0;
+};
+
+/// Regions in chunks (the images of the nodes): references stay valid while it grows.
+class RegionStore {
+ public:
+  uint32_t push_back(Region r) {
+    if ((size_ >> kShift) == chunks_.size()) chunks_.push_back(std::make_unique<Region[]>(kChunk));
+    chunks_[size_ >> kShift][size_ & kMask] = std::move(r);
+    return static_cast<uint32_t>(size_++);
+  }
+  /// The region k (an empty one for kNoNode).
+  [[nodiscard]] const Region& get(uint32_t k) const {
+    static const Region kEmpty;
+    return k == 0xFFFFFFFFu ? kEmpty : chunks_[k >> kShift][k & kMask];
+  }
+
+ private:
+  static constexpr size_t kShift = 8, kChunk = size_t{1} << kShift, kMask = kChunk - 1;
+  std::vector<std::unique_ptr<Region[]>> chunks_;
+  size_t size_ = 0;
+};
+
+/// Per code met by a search: the windows stored in it and the last one stored (the head of its
+/// list through Node::next_in_code). A small open-addressing table over the codes met (a few
+/// hundred to thousands), instead of two arrays over every code of the model: a query then
+/// writes a few pages of memory, not the arrays' hundreds of kilobytes.
+class CodeSlots {
+ public:
+  struct Slot {
+    uint32_t key = 0;  ///< code + 1; 0: empty
+    uint32_t count = 0;
+    uint32_t head = kNoNode;
+  };
+  CodeSlots() : slots_(kInitial) {}
+  [[nodiscard]] uint32_t count(uint32_t code) const {
+    const Slot* s = find(code);
+    return s != nullptr ? s->count : 0;
+  }
+  [[nodiscard]] uint32_t head(uint32_t code) const {
+    const Slot* s = find(code);
+    return s != nullptr ? s->head : kNoNode;
+  }
+  /// The code's slot, added when missing (valid until the next call).
+  Slot& at(uint32_t code) {
+    if (2 * (used_ + 1) > slots_.size()) grow();
+    Slot& s = probe(code);
+    if (s.key == 0) {
+      s.key = code + 1;
+      ++used_;
+    }
+    return s;
+  }
+
+ private:
+  static constexpr size_t kInitial = 1024;  // (a power of two)
+  [[nodiscard]] static size_t hash(uint32_t code) { return static_cast<size_t>(code) * 0x9E3779B97F4A7C15ull >> 20; }
+  [[nodiscard]] const Slot* find(uint32_t code) const {
+    const size_t mask = slots_.size() - 1;
+    for (size_t k = hash(code) & mask;; k = (k + 1) & mask) {
+      if (slots_[k].key == code + 1) return &slots_[k];
+      if (slots_[k].key == 0) return nullptr;
+    }
+  }
+  Slot& probe(uint32_t code) {
+    const size_t mask = slots_.size() - 1;
+    for (size_t k = hash(code) & mask;; k = (k + 1) & mask) {
+      if (slots_[k].key == code + 1 || slots_[k].key == 0) return slots_[k];
+    }
+  }
+  void grow() {
+    std::vector<Slot> old(2 * slots_.size());
+    old.swap(slots_);
+    for (const Slot& s : old) {
+      if (s.key != 0) probe(s.key - 1) = s;
+    }
+  }
+  std::vector<Slot> slots_;
+  size_t used_ = 0;
 };
 
 struct Candidate {

@@ -47,6 +47,8 @@ class WindowGraph {
     return edges_[v];
   }
   [[nodiscard]] const Node& node(uint32_t v) const { return nodes_[v]; }
+  /// Im(Wi) of vertex v (7.3; empty for the virtual root).
+  [[nodiscard]] const Region& image(uint32_t v) const { return images_.get(nodes_[v].image); }
   Node& node(uint32_t v) { return nodes_[v]; }
   [[nodiscard]] double step(uint32_t v) const { return steps_[v]; }
   [[nodiscard]] size_t size() const { return nodes_.size(); }
@@ -63,7 +65,7 @@ class WindowGraph {
     n.code = code;
     n.window = std::move(window);
     n.crossing = n.window.size() == 2 ? 0.5 * (n.window[0] + n.window[1]) : centroid(n.window);
-    n.image = engine_.reach_of(code, n.window);
+    n.image = images_.push_back(engine_.reach_of(code, n.window));
     n.entry = entry;
     n.parent = parent;
     n.g = std::numeric_limits<double>::infinity();
@@ -83,7 +85,7 @@ class WindowGraph {
 
   void expand(uint32_t v) {
     ready_[v] = true;
-    engine_.children(nodes_[v].code, nodes_[v].image, scratch_);
+    engine_.children(nodes_[v].code, image(v), scratch_);
     for (Candidate& c : scratch_) {
       const Node& n = nodes_[v];
       const int returns = theta_returns(
@@ -93,7 +95,7 @@ class WindowGraph {
       bool dominated = false;
       // A window inside the image of a stored window of the same code adds no reachable point.
       for (uint32_t other : list) {
-        if (contains(nodes_[other].image, c.window, 1e-9)) {
+        if (contains(image(other), c.window, 1e-9)) {
           dominated = true;
           break;
         }
@@ -116,6 +118,7 @@ class WindowGraph {
   SearchLimits limits_;
   PlanStats& stats_;
   NodeStore nodes_;
+  RegionStore images_;  // Node::image
   std::vector<double> steps_{0.0};
   std::vector<std::vector<Edge>> edges_;
   std::vector<bool> ready_;
@@ -226,7 +229,7 @@ class GoalVisitor : public boost::default_astar_visitor {
     if (v == 0) return;
     ++stats_->expanded;
     const Node& n = graph_->node(v);
-    if (engine_->meets_goal(n.code, n.image)) throw Found{v};
+    if (engine_->meets_goal(n.code, graph_->image(v))) throw Found{v};
     if (stats_->expanded >= limits_.max_expansions) throw OutOfBudget{};
     if ((stats_->expanded & 63) == 1 && limits_.stop.reached()) throw OutOfTime{};
   }

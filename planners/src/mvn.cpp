@@ -179,14 +179,13 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   const double hw = options.limits.heuristic_weight;
   NodeStore nodes;  // (references stay valid while it grows)
   // The image codes, stored inside the cell codes (7.3). A code's stored windows are also kept
-  // in a list (head[code], Node::next_in_code); while a code holds at most kListed windows the
+  // in a list (slots.head(code), Node::next_in_code); while a code holds at most kListed windows the
   // list is what "i ∈ C ∪ O" consults (the same answer: the tree only narrows the candidates
   // down to the images meeting MVN[i]); beyond that, its images go into the tree and the tree
   // answers.
   constexpr uint32_t kListed = 8;
   mvn::MvnTree images(model.space);
-  std::vector<uint32_t> per_code(data.code_count(), 0);  // nodes stored per code
-  std::vector<uint32_t> head(data.code_count(), kNoNode);
+  CodeSlots slots;  // per code met: windows stored, the list's head
   using Item = std::pair<double, uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   std::vector<mvn::Code> codes, image_codes;
@@ -197,13 +196,11 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   // Im(Wi) of a stored node, computed on first use (7.3): when the node is expanded, when a
   // window of its code is offered or stored, or when its code's images go into the tree. Most
   // codes the search meets get one window that is never expanded, so most images never are.
+  RegionStore images_of;  // Node::image
   auto image_of = [&](uint32_t id) -> const Region& {
     Node& n = nodes[id];
-    if (!n.imaged) {
-      n.image = engine.reach_of(n.code, n.window);
-      n.imaged = true;
-    }
-    return n.image;
+    if (n.image == kNoNode) n.image = images_of.push_back(engine.reach_of(n.code, n.window));
+    return images_of.get(n.image);
   };
   auto insert_image = [&](uint32_t id) {
     const Node& n = nodes[id];
@@ -214,8 +211,8 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   // The stored nodes of `code` whose images may hold `region` (ids, sorted, unique).
   auto stored_meeting = [&](uint32_t code, const Region& region) {
     seen.clear();
-    if (per_code[code] <= kListed) {
-      for (uint32_t v = head[code]; v != kNoNode; v = nodes[v].next_in_code) seen.push_back(v);
+    if (slots.count(code) <= kListed) {
+      for (uint32_t v = slots.head(code); v != kNoNode; v = nodes[v].next_in_code) seen.push_back(v);
     } else {
       region_codes(model.space, model.codes[code], engine.info(code), region, codes);
       for (const mvn::Code& c : codes) {
@@ -230,28 +227,30 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // Open nodes of the same code whose windows lie in the new image are redundant now (the
     // image is needed here only when the code holds such a node).
     bool open_in_code = false;
-    for (uint32_t v = head[n.code]; v != kNoNode && !open_in_code; v = nodes[v].next_in_code) {
+    for (uint32_t v = slots.head(n.code); v != kNoNode && !open_in_code; v = nodes[v].next_in_code) {
       open_in_code = !nodes[v].closed && !nodes[v].superseded;
     }
     if (open_in_code) {
-      n.image = engine.reach_of(n.code, n.window);
-      n.imaged = true;
-      stored_meeting(n.code, n.image);
+      n.image = images_of.push_back(engine.reach_of(n.code, n.window));
+      const Region& image = images_of.get(n.image);
+      stored_meeting(n.code, image);
       for (uint32_t other : seen) {
         Node& o = nodes[other];
-        if (o.code == n.code && !o.closed && !o.superseded && contains(n.image, o.window, 1e-9)) o.superseded = true;
+        if (o.code == n.code && !o.closed && !o.superseded && contains(image, o.window, 1e-9)) o.superseded = true;
       }
     }
     const uint32_t code = n.code;
-    n.next_in_code = head[code];
-    head[code] = id;
+    CodeSlots::Slot& slot = slots.at(code);
+    n.next_in_code = slot.head;
+    slot.head = id;
+    const uint32_t stored = ++slot.count;
     open.push({n.f, id});
     nodes.push_back(std::move(n));
     ++stats.generated;
-    if (per_code[code]++ == 0) ++stats.codes_visited;
-    if (per_code[code] == kListed + 1) {
-      for (uint32_t v = head[code]; v != kNoNode; v = nodes[v].next_in_code) insert_image(v);
-    } else if (per_code[code] > kListed + 1) {
+    if (stored == 1) ++stats.codes_visited;
+    if (stored == kListed + 1) {
+      for (uint32_t v = slots.head(code); v != kNoNode; v = nodes[v].next_in_code) insert_image(v);
+    } else if (stored > kListed + 1) {
       insert_image(id);
     }
     return id;
@@ -308,7 +307,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // finds the stored image codes meeting MVN[i]): every point of i is reachable through
     // that node already. A stored window equal to i takes the better f.
     auto offer = [&](Node&& i) {
-      if (per_code[i.code] > 0) {
+      if (slots.count(i.code) > 0) {
         stored_meeting(i.code, i.window);
         for (uint32_t other : seen) {
           Node& o = nodes[other];
@@ -330,7 +329,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
           }
           return;
         }
-        if (per_code[i.code] >= options.limits.max_windows_per_code) {
+        if (slots.count(i.code) >= options.limits.max_windows_per_code) {
           ++stats.capped;
           return;
         }
