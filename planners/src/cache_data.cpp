@@ -203,7 +203,7 @@ const std::vector<Adjacent>& CacheData::adjacent(uint32_t code) const {
     if (!dup) out.push_back(n);
   }
 #ifdef MVNPLAN_CHECK_ADJACENCY
-  {
+  {  // (a debugging aid: the lists equal MvnTree::neighbours', order included)
     std::vector<Adjacent> ref;
     for (const auto& n : model().tree.neighbours(model().codes[code])) {
       if (n.value == code) continue;
