@@ -42,7 +42,8 @@ const std::string& dir() {
 }
 
 const geometry::Robot& robot() {
-  static const geometry::Robot r = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  static const geometry::Robot r =
+      geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
   return r;
 }
 
@@ -69,7 +70,8 @@ MapData& map_data(const std::string& name, bool model) {
   MapData& m = maps[name];
   if (!m.map) m.map = std::make_unique<geometry::Map>(geometry::Map::load(dir() + name + ".json"));
   if (model && !m.built) {
-    m.built = std::make_unique<cspace::BuiltModel>(cspace::build_model(*m.map, robot(), {.sectors = 64, .resolution = 0.05}));
+    m.built = std::make_unique<cspace::BuiltModel>(
+        cspace::build_model(*m.map, robot(), {.sectors = 64, .resolution = 0.05}));
     m.cache = std::make_unique<planners::ModelCache>(m.built->model, m.built->frame);
   }
   if (!model && !m.world) m.world = std::make_unique<baselines::BaselineWorld>(*m.map, robot());
@@ -135,8 +137,8 @@ void BM_RrtConnectRs(benchmark::State& state) {
   int solved = 0, runs = 0;
   for (auto _ : state) {
     o.seed = ++seed;
-    const baselines::BaselineResult r =
-        baselines::plan_ompl(*m.world, {q.start.x, q.start.y, q.start.theta}, {q.goal.x, q.goal.y, q.goal.theta}, o);
+    const baselines::BaselineResult r = baselines::plan_ompl(*m.world, {q.start.x, q.start.y, q.start.theta},
+                                                             {q.goal.x, q.goal.y, q.goal.theta}, o);
     ++runs;
     if (r.success()) ++solved;
     state.SetIterationTime(r.success() ? r.time_to_first_s : r.time_total_s);

@@ -66,7 +66,8 @@ CacheData::CacheData(const cspace::Model& model, const cspace::GridFrame& frame)
   cell_begin_.assign(cells + 1, 0);
   for (const mvn::Code& c : model.codes) {
     for (uint32_t j = c.min(1); j <= c.max(1); ++j) {
-      for (uint32_t i = c.min(0); i <= c.max(0); ++i) ++cell_begin_[static_cast<size_t>(j) * static_cast<size_t>(side_) + i + 1];
+      for (uint32_t i = c.min(0); i <= c.max(0); ++i)
+        ++cell_begin_[static_cast<size_t>(j) * static_cast<size_t>(side_) + i + 1];
     }
   }
   std::partial_sum(cell_begin_.begin(), cell_begin_.end(), cell_begin_.begin());
@@ -77,7 +78,8 @@ CacheData::CacheData(const cspace::Model& model, const cspace::GridFrame& frame)
       const mvn::Code& c = model.codes[k];
       for (uint32_t j = c.min(1); j <= c.max(1); ++j) {
         for (uint32_t i = c.min(0); i <= c.max(0); ++i) {
-          cell_codes_[at[static_cast<size_t>(j) * static_cast<size_t>(side_) + i]++] = static_cast<uint32_t>(k);
+          cell_codes_[at[static_cast<size_t>(j) * static_cast<size_t>(side_) + i]++] =
+              static_cast<uint32_t>(k);
         }
       }
     }
@@ -150,7 +152,8 @@ std::vector<Adjacent> CacheData::neighbours_of(uint32_t code) const {
   };
   auto cell = [&](int64_t i, int64_t j) {
     const size_t k = static_cast<size_t>(j) * static_cast<size_t>(side_) + static_cast<size_t>(i);
-    return std::pair<const uint32_t*, const uint32_t*>(cell_codes_.data() + cell_begin_[k], cell_codes_.data() + cell_begin_[k + 1]);
+    return std::pair<const uint32_t*, const uint32_t*>(cell_codes_.data() + cell_begin_[k],
+                                                       cell_codes_.data() + cell_begin_[k + 1]);
   };
   for (int d = 0; d < 2; ++d) {
     const int64_t lo = c.min(d), hi = c.max(d);
@@ -214,7 +217,8 @@ const std::vector<Adjacent>& CacheData::adjacent(uint32_t code) const {
       if (!dup) ref.push_back({n.value, n.face});
     }
     bool same = ref.size() == out.size();
-    for (size_t k = 0; same && k < ref.size(); ++k) same = ref[k].code == out[k].code && ref[k].face == out[k].face;
+    for (size_t k = 0; same && k < ref.size(); ++k)
+      same = ref[k].code == out[k].code && ref[k].face == out[k].face;
     if (!same) std::abort();
   }
 #endif
@@ -373,9 +377,11 @@ void CacheData::flood_run(std::vector<uint32_t>& out, Flood& f, uint32_t through
       const uint32_t c = b[k];
       --f.pending;
       if (out[c] != d) continue;
-      if (f.limit == kFar && std::find(f.targets.begin(), f.targets.end(), c) != f.targets.end()) f.limit = 2 * d + 64;
+      if (f.limit == kFar && std::find(f.targets.begin(), f.targets.end(), c) != f.targets.end())
+        f.limit = 2 * d + 64;
       // (n is a power of two, the grid's side over a power-of-two block, in every model)
-      const auto i = static_cast<int64_t>(pow2 ? c & (n - 1) : c % n), j = static_cast<int64_t>(pow2 ? c >> shift : c / n);
+      const auto i = static_cast<int64_t>(pow2 ? c & (n - 1) : c % n),
+                 j = static_cast<int64_t>(pow2 ? c >> shift : c / n);
       if (i > 0 && j > 0 && i + 1 < side && j + 1 < side) {
         for (size_t q = 0; q < 8; ++q) {
           const auto e = static_cast<size_t>(static_cast<int64_t>(c) + off[q]);
@@ -527,7 +533,8 @@ void DistanceField::settle(size_t k) const {
 size_t CacheData::bytes() const {
   return bits_.size() * sizeof(uint64_t) + full_.size() + any_.size() +
          turn_points_.size() * sizeof(TurnPoint) +
-         (bucket_begin_.size() + bucket_items_.size() + cell_begin_.size() + cell_codes_.size()) * sizeof(uint32_t);
+         (bucket_begin_.size() + bucket_items_.size() + cell_begin_.size() + cell_codes_.size()) *
+             sizeof(uint32_t);
 }
 
 }  // namespace mvnplan::planners::detail

@@ -219,7 +219,8 @@ struct DistanceField {
     const int b = cache->field_block(fine);
     const auto i = static_cast<int64_t>(std::clamp(std::floor(p.x), r.x0, r.x1 - 1)) / b;
     const auto j = static_cast<int64_t>(std::clamp(std::floor(p.y), r.y0, r.y1 - 1)) / b;
-    const size_t k = static_cast<size_t>(j) * static_cast<size_t>(cache->field_side(fine)) + static_cast<size_t>(i);
+    const size_t k =
+        static_cast<size_t>(j) * static_cast<size_t>(cache->field_side(fine)) + static_cast<size_t>(i);
     if (!flood.done && (flood.value(d, k) == CacheData::kFar || d[k] > flood.level + 1)) settle(k);
     const uint32_t v = flood.value(d, k);
     return (v == CacheData::kFar ? far : 0.5 * v) * b;

@@ -161,7 +161,9 @@ class CodeSlots {
 
  private:
   static constexpr size_t kInitial = 1024;  // (a power of two)
-  [[nodiscard]] static size_t hash(uint32_t code) { return static_cast<size_t>(code) * 0x9E3779B97F4A7C15ull >> 20; }
+  [[nodiscard]] static size_t hash(uint32_t code) {
+    return static_cast<size_t>(code) * 0x9E3779B97F4A7C15ull >> 20;
+  }
   [[nodiscard]] const Slot* find(uint32_t code) const {
     const size_t mask = slots_.size() - 1;
     for (size_t k = hash(code) & mask;; k = (k + 1) & mask) {

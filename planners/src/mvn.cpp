@@ -236,7 +236,8 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
       stored_meeting(n.code, image);
       for (uint32_t other : seen) {
         Node& o = nodes[other];
-        if (o.code == n.code && !o.closed && !o.superseded && contains(image, o.window, 1e-9)) o.superseded = true;
+        if (o.code == n.code && !o.closed && !o.superseded && contains(image, o.window, 1e-9))
+          o.superseded = true;
       }
     }
     const uint32_t code = n.code;

@@ -132,7 +132,8 @@ Region clip(const Region& r, const Rect& rect) {
     if (n > kMax) {  // (never seen) the general clip for the sides left
       Region out(a, a + n);
       for (int rest = side; rest < 4; ++rest) {
-        out = rest < 2 ? clip(out, rest == 0 ? -1.0 : 1.0, 0.0, lim[rest]) : clip(out, 0.0, rest == 2 ? -1.0 : 1.0, lim[rest]);
+        out = rest < 2 ? clip(out, rest == 0 ? -1.0 : 1.0, 0.0, lim[rest])
+                       : clip(out, 0.0, rest == 2 ? -1.0 : 1.0, lim[rest]);
       }
       return out;
     }
