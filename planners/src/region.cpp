@@ -108,8 +108,8 @@ Region clip(const Region& r, const Rect& rect) {
     out = clip(out, 0.0, -1.0, -rect.y0);
     return clip(out, 0.0, 1.0, rect.y1);
   }
-  auto inside = [&](V2 p) {
-    return p.x >= rect.x0 - kEps && p.x <= rect.x1 + kEps && p.y >= rect.y0 - kEps && p.y <= rect.y1 + kEps;
+  auto inside = [&](V2 p) {  // (the side tests of the passes below)
+    return -p.x - -rect.x0 <= kEps && p.x - rect.x1 <= kEps && -p.y - -rect.y0 <= kEps && p.y - rect.y1 <= kEps;
   };
   if (std::all_of(r.begin(), r.end(), inside)) return r;
   // Sutherland-Hodgman against the four sides (the cut points exactly on the sides), one hull
