@@ -71,7 +71,7 @@ double arc_gap(const Arcs& a, const Arcs& b) {
   for (const Arc& x : a) {
     for (const Arc& y : b) {
       for (double p : {x.lo, x.hi()}) {
-        for (double q : {y.lo, y.hi()}) best = std::min(best, std::abs(cspace::GridFrame::wrap(p - q)));
+        for (double q : {y.lo, y.hi()}) best = std::min(best, std::abs(wrap_angle(p - q)));
       }
     }
   }
@@ -193,14 +193,13 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   const double hw = options.limits.heuristic_weight;
   NodeStore nodes;  // (references stay valid while it grows)
   // The image codes, stored inside the cell codes (7.3). A code's stored windows are also kept
-  // in a list (head[code], Node::next_in_code); while a code holds at most kListed windows the
+  // in a list (slots.head(code), Node::next_in_code); while a code holds at most kListed windows the
   // list is what "i ∈ C ∪ O" consults (the same answer: the tree only narrows the candidates
   // down to the images meeting MVN[i]); beyond that, its images go into the tree and the tree
   // answers.
   constexpr uint32_t kListed = 8;
   mvn::MvnTree images(model.space);
-  std::vector<uint32_t> per_code(data.code_count(), 0);  // nodes stored per code
-  std::vector<uint32_t> head(data.code_count(), kNoNode);
+  CodeSlots slots;  // per code met: windows stored, the list's head
   using Item = std::pair<double, uint32_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   std::vector<mvn::Code> codes, image_codes;
@@ -208,17 +207,26 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   const ModelIndex& idx = data.index();
 
   auto crossing_of = [](const Region& w) { return w.size() == 2 ? 0.5 * (w[0] + w[1]) : centroid(w); };
+  // Im(Wi) of a stored node, computed on first use (7.3): when the node is expanded, when a
+  // window of its code is offered or stored, or when its code's images go into the tree. Most
+  // codes the search meets get one window that is never expanded, so most images never are.
+  RegionStore images_of;  // Node::image
+  auto image_of = [&](uint32_t id) -> const Region& {
+    Node& n = nodes[id];
+    if (n.image == kNoNode) n.image = images_of.push_back(engine.reach_of(n.code, n.window));
+    return images_of.get(n.image);
+  };
   auto insert_image = [&](uint32_t id) {
     const Node& n = nodes[id];
-    region_codes(model.space, model.codes[n.code], engine.info(n.code), n.image, image_codes);
+    region_codes(model.space, model.codes[n.code], engine.info(n.code), image_of(id), image_codes);
     for (const mvn::Code& c : image_codes) images.insert(c, id);
     stats.image_codes += image_codes.size();
   };
   // The stored nodes of `code` whose images may hold `region` (ids, sorted, unique).
   auto stored_meeting = [&](uint32_t code, const Region& region) {
     seen.clear();
-    if (per_code[code] <= kListed) {
-      for (uint32_t v = head[code]; v != kNoNode; v = nodes[v].next_in_code) seen.push_back(v);
+    if (slots.count(code) <= kListed) {
+      for (uint32_t v = slots.head(code); v != kNoNode; v = nodes[v].next_in_code) seen.push_back(v);
     } else {
       region_codes(model.space, model.codes[code], engine.info(code), region, codes);
       for (const mvn::Code& c : codes) {
@@ -228,25 +236,36 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     std::sort(seen.begin(), seen.end());
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
   };
-  auto store = [&](Node n) {
+  auto store = [&](Node&& n) {  // (by reference: a Node is large)
     const auto id = static_cast<uint32_t>(nodes.size());
-    n.image = engine.reach_of(n.code, n.window);
-    // Open nodes of the same code whose windows lie in the new image are redundant now.
-    stored_meeting(n.code, n.image);
-    for (uint32_t other : seen) {
-      Node& o = nodes[other];
-      if (o.code == n.code && !o.closed && !o.superseded && contains(n.image, o.window, 1e-9)) o.superseded = true;
+    // Open nodes of the same code whose windows lie in the new image are redundant now (the
+    // image is needed here only when the code holds such a node).
+    bool open_in_code = false;
+    for (uint32_t v = slots.head(n.code); v != kNoNode && !open_in_code; v = nodes[v].next_in_code) {
+      open_in_code = !nodes[v].closed && !nodes[v].superseded;
+    }
+    if (open_in_code) {
+      n.image = images_of.push_back(engine.reach_of(n.code, n.window));
+      const Region& image = images_of.get(n.image);
+      stored_meeting(n.code, image);
+      for (uint32_t other : seen) {
+        Node& o = nodes[other];
+        if (o.code == n.code && !o.closed && !o.superseded && contains(image, o.window, 1e-9))
+          o.superseded = true;
+      }
     }
     const uint32_t code = n.code;
-    n.next_in_code = head[code];
-    head[code] = id;
+    CodeSlots::Slot& slot = slots.at(code);
+    n.next_in_code = slot.head;
+    slot.head = id;
+    const uint32_t stored = ++slot.count;
     open.push({n.f, id});
     nodes.push_back(std::move(n));
     ++stats.generated;
-    if (per_code[code]++ == 0) ++stats.codes_visited;
-    if (per_code[code] == kListed + 1) {
-      for (uint32_t v = head[code]; v != kNoNode; v = nodes[v].next_in_code) insert_image(v);
-    } else if (per_code[code] > kListed + 1) {
+    if (stored == 1) ++stats.codes_visited;
+    if (stored == kListed + 1) {
+      for (uint32_t v = slots.head(code); v != kNoNode; v = nodes[v].next_in_code) insert_image(v);
+    } else if (stored > kListed + 1) {
       insert_image(id);
     }
     return id;
@@ -279,7 +298,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     if (nodes[n_id].closed || nodes[n_id].superseded || f != nodes[n_id].f) continue;  // stale entry
     ++stats.expanded;
     // "IF G ∩ n THEN Return(Success)": the goal configuration lies in n' and its image holds it.
-    if (engine.meets_goal(nodes[n_id].code, nodes[n_id].image)) {
+    if (engine.meets_goal(nodes[n_id].code, image_of(n_id))) {
       success = n_id;
       break;
     }
@@ -297,7 +316,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // "FOR Each neighbour m of n' DO { Compute the Image window Im(n'); Compute the codes
     //  MVN[Im(n')];" -- Engine::children: Im(n') met with the output window toward each m.
     const uint32_t via = nodes[n_id].code;
-    engine.children(via, nodes[n_id].image, children);
+    engine.children(via, image_of(n_id), children);
     // "FOR each Code i of MVN[Im(n')] DO { f(i) = g*(n) + cost(n, i) + h*(i);
     //  IF i ∉ (C ∪ O) THEN { Add i to O with f*(i) = f; Attach a pointer from i to n; }
     //  ELSE IF f(i) < f*(i) DO { f*(i) = f(i); Modify the pointer toward n;
@@ -307,12 +326,12 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     // that node already. A stored window equal to i takes the better f.
     // `theta_limited`: the theta-return limit drops i unless a stored image holds it (counted
     // only then: a dominated window loses nothing).
-    auto offer = [&](Node i, bool theta_limited) {
-      if (per_code[i.code] > 0) {
+    auto offer = [&](Node&& i, bool theta_limited) {
+      if (slots.count(i.code) > 0) {
         stored_meeting(i.code, i.window);
         for (uint32_t other : seen) {
           Node& o = nodes[other];
-          if (o.code != i.code || !contains(o.image, i.window, 1e-9)) continue;
+          if (o.code != i.code || !contains(image_of(other), i.window, 1e-9)) continue;
           if (!o.superseded && i.entry == o.entry && contains(i.window, o.window, 1e-9) &&
               contains(o.window, i.window, 1e-9) && i.f < o.f - 1e-9 && i.g < o.g - 1e-9) {
             o.g = i.g;
@@ -335,7 +354,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
         ++stats.theta_cut;
         return;
       }
-      if (per_code[i.code] >= options.limits.max_windows_per_code) {
+      if (slots.count(i.code) >= options.limits.max_windows_per_code) {
         ++stats.capped;
         return;
       }

@@ -13,10 +13,17 @@ namespace mvnplan::planners::detail {
 namespace {
 
 double wrap_pi(double a) {
+  // The usual case (a difference of two wrapped angles) without the library call: there
+  // a -/+ 2 pi is exact (Sterbenz), so the result equals remainder's.
+  if (a > -std::numbers::pi && a <= std::numbers::pi) return a;
+  if (a > std::numbers::pi && a < kTwoPi) return a - kTwoPi;
+  if (a > -kTwoPi && a <= -std::numbers::pi) return a + kTwoPi;
   a = std::remainder(a, kTwoPi);
   return a <= -std::numbers::pi ? a + kTwoPi : a;
 }
 double mod_2pi(double a) {
+  if (a >= 0 && a < kTwoPi) return a;  // fmod's own result there
+  if (a < 0 && a > -kTwoPi) return a + kTwoPi;
   a = std::fmod(a, kTwoPi);
   return a < 0 ? a + kTwoPi : a;
 }
@@ -82,6 +89,8 @@ Region clip(const Region& r, double a, double b, double c) {
     out = {i0 ? r[0] : r[1], cut(r[0], r[1], f0, f1)};
     return hull(out);
   }
+  // A polygon wholly inside is its own hull already (a Region is one).
+  if (std::all_of(r.begin(), r.end(), [&](V2 p) { return f(p) <= kEps; })) return r;
   for (size_t i = 0; i < n; ++i) {
     const V2 p = r[i], q = r[(i + 1) % n];
     const double fp = f(p), fq = f(q);
@@ -93,10 +102,63 @@ Region clip(const Region& r, double a, double b, double c) {
 }
 
 Region clip(const Region& r, const Rect& rect) {
-  Region out = clip(r, -1.0, 0.0, -rect.x0);
-  out = clip(out, 1.0, 0.0, rect.x1);
-  out = clip(out, 0.0, -1.0, -rect.y0);
-  return clip(out, 0.0, 1.0, rect.y1);
+  if (r.size() <= 2) {
+    Region out = clip(r, -1.0, 0.0, -rect.x0);
+    out = clip(out, 1.0, 0.0, rect.x1);
+    out = clip(out, 0.0, -1.0, -rect.y0);
+    return clip(out, 0.0, 1.0, rect.y1);
+  }
+  auto inside = [&](V2 p) {  // (the side tests of the passes below)
+    return -p.x - -rect.x0 <= kEps && p.x - rect.x1 <= kEps && -p.y - -rect.y0 <= kEps && p.y - rect.y1 <= kEps;
+  };
+  if (std::all_of(r.begin(), r.end(), inside)) return r;
+  // Sutherland-Hodgman against the four sides (the cut points exactly on the sides), one hull
+  // at the end: the polygon stays convex between the passes, with at most repeated vertices,
+  // and a pass adds one vertex per crossing of the side (two, up to rounding).
+  constexpr size_t kMax = 64;
+  V2 buf0[2 * kMax], buf1[2 * kMax];
+  V2* a = buf0;
+  V2* b = buf1;
+  size_t n = r.size();
+  if (n > kMax) {
+    Region out = clip(r, -1.0, 0.0, -rect.x0);
+    out = clip(out, 1.0, 0.0, rect.x1);
+    out = clip(out, 0.0, -1.0, -rect.y0);
+    return clip(out, 0.0, 1.0, rect.y1);
+  }
+  std::copy(r.begin(), r.end(), a);
+  const double lim[4] = {-rect.x0, rect.x1, -rect.y0, rect.y1};
+  for (int side = 0; side < 4 && n > 0; ++side) {
+    if (n > kMax) {  // (never seen) the general clip for the sides left
+      Region out(a, a + n);
+      for (int rest = side; rest < 4; ++rest) {
+        out = rest < 2 ? clip(out, rest == 0 ? -1.0 : 1.0, 0.0, lim[rest])
+                       : clip(out, 0.0, rest == 2 ? -1.0 : 1.0, lim[rest]);
+      }
+      return out;
+    }
+    const bool along_x = side < 2;
+    const double sign = side % 2 == 0 ? -1.0 : 1.0;
+    auto f = [&](V2 p) { return sign * (along_x ? p.x : p.y) - lim[side]; };
+    size_t m = 0;
+    double fp = f(a[0]);
+    for (size_t i = 0; i < n; ++i) {
+      const V2 p = a[i], q = a[i + 1 == n ? 0 : i + 1];
+      const double fq = f(q);
+      const bool ip = fp <= kEps, iq = fq <= kEps;
+      if (ip) b[m++] = p;
+      if (ip != iq) {
+        const double t = std::clamp(fp / (fp - fq), 0.0, 1.0);
+        V2 c = p + t * (q - p);
+        (along_x ? c.x : c.y) = sign * lim[side];
+        b[m++] = c;
+      }
+      fp = fq;
+    }
+    std::swap(a, b);
+    n = m;
+  }
+  return hull(Points(a, a + n));
 }
 
 bool contains(const Region& r, V2 p, double eps) {
@@ -192,6 +254,8 @@ Region reach(const Region& e, const Rect& rect, const Arc& arc, int sectors, int
   }
   return clip(hull(std::move(pts)), rect);
 }
+
+double wrap_angle(double a) { return wrap_pi(a); }
 
 Arc directions_to(const Region& r, V2 q) {
   if (contains(r, q, 1e-12)) return {0.0, kTwoPi};
