@@ -282,6 +282,20 @@ nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r) {
   j["risk"] = risks;
   j["replans"] = s.replans;
   j["relocalisations_added"] = s.relocalisations;
+  // Which they are (not in the paper, which relocalises at the start and the goal only): the
+  // relocalisation indices besides the first and the last pose, and the poses of the path that
+  // are not poses of step 1's plain path (waypoints and intermediate points added).
+  nlohmann::ordered_json reloc_at = nlohmann::ordered_json::array(), added_at = nlohmann::ordered_json::array();
+  for (const int k : r.relocalize) {
+    if (k != 0 && k + 1 != static_cast<int>(r.poses.size())) reloc_at.push_back(k);
+  }
+  for (size_t k = 0; k < r.poses.size(); ++k) {
+    bool plain = false;
+    for (const auto& q : r.plain.poses) plain = plain || q == r.poses[k];
+    if (!plain) added_at.push_back(k);
+  }
+  j["relocalisations_added_at"] = reloc_at;
+  j["poses_added_at"] = added_at;
   j["drive_splits"] = s.drive_splits;
   j["unresolved_tracks"] = s.unresolved_tracks;
   j["limits_hit"] = {{"step2_iterations", s.limits_hit.step2_iterations},

@@ -202,7 +202,10 @@ class PaperRobustPlanner final : public BenchPlanner {
     }
   }
   [[nodiscard]] PlannerTraits traits() const override {
-    return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
+    // Isolated: one track check on a long route can outlast the time limit (it is asked between
+    // checks), so the child is killed 10 s after it and the run recorded as a timeout.
+    return {.isolate = true, .deterministic = true, .reference = false, .uses_model = true,
+            .timeout_s = time_limit_s_.value_or(60) + 10};
   }
   [[nodiscard]] std::vector<std::pair<std::string, std::string>> settings() const override { return settings_; }
   [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const override {
