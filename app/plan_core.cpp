@@ -162,7 +162,8 @@ PlanRun plan_robust_paper_query(const PlanOptions& o, const geometry::Map& map, 
       robust::plan_robust_paper(cache, {start.x, start.y, start.theta}, {goal.x, goal.y, goal.theta}, options);
   if (r.status == robust::PaperStatus::StartInvalid) throw not_free("--start", start);
   if (r.status == robust::PaperStatus::GoalInvalid) throw not_free("--goal", goal);
-  const bool solved = robust::as_plan_status(r.status, r.has_path()) == planners::PlanStatus::Solved;
+  const planners::PlanStatus outcome = robust::as_plan_status(r.status, r.has_path());
+  const bool solved = outcome == planners::PlanStatus::Solved;
   PathDoc& doc = run.doc;
   doc.status = solved ? "solved" : "no_path";
   if (solved) {
@@ -171,6 +172,7 @@ PlanRun plan_robust_paper_query(const PlanOptions& o, const geometry::Map& map, 
   }
   auto& st = doc.stats;
   st["planner"] = "mvn-robust-paper";
+  st["outcome"] = planners::to_string(outcome);
   st["time_ms"] = r.stats.time_ms;
   st["model_ms"] = run.model_ms;
   nlohmann::ordered_json cases;

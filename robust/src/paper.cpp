@@ -546,6 +546,10 @@ class Step2 {
       }
       if (drawn.solved()) ++(attempt == 0 ? st_.replans_drawn_corridor : st_.replans_drawn_whole);
     }
+    if (!drawn.solved()) {  // the route cannot be drawn: the path keeps its own
+      ++st_.replans_draw_failed;
+      return std::nullopt;
+    }
     // The prefix up to the seed (a drive split there), then the drawn route.
     std::size_t keep = seed.pose;
     std::vector<Pose> poses(w_.poses.begin(), w_.poses.begin() + static_cast<std::ptrdiff_t>(keep + 1));
@@ -642,9 +646,10 @@ planners::PlanStatus as_plan_status(PaperStatus s, bool has_path) {
   switch (s) {
     case PaperStatus::Robust:
     case PaperStatus::NotRobust:
-    case PaperStatus::Incomplete: return has_path ? planners::PlanStatus::Solved : planners::PlanStatus::NoPath;
+    case PaperStatus::Incomplete: return has_path ? planners::PlanStatus::Solved : planners::PlanStatus::Incomplete;
     case PaperStatus::Timeout: return planners::PlanStatus::Timeout;
-    case PaperStatus::NoPath: return planners::PlanStatus::NoPath;
+    // Step 1 (mvn, on the conservative model) found nothing: that proves nothing.
+    case PaperStatus::NoPath: return planners::PlanStatus::Incomplete;
     case PaperStatus::StartInvalid: return planners::PlanStatus::StartInvalid;
     case PaperStatus::GoalInvalid: return planners::PlanStatus::GoalInvalid;
   }
@@ -710,10 +715,15 @@ PaperRobustResult plan_robust_paper(const planners::ModelCache& cache, const Pos
   Step2 step2(cache, options, w, out, st.k);
   step2.run(goal);
   st.step2_ms = ms_since(t1);
-  // Every motion added was checked on the model when it was made; the whole path once more.
-  const auto check = planners::check_path_on_model(cache.model(), cache.frame(), w.poses);
+  // Every motion added was checked on the model when it was made; the whole path once more,
+  // and that it joins the query's start and goal.
+  auto check = planners::check_path_on_model(cache.model(), cache.frame(), w.poses);
+  if (check && (w.poses.empty() || !(w.poses.front() == start) || !(w.poses.back() == goal))) {
+    check.valid = false;
+    check.reason = "it does not join the start and the goal";
+  }
   if (!check) {
-    out.status = PaperStatus::NoPath;
+    out.status = PaperStatus::Incomplete;
     out.message = "robust path failed the model check: " + check.reason;
     st.time_ms = ms_since(t0);
     return out;

@@ -416,3 +416,24 @@ TEST(PaperRobust, RejectsBadProbability) {
 
 }  // namespace
 }  // namespace mvnplan::robust
+
+namespace {
+
+// A re-plan whose route cannot be drawn keeps the path's own route: the returned path always
+// joins the query's start and goal (a depot query once returned a path cut at the re-plan).
+TEST(PaperEnds, EveryPathJoinsTheStartAndTheGoal) {
+  using namespace mvnplan;
+  const geometry::Map map = geometry::Map::load(std::string(MVNPLAN_MAPS_DIR) + "/nav2/depot.yaml");
+  const geometry::Robot robot = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  const cspace::BuiltModel built = cspace::build_model(map, robot, cspace::ModelOptions{});
+  const planners::ModelCache cache(built.model, built.frame);
+  const planners::Pose s{4.0430746491784895, 2.093848008221128, -0.306525799373341};
+  const planners::Pose g{14.216714401205019, 1.1424243650924093, 0.43886257847340104};
+  const robust::PaperRobustResult r = robust::plan_robust_paper(cache, s, g);
+  ASSERT_TRUE(r.has_path()) << r.message;
+  EXPECT_EQ(r.poses.front(), s);
+  EXPECT_EQ(r.poses.back(), g);
+  EXPECT_TRUE(planners::check_path_on_model(built.model, built.frame, r.poses));
+}
+
+}  // namespace
