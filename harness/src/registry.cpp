@@ -41,6 +41,26 @@ void reject_unknown_keys(const SuitePlanner& config, const std::vector<std::stri
   }
 }
 
+/// A suite key in seconds, (0, 86400]; nullopt when absent.
+std::optional<double> seconds_key(const json& j, const char* key, const std::string& file, const std::string& place) {
+  if (!j.contains(key)) return std::nullopt;
+  const json& v = j.at(key);
+  if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
+    throw geometry::InputError(file, place + "." + key, "must be a number of seconds in (0, 86400]");
+  }
+  return v.get<double>();
+}
+
+/// A suite's "probability", strictly between 0 and 1; `fallback` when absent.
+double probability_key(const json& j, double fallback, const std::string& file, const std::string& place) {
+  if (!j.contains("probability")) return fallback;
+  const json& v = j.at("probability");
+  if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() < 1)) {
+    throw geometry::InputError(file, place + ".probability", "must be a number strictly between 0 and 1");
+  }
+  return v.get<double>();
+}
+
 /// The harness's status word of a planner outcome.
 const char* status_word(planners::PlanStatus status) {
   switch (status) {
@@ -67,14 +87,8 @@ class CatalogPlanner final : public BenchPlanner {
                                         : std::vector<std::string>{"params", "time_limit_s"},
                         file, place);
     const json& j = config.settings;
-    if (j.contains("time_limit_s")) {
-      const json& v = j.at("time_limit_s");
-      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
-        throw geometry::InputError(file, place + ".time_limit_s", "must be a number of seconds in (0, 86400]");
-      }
-      time_limit_s_ = v.get<double>();
-      recorded_.emplace_back("time_limit_s", format_number(*time_limit_s_));
-    }
+    time_limit_s_ = seconds_key(j, "time_limit_s", file, place);
+    if (time_limit_s_) recorded_.emplace_back("time_limit_s", format_number(*time_limit_s_));
     if (refines) {
       // As `mvnplan plan --refine L` (default 2).
       if (j.contains("refine")) {
@@ -151,21 +165,9 @@ class PaperRobustPlanner final : public BenchPlanner {
   PaperRobustPlanner(const SuitePlanner& config, const std::string& file, const std::string& place) {
     const json& j = config.settings;
     reject_unknown_keys(config, {"probability", "time_limit_s", "params"}, file, place);
-    if (j.contains("probability")) {
-      const json& v = j.at("probability");
-      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() < 1)) {
-        throw geometry::InputError(file, place + ".probability", "must be a number strictly between 0 and 1");
-      }
-      options_.probability = v.get<double>();
-    }
-    if (j.contains("time_limit_s")) {
-      const json& v = j.at("time_limit_s");
-      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
-        throw geometry::InputError(file, place + ".time_limit_s", "must be a number of seconds in (0, 86400]");
-      }
-      time_limit_s_ = v.get<double>();
-      settings_.emplace_back("time_limit_s", format_number(*time_limit_s_));
-    }
+    options_.probability = probability_key(j, options_.probability, file, place);
+    time_limit_s_ = seconds_key(j, "time_limit_s", file, place);
+    if (time_limit_s_) settings_.emplace_back("time_limit_s", format_number(*time_limit_s_));
     settings_.emplace_back("probability", format_number(options_.probability));
     if (!j.contains("params")) return;
     const json& params = j.at("params");
@@ -265,20 +267,8 @@ class RobustPlanner final : public BenchPlanner {
   RobustPlanner(const SuitePlanner& config, const std::string& file, const std::string& place) {
     const json& j = config.settings;
     reject_unknown_keys(config, {"probability", "timeout_s", "params"}, file, place);
-    if (j.contains("probability")) {
-      const json& v = j.at("probability");
-      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() < 1)) {
-        throw geometry::InputError(file, place + ".probability", "must be a number strictly between 0 and 1");
-      }
-      options_.probability = v.get<double>();
-    }
-    if (j.contains("timeout_s")) {
-      const json& v = j.at("timeout_s");
-      if (!v.is_number() || !(v.get<double>() > 0 && v.get<double>() <= 86400)) {
-        throw geometry::InputError(file, place + ".timeout_s", "must be a number of seconds in (0, 86400]");
-      }
-      timeout_s_ = v.get<double>();
-    }
+    options_.probability = probability_key(j, options_.probability, file, place);
+    timeout_s_ = seconds_key(j, "timeout_s", file, place).value_or(timeout_s_);
     settings_.emplace_back("probability", format_number(options_.probability));
     settings_.emplace_back("timeout_s", format_number(timeout_s_));
     if (!j.contains("params")) return;
