@@ -116,10 +116,7 @@ PlanRun plan_robust_paper_query(const PlanOptions& o, const geometry::Map& map, 
   }
   robust::PaperRobustOptions options;
   options.probability = o.probability;
-  options.noise.sigma_d = odo.sigma_d;
-  options.noise.sigma_drift = odo.sigma_drift;
-  options.noise.sigma_rot = odo.sigma_rot;
-  options.noise.initial_sigma = odo.initial_sigma;
+  options.noise = robust::noise_of(odo);
   (void)use_model(run, o, map, robot, given);
   for (const auto& [name, value] : o.params) {
     const auto bad = [&](const std::string& what) {
@@ -228,10 +225,7 @@ robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odome
   }
   robust::RobustOptions r;
   r.probability = o.probability;
-  r.noise.sigma_d = odo.sigma_d;
-  r.noise.sigma_drift = odo.sigma_drift;
-  r.noise.sigma_rot = odo.sigma_rot;
-  r.noise.initial_sigma = odo.initial_sigma;
+  r.noise = robust::noise_of(odo);
   for (const auto& [name, value] : o.params) {
     const auto bad = [&](const std::string& what) {
       return geometry::InputError("command line", "--param " + name, what + ", got " + std::to_string(value));

@@ -216,10 +216,7 @@ class PaperRobustPlanner final : public BenchPlanner {
     out.model_ms = context.model_ms();
     robust::PaperRobustOptions options = options_;
     const auto& odometry = context.robot().odometry();
-    options.noise.sigma_d = odometry.sigma_d;
-    options.noise.sigma_drift = odometry.sigma_drift;
-    options.noise.sigma_rot = odometry.sigma_rot;
-    options.noise.initial_sigma = odometry.initial_sigma;
+    options.noise = robust::noise_of(odometry);
     options.stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
     const auto t0 = Clock::now();
     const robust::PaperRobustResult r =
@@ -293,10 +290,7 @@ class RobustPlanner final : public BenchPlanner {
     out.model_ms = context.model_ms();
     robust::RobustOptions options = options_;
     const auto& odometry = context.robot().odometry();
-    options.noise.sigma_d = odometry.sigma_d;
-    options.noise.sigma_drift = odometry.sigma_drift;
-    options.noise.sigma_rot = odometry.sigma_rot;
-    options.noise.initial_sigma = odometry.initial_sigma;
+    options.noise = robust::noise_of(odometry);
     options.mvn.limits.stop = planners::StopCondition::after_seconds(timeout_s_);
     const auto t0 = Clock::now();
     const robust::RobustResult r =
