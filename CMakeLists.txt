@@ -42,7 +42,8 @@ endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MvnplanTest)
 
-# The pipeline: geometry/ -> mvn/ -> planners/ -> validation/, bench/ and app/ on top.
+# The pipeline: core/ (shared value types) -> geometry/ -> mvn/ -> planners/ -> validation/, bench/ and app/ on top.
+add_subdirectory(core)
 add_subdirectory(mvn)
 add_subdirectory(geometry)
 add_subdirectory(cspace)

@@ -14,7 +14,6 @@ find_package(PNG REQUIRED)
 add_library(mvnplan_geometry
   # CGAL-free: parsing, sectors, robot checks on doubles.
   src/convex.cpp
-  src/error.cpp
   src/io.cpp
   src/json_util.cpp
   src/map.cpp
@@ -33,6 +32,7 @@ target_include_directories(mvnplan_geometry PUBLIC
 target_compile_features(mvnplan_geometry PUBLIC cxx_std_20)
 # Third-party headers come in as SYSTEM (imported targets), so -Werror only sees our code.
 target_link_libraries(mvnplan_geometry
+  PUBLIC mvnplan::core
   PRIVATE mvnplan_warnings CGAL::CGAL nlohmann_json::nlohmann_json yaml-cpp PNG::PNG)
 set_target_properties(mvnplan_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

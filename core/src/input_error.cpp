@@ -1,9 +1,9 @@
-#include "mvnplan/geometry/error.hpp"
+#include "mvnplan/core/input_error.hpp"
 
 #include <cstddef>
 #include <string>
 
-namespace mvnplan::geometry {
+namespace mvnplan {
 namespace {
 
 // Length of the valid UTF-8 sequence starting at text[i], or 0 when the bytes there are not
@@ -80,4 +80,4 @@ InputError::InputError(std::string source, std::string place, std::string proble
       place_(one_line(place)),
       problem_(one_line(problem)) {}
 
-}  // namespace mvnplan::geometry
+}  // namespace mvnplan
