@@ -14,7 +14,7 @@ add_library(mvnplan::app_core ALIAS mvnplan_app_core)
 target_include_directories(mvnplan_app_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mvnplan_app_core
   PUBLIC mvnplan::planners mvnplan::planners_refine mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation
-         mvnplan::robust nlohmann_json::nlohmann_json
+         mvnplan::robust mvnplan::registry nlohmann_json::nlohmann_json
   PRIVATE mvnplan_warnings)
 
 add_executable(mvnplan

@@ -9,7 +9,7 @@
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/harness/registry.hpp"
 #include "mvnplan/harness/report.hpp"
-#include "mvnplan/planners/catalog.hpp"
+#include "mvnplan/registry/registry.hpp"
 #include "mvnplan/harness/verify.hpp"
 #include "mvnplan/harness/runner.hpp"
 #include "mvnplan/harness/suite.hpp"
@@ -83,14 +83,16 @@ void register_bench(CLI::App& cli) {
 std::optional<int> run_bench_if_selected() {
   BenchVerbs& v = verbs();
   if (v.planners && v.planners->parsed()) {
-    // The harness registry: the catalog's planners (with their declared parameters), then the
-    // others (their suite keys are in docs/bench.md).
-    for (const auto& e : harness::planner_table()) {
-      std::printf("%s\n  %s\n", e.name.c_str(), e.help.c_str());
-      if (const auto kind = planners::planner_from_name(e.name)) {
-        for (const auto& p : planners::parameters(*kind)) {
-          std::printf("    --param %s=%s  %s\n", p.name.c_str(), p.range.c_str(), p.help.c_str());
-        }
+    // Every planner of the registry with its declared parameters: name=range (default) help.
+    for (const auto& e : planner_registry().entries()) {
+      std::printf("%s\n  %s\n", e.name.c_str(), e.summary.c_str());
+      const auto planner = e.make();
+      for (const auto& p : planner->params().params()) {
+        std::printf("    --param %s=%s (default %s)  %s\n", p.name.c_str(), p.range().c_str(), p.default_value.c_str(),
+                    p.help.c_str());
+      }
+      if (!planner->params().passthrough_help().empty()) {
+        std::printf("    --param NAME=VALUE  %s\n", planner->params().passthrough_help().c_str());
       }
     }
     return 0;

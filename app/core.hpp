@@ -49,7 +49,7 @@ struct PlanOptions {
   /// layer, the window search and the refinement (README, docs/planners.md).
   std::string start, goal, out, svg, planner = "turn-points+mvn+refine";
   bool shortcut = false;
-  std::vector<std::pair<std::string, double>> params;
+  std::vector<std::pair<std::string, std::string>> params;  ///< `--param name=value`, as given
   std::vector<std::string> raw_params;
   NoiseFlags noise;
   double probability = 0.9;
@@ -80,17 +80,15 @@ void apply_noise_flags(const NoiseFlags& f, geometry::Odometry& odo);
 [[nodiscard]] std::vector<double> split_numbers(const std::string& text, const std::string& option, size_t count);
 /// "x,y,theta" with theta in radians or with a "deg" suffix, wrapped to (-pi, pi].
 [[nodiscard]] geometry::Pose parse_pose(const std::string& text, const std::string& option);
-/// `--param name=value` texts into names and numbers (InputError for a malformed one).
-[[nodiscard]] std::vector<std::pair<std::string, double>> parse_params(const std::vector<std::string>& raw);
+/// `--param name=value` texts into names and values (InputError for a malformed one; the
+/// planner's ParamSet checks the value).
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> parse_params(const std::vector<std::string>& raw);
 /// The plan flags that are checked before any file is read: `--probability`, the noise flags.
 void check_plan_values(const PlanOptions& o);
 
 /// The names `--planner` takes, comma-separated (for messages and help).
 [[nodiscard]] std::string known_planners();
 
-/// The robust planner's options from the plan verb's flags (--probability, noise, --param).
-[[nodiscard]] robust::RobustOptions robust_options(const PlanOptions& o, const geometry::Odometry& odo);
-[[nodiscard]] nlohmann::ordered_json robust_stats_json(const robust::RobustResult& r);
 
 /// A model built before the query (the Python module's Model), used instead of building one.
 struct GivenModel {
@@ -117,8 +115,8 @@ struct PlanRun {
   std::vector<geometry::Vec2> spots;
 };
 
-/// The plan verb for `o.planner` (mvn, mvn-holonomic, mvn-robust) from start to goal, in the
-/// order the command line checks things: the planner's name, the model, the parameters.
+/// The plan verb for `o.planner` (a name of mvnplan::planner_registry) from start to goal, in
+/// the order the command line checks things: the planner's name, its parameters, the model.
 /// Throws InputError with the command line's messages (unknown planner or parameter, a value
 /// out of range, a start or goal outside the free model).
 [[nodiscard]] PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometry::Robot& robot,

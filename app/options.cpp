@@ -61,15 +61,14 @@ geometry::Pose parse_pose(const std::string& text, const std::string& option) {
   return {v[0], v[1], geometry::wrap_angle(v[2])};
 }
 
-std::vector<std::pair<std::string, double>> parse_params(const std::vector<std::string>& raw) {
-  std::vector<std::pair<std::string, double>> params;
+std::vector<std::pair<std::string, std::string>> parse_params(const std::vector<std::string>& raw) {
+  std::vector<std::pair<std::string, std::string>> params;
   for (const auto& text : raw) {
     const auto eq = text.find('=');
     if (eq == std::string::npos || eq == 0) {
       throw geometry::InputError("command line", "--param", "expected name=value, got '" + text + "'");
     }
-    const auto v = split_numbers(text.substr(eq + 1), "--param " + text.substr(0, eq), 1);
-    params.emplace_back(text.substr(0, eq), v[0]);
+    params.emplace_back(text.substr(0, eq), text.substr(eq + 1));
   }
   return params;
 }

@@ -34,13 +34,14 @@ add_library(mvnplan_baselines
   src/lower_bound.cpp
   src/isolate.cpp
   src/result_io.cpp
+  src/registry.cpp
 )
 add_library(mvnplan::baselines ALIAS mvnplan_baselines)
 target_include_directories(mvnplan_baselines PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(mvnplan_baselines PUBLIC cxx_std_20)
 target_link_libraries(mvnplan_baselines
-  PUBLIC mvnplan::geometry mvnplan::validation
+  PUBLIC mvnplan::geometry mvnplan::validation mvnplan::planners_refine
   PRIVATE mvnplan_ompl_thirdparty nlohmann_json::nlohmann_json mvnplan_warnings)
 
 # The numbers of docs/baselines.md: a few apartment queries, every space and planner (isolated),

@@ -21,7 +21,7 @@ target_include_directories(mvnplan_harness PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(mvnplan_harness PUBLIC cxx_std_20)
 target_link_libraries(mvnplan_harness
-  PUBLIC mvnplan::baselines mvnplan::planners mvnplan::planners_refine mvnplan::robust mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
+  PUBLIC mvnplan::registry mvnplan::baselines mvnplan::planners mvnplan::planners_refine mvnplan::robust mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
          nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::SQLITE3 mvnplan_warnings)
 # The independent checker `mvnplan bench-report --verify` runs by default (docs/checker.md).

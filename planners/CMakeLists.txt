@@ -10,6 +10,7 @@ add_library(mvnplan_planners
   src/holonomic.cpp
   src/model_index.cpp
   src/mvn.cpp
+  src/params.cpp
   src/region.cpp
   src/shortcut.cpp
   src/smooth.cpp
@@ -24,6 +25,8 @@ target_link_libraries(mvnplan_planners PUBLIC mvnplan::cspace PRIVATE mvnplan_wa
 # mvnplan::planners_refine — local refinement near tight spots (window models built from the
 # map and robot, so it depends on cspace_geometry; its header stays free of CGAL) and the
 # planner catalog (catalog.hpp: names, defaults, parameters, run_planner).
-add_library(mvnplan_planners_refine src/refine.cpp src/catalog.cpp)
+add_library(mvnplan_planners_refine src/refine.cpp src/catalog.cpp src/planner.cpp)
 add_library(mvnplan::planners_refine ALIAS mvnplan_planners_refine)
-target_link_libraries(mvnplan_planners_refine PUBLIC mvnplan::planners mvnplan::cspace_geometry PRIVATE mvnplan_warnings)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(mvnplan_planners_refine PUBLIC mvnplan::planners mvnplan::cspace_geometry nlohmann_json::nlohmann_json
+  PRIVATE mvnplan_warnings)

@@ -26,6 +26,7 @@
 #include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/harness/metrics.hpp"
 #include "mvnplan/harness/registry.hpp"
+#include "mvnplan/registry/registry.hpp"
 #include "mvnplan/harness/results.hpp"
 
 namespace py = pybind11;
@@ -591,14 +592,14 @@ py::list planner_list() {
     d["name"] = e.name;
     d["help"] = e.help;
     py::list params;
-    if (const auto kind = planners::planner_from_name(e.name)) {
-      for (const auto& p : planners::parameters(*kind)) {
-        py::dict info;
-        info["name"] = p.name;
-        info["range"] = p.range;
-        info["help"] = p.help;
-        params.append(info);
-      }
+    const auto planner = planner_registry().make(e.name);
+    for (const auto& p : planner->params().params()) {
+      py::dict info;
+      info["name"] = p.name;
+      info["range"] = p.range();
+      info["default"] = p.default_value;
+      info["help"] = p.help;
+      params.append(info);
     }
     d["params"] = params;
     out.append(d);

@@ -6,6 +6,7 @@ add_library(mvnplan_robust
   src/paper.cpp
   src/paper_track.cpp
   src/planner.cpp
+  src/registry.cpp
   src/supercover.cpp
   src/track_check.cpp
   src/uncertainty.cpp
@@ -13,5 +14,5 @@ add_library(mvnplan_robust
 add_library(mvnplan::robust ALIAS mvnplan_robust)
 target_include_directories(mvnplan_robust PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(mvnplan_robust PUBLIC mvnplan::geometry mvnplan::cspace mvnplan::planners mvnplan::validation
+target_link_libraries(mvnplan_robust PUBLIC mvnplan::geometry mvnplan::cspace mvnplan::planners mvnplan::planners_refine mvnplan::validation
                       Eigen3::Eigen PRIVATE Boost::boost mvnplan_warnings)

@@ -34,6 +34,13 @@
 #include "mvnplan/geometry/sectors.hpp"
 #include "ompl_planners.hpp"
 
+// OmplStatus (baselines.hpp) names OMPL's status values.
+static_assert(static_cast<int>(mvnplan::baselines::OmplStatus::InvalidStart) == ompl::base::PlannerStatus::INVALID_START);
+static_assert(static_cast<int>(mvnplan::baselines::OmplStatus::Timeout) == ompl::base::PlannerStatus::TIMEOUT);
+static_assert(static_cast<int>(mvnplan::baselines::OmplStatus::ExactSolution) == ompl::base::PlannerStatus::EXACT_SOLUTION);
+static_assert(static_cast<int>(mvnplan::baselines::OmplStatus::Crash) == ompl::base::PlannerStatus::CRASH);
+static_assert(static_cast<int>(mvnplan::baselines::OmplStatus::Abort) == ompl::base::PlannerStatus::ABORT);
+
 namespace mvnplan::baselines {
 
 namespace ob = ompl::base;
@@ -561,11 +568,13 @@ BaselineResult plan_ompl(const BaselineWorld& world, const Pose& start, const Po
   const CheckStats stats_before = checker.stats();
   if (!checker.pose_free(start)) {
     r.status = "invalid_start";
+    r.ompl_status = OmplStatus::InvalidStart;
     r.detail = "the start pose collides";
     return r;
   }
   if (!checker.pose_free(goal)) {
     r.status = "invalid_goal";
+    r.ompl_status = OmplStatus::InvalidGoal;
     r.detail = "the goal pose collides";
     return r;
   }
@@ -673,14 +682,17 @@ BaselineResult plan_ompl(const BaselineWorld& world, const Pose& start, const Po
     switch (ob::PlannerStatus::StatusType(status)) {
       case ob::PlannerStatus::INVALID_START:
         r.status = "invalid_start";
+        r.ompl_status = OmplStatus::InvalidStart;
         break;
       case ob::PlannerStatus::INVALID_GOAL:
         r.status = "invalid_goal";
+        r.ompl_status = OmplStatus::InvalidGoal;
         break;
       case ob::PlannerStatus::TIMEOUT:
       case ob::PlannerStatus::APPROXIMATE_SOLUTION:
       case ob::PlannerStatus::EXACT_SOLUTION:
         r.status = "no_solution";
+        r.ompl_status = OmplStatus::Timeout;
         break;
       default:
         r.status = "error";
@@ -692,6 +704,7 @@ BaselineResult plan_ompl(const BaselineWorld& world, const Pose& start, const Po
   r.solved = true;
   r.exact = pdef->hasExactSolution();
   r.status = r.exact ? "solved" : "approximate";
+  r.ompl_status = r.exact ? OmplStatus::ExactSolution : OmplStatus::ApproximateSolution;
   og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
   r.length_raw_m = p_length(kind, *space, path, rho);
   const double raw_cost = path.cost(objective).value();

@@ -29,6 +29,7 @@ std::string to_json(const BaselineResult& r) {
   j["space"] = r.space;
   j["planner"] = r.planner;
   j["status"] = r.status;
+  j["ompl_status"] = static_cast<int>(r.ompl_status);
   j["detail"] = r.detail;
   j["solved"] = r.solved;
   j["exact"] = r.exact;
@@ -65,6 +66,7 @@ BaselineResult result_from_json(const std::string& text) {
     r.space = j.at("space").get<std::string>();
     r.planner = j.at("planner").get<std::string>();
     r.status = j.at("status").get<std::string>();
+    r.ompl_status = static_cast<OmplStatus>(j.value("ompl_status", static_cast<int>(OmplStatus::Abort)));
     r.detail = j.at("detail").get<std::string>();
     r.solved = j.at("solved").get<bool>();
     r.exact = j.at("exact").get<bool>();

@@ -326,7 +326,7 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
       } else {
         outcome.status = child.status;
         outcome.detail = child.detail;
-        outcome.ompl_status = child.status == "timeout" ? 4 : 7;  // TIMEOUT, CRASH
+        outcome.ompl_status = static_cast<int>(child.status == "timeout" ? baselines::OmplStatus::Timeout : baselines::OmplStatus::Crash);
       }
     } else {
       const bool reset = detail::reset_peak_rss();
@@ -513,7 +513,7 @@ RunRecord placeholder(const Plan& plan, const Task& task, const std::string& sta
   r.seed = plan.suite->seed + static_cast<uint64_t>(task.run);
   r.status = status;
   r.detail = detail;
-  r.ompl_status = 7;
+  r.ompl_status = static_cast<int>(baselines::OmplStatus::Crash);
   return r;
 }
 

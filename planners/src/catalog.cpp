@@ -1,7 +1,11 @@
 // The planner catalog: planners/catalog.hpp.
 #include "mvnplan/planners/catalog.hpp"
 
+#include <chrono>
+#include <limits>
 #include <stdexcept>
+
+#include "mvnplan/planners/planner.hpp"
 
 namespace mvnplan::planners {
 
@@ -53,42 +57,53 @@ PlannerSettings default_settings(PlannerKind kind) {
   return s;
 }
 
-std::vector<ParamInfo> parameters(PlannerKind kind) {
+namespace {
+
+// Which of the options a planner of the catalog has as parameters.
+struct Scope {
+  bool holonomic = false, turns = false, windows = true, refines = false;
+};
+Scope scope_of(PlannerKind kind) {
+  return {.holonomic = kind == PlannerKind::MvnHolonomic,
+          .turns = kind == PlannerKind::TurnPoints || kind == PlannerKind::TurnPointsMvn ||
+                   kind == PlannerKind::TurnPointsMvnRefine,
+          .windows = kind != PlannerKind::TurnPoints,
+          .refines = refines(kind)};
+}
+
+void declare_catalog(ParamSet& ps, PlannerKind kind, PlannerSettings& s) {
+  const Scope scope = scope_of(kind);
+  if (scope.holonomic) {
+    declare_parameters(ps, s.holonomic);
+  } else {
+    declare_parameters(ps, s.mvn, {.turns = scope.turns, .windows = scope.windows, .switches = false});
+  }
+  if (scope.refines) {
+    ps.add_int("refine_levels", "finest refinement level near tight spots", 1, 4,
+               [&s] { return static_cast<double>(s.refine.levels); },
+               [&s](double v) { s.refine.levels = static_cast<int>(v); });
+  }
+}
+
+std::vector<ParamInfo> infos(const ParamSet& ps) {
   std::vector<ParamInfo> out;
-  const bool holonomic = kind == PlannerKind::MvnHolonomic;
-  const bool turns = kind == PlannerKind::TurnPoints || kind == PlannerKind::TurnPointsMvn ||
-                     kind == PlannerKind::TurnPointsMvnRefine;
-  const bool windows = kind != PlannerKind::TurnPoints;
-  if (!holonomic) {
-    out.push_back({"rotation_weight", "0:1e6", "cost of turning, cells of length per radian"});
-    out.push_back({"turn_cost", "0:1e6", "cost of one turn, cells of length"});
-  }
-  if (turns) out.push_back({"turn_radius", "1:1e6", "turn-point layer and jumps: longest edge, cells"});
-  if (turns && windows) out.push_back({"jumps", "0:1", "1: straight drives between turn points in the window search too"});
-  out.push_back({"smooth", "0:1", "1: straighten the path found (checked), 0: the raw drawing"});
-  if (windows) {
-    out.push_back({"max_expansions", "1:1e12", "search nodes expanded before giving up (incomplete)"});
-    out.push_back({"max_windows_per_code", "1:1e9", "windows kept per CONFIG code (dropped ones are counted)"});
-    out.push_back({"max_theta_returns", "0:64", "returns to a code in one run of turns on the spot (cut ones are counted)"});
-  }
-  out.push_back({"heuristic_weight", "1:100", "A* ranks nodes by g + heuristic_weight * h (weighted A* above 1)"});
-  if (refines(kind)) out.push_back({"refine_levels", "1:4", "finest refinement level near tight spots"});
+  for (const auto& p : ps.params()) out.push_back({p.name, p.range(), p.help});
   return out;
 }
 
+}  // namespace
+
+std::vector<ParamInfo> parameters(PlannerKind kind) {
+  PlannerSettings s = default_settings(kind);
+  ParamSet ps;
+  declare_catalog(ps, kind, s);
+  return infos(ps);
+}
+
 bool set_parameter(PlannerKind kind, PlannerSettings& settings, std::string_view name, double value) {
-  bool declared = false;
-  for (const ParamInfo& p : parameters(kind)) declared = declared || p.name == name;
-  if (!declared) return false;
-  if (name == "refine_levels") {
-    if (!(value >= 1 && value <= 4) || value != static_cast<double>(static_cast<int>(value))) {
-      throw std::invalid_argument("planners: refine_levels must be an integer in 1:4");
-    }
-    settings.refine.levels = static_cast<int>(value);
-    return true;
-  }
-  return kind == PlannerKind::MvnHolonomic ? set_parameter(settings.holonomic, name, value)
-                                           : set_parameter(settings.mvn, name, value);
+  ParamSet ps;
+  declare_catalog(ps, kind, settings);
+  return ps.set(name, value);
 }
 
 RefinedPlan run_planner(PlannerKind kind, const PlannerSettings& settings, const PlannerInputs& inputs,
@@ -114,6 +129,129 @@ RefinedPlan run_planner(PlannerKind kind, const PlannerSettings& settings, const
   }
   out.result.stats.planner = planner_name(kind);
   return out;
+}
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The path file's `stats` of a catalog planner's run (CONTRACT "stats"; docs/formats.md).
+nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& result, const cspace::BuiltModel& built,
+                                  double model_ms, bool shortcut, double shortcut_ms) {
+  nlohmann::ordered_json st;
+  st["planner"] = result.stats.planner;
+  st["outcome"] = to_string(result.status);  // solved, no_path (proven), incomplete, timeout
+  st["time_ms"] = result.stats.time_ms;
+  st["model_ms"] = model_ms;
+  nlohmann::ordered_json stages;
+  for (const auto& stage : result.stats.stages) stages[stage.stage] = stage.ms;
+  if (shortcut) stages["shortcut"] = shortcut_ms;
+  st["stages_ms"] = stages;
+  st["expanded"] = result.stats.expanded;
+  st["generated"] = result.stats.generated;
+  st["codes"] = built.model.codes.size();
+  st["codes_visited"] = result.stats.codes_visited;
+  st["image_codes"] = result.stats.image_codes;
+  st["rotations"] = result.stats.rotations;
+  st["rotation_rad"] = result.stats.rotation_rad;
+  st["length_m"] = result.stats.length_m;
+  st["drives"] = result.stats.drives;
+  st["grid"] = {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
+  st["sectors"] = built.frame.sectors;
+  st["shortcut"] = shortcut;
+  if (!result.stats.method.empty()) st["method"] = result.stats.method;
+  st["limits"] = {{"capped_windows", result.stats.capped},
+                  {"theta_cut", result.stats.theta_cut},
+                  {"expansions_cut", result.stats.expansions_cut}};
+  if (!result.stats.limit.empty()) st["limit"] = result.stats.limit;
+  if (!refined.windows.empty() || refined.windows_tried > 0) {
+    nlohmann::ordered_json windows = nlohmann::ordered_json::array();
+    for (const auto& w : refined.windows) {
+      windows.push_back({{"bounds", {w.bounds.xmin, w.bounds.ymin, w.bounds.xmax, w.bounds.ymax}},
+                         {"resolution", w.resolution},
+                         {"sectors", w.sectors},
+                         {"codes", w.codes},
+                         {"build_ms", w.build_ms},
+                         {"entry", {w.entry.x, w.entry.y, w.entry.theta}},
+                         {"exit", {w.exit.x, w.exit.y, w.exit.theta}}});
+    }
+    st["refinement"] = {{"windows", windows},
+                        {"windows_built", refined.windows_tried},
+                        {"links", refined.links},
+                        {"guides", refined.guides}};
+    if (!refined.spots.empty()) {
+      nlohmann::ordered_json spots = nlohmann::ordered_json::array();
+      for (const auto& p : refined.spots) spots.push_back({p.x, p.y});
+      st["refinement"]["blocked_at"] = spots;
+    }
+    if (!refined.message.empty()) st["refinement"]["message"] = refined.message;
+  }
+  if (!result.message.empty()) st["message"] = result.message;
+  return st;
+}
+
+/// A planner of the catalog with its defaults and its declared parameters.
+class CatalogPlanner final : public Planner {
+ public:
+  explicit CatalogPlanner(PlannerKind kind) : Planner(planner_name(kind)), kind_(kind), settings_(default_settings(kind)) {
+    declare_catalog(params(), kind_, settings_);
+    params().add_bool("shortcut", "1: replace runs of motions by rotate-drive-rotate where the model allows (after the planner)",
+                      [this] { return shortcut_; }, [this](bool v) { shortcut_ = v; });
+  }
+  [[nodiscard]] PlannerTraits traits() const override {
+    return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
+  }
+  [[nodiscard]] Result solve(Workspace& workspace, const Query& query, const StopCondition& stop) const override {
+    const cspace::BuiltModel& built = workspace.model();
+    const ModelCache& cache = workspace.cache();
+    const auto t0 = std::chrono::steady_clock::now();
+    RefinedPlan refined = run_planner(kind_, settings_,
+                                      {.cache = &cache, .map = &workspace.map(), .robot = &workspace.robot(),
+                                       .built = &built, .model_options = workspace.model_options()},
+                                      query.start, query.goal, stop);
+    PlanResult& result = refined.result;
+    double shortcut_ms = 0;
+    if (result.solved() && shortcut_) {
+      const auto t1 = std::chrono::steady_clock::now();
+      result.poses = shortcut_path(built.model, built.frame, result.poses);
+      shortcut_ms = ms_since(t1);
+      measure_path(result.poses, result.stats);
+    }
+    Result out;
+    out.time_total_s = ms_since(t0) / 1000;
+    out.status = result.status;
+    out.model_ms = workspace.model_ms();
+    out.stats = stats_json(refined, result, built, workspace.model_ms(), shortcut_, shortcut_ms);
+    out.poses = result.poses;
+    // The reason a person reads: the refinement's when it ran, else the search's.
+    out.detail = !refined.message.empty() ? refined.message
+                 : !result.message.empty() ? result.message
+                 : result.solved()         ? result.stats.method
+                                           : std::string("no path");
+    if (result.solved()) {
+      out.time_first_s = out.time_final_s = out.time_total_s;
+      out.cost = result.stats.length_m;
+      out.progress.emplace_back(out.time_total_s, result.stats.length_m);
+    }
+    out.plan_stats = result.stats;
+    out.extra = std::move(refined);
+    return out;
+  }
+
+ private:
+  PlannerKind kind_;
+  PlannerSettings settings_;
+  bool shortcut_ = false;
+};
+
+}  // namespace
+
+void add_catalog_planners(Registry& registry) {
+  for (const PlannerKind kind : all_planners()) {
+    registry.add({planner_name(kind), planner_summary(kind), [kind] { return std::make_unique<CatalogPlanner>(kind); }});
+  }
 }
 
 }  // namespace mvnplan::planners

@@ -21,13 +21,13 @@ std::optional<PlanResult> locate(Engine& engine, const Pose& start, const Pose& 
                                  std::vector<uint32_t>& start_codes) {
   start_codes = engine.codes_holding(start);
   if (start_codes.empty()) {
-    result.status = PlanStatus::StartInvalid;
+    result.status = PlanStatus::InvalidStart;
     result.message = "the start configuration is not inside CONFIG";
     return result;
   }
   const auto goal_codes = engine.codes_holding(goal);
   if (goal_codes.empty()) {
-    result.status = PlanStatus::GoalInvalid;
+    result.status = PlanStatus::InvalidGoal;
     result.message = "the goal configuration is not inside CONFIG";
     return result;
   }

@@ -1,5 +1,4 @@
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 #include "mvnplan/cspace/frame.hpp"
@@ -12,11 +11,24 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::Solved: return "solved";
     case PlanStatus::NoPath: return "no_path";
     case PlanStatus::Incomplete: return "incomplete";
-    case PlanStatus::StartInvalid: return "start_invalid";
-    case PlanStatus::GoalInvalid: return "goal_invalid";
+    case PlanStatus::InvalidStart: return "invalid_start";
+    case PlanStatus::InvalidGoal: return "invalid_goal";
     case PlanStatus::Timeout: return "timeout";
+    case PlanStatus::Approximate: return "approximate";
+    case PlanStatus::InvalidPath: return "invalid";
+    case PlanStatus::Crashed: return "crashed";
+    case PlanStatus::Error: return "error";
   }
   return "?";
+}
+
+std::optional<PlanStatus> plan_status_from_string(std::string_view word) {
+  for (const PlanStatus s : {PlanStatus::Solved, PlanStatus::NoPath, PlanStatus::Incomplete, PlanStatus::InvalidStart,
+                             PlanStatus::InvalidGoal, PlanStatus::Timeout, PlanStatus::Approximate, PlanStatus::InvalidPath, PlanStatus::Crashed,
+                             PlanStatus::Error}) {
+    if (word == to_string(s)) return s;
+  }
+  return std::nullopt;
 }
 
 StopCondition StopCondition::after_seconds(double seconds) {
@@ -67,61 +79,6 @@ void measure_path(const std::vector<Pose>& poses, PlanStats& stats) {
       turning = false;
     }
   }
-}
-
-namespace {
-bool set_limit(SearchLimits& limits, std::string_view name, double value) {
-  if (name == "heuristic_weight") {
-    if (!(value >= 1) || !(value <= 100)) throw std::invalid_argument("planners: heuristic_weight must be in [1, 100]");
-    limits.heuristic_weight = value;
-    return true;
-  }
-  if (name == "max_theta_returns") {
-    if (!(value >= 0 && value <= 64) || value != std::floor(value)) {
-      throw std::invalid_argument("planners: max_theta_returns must be an integer in [0, 64]");
-    }
-    limits.max_theta_returns = static_cast<size_t>(value);
-    return true;
-  }
-  if (name != "max_expansions" && name != "max_windows_per_code") return false;
-  if (!(value >= 1) || !std::isfinite(value) || value > 1e12) {
-    throw std::invalid_argument("planners: " + std::string(name) + " must be at least 1");
-  }
-  (name == "max_expansions" ? limits.max_expansions : limits.max_windows_per_code) = static_cast<size_t>(value);
-  return true;
-}
-}  // namespace
-
-namespace {
-bool set_flag(bool& flag, std::string_view name, double value) {
-  if (value != 0 && value != 1) throw std::invalid_argument("planners: " + std::string(name) + " must be 0 or 1");
-  flag = value == 1;
-  return true;
-}
-}  // namespace
-
-bool set_parameter(MvnOptions& options, std::string_view name, double value) {
-  if (name == "rotation_weight" || name == "turn_cost") {
-    if (!(value >= 0) || !std::isfinite(value)) {
-      throw std::invalid_argument("planners: " + std::string(name) + " must be a finite number >= 0");
-    }
-    (name == "rotation_weight" ? options.rotation_weight : options.turn_cost) = value;
-    return true;
-  }
-  if (name == "turn_radius") {
-    if (!(value >= 1) || !std::isfinite(value)) throw std::invalid_argument("planners: turn_radius must be >= 1");
-    options.turn_radius = value;
-    return true;
-  }
-  if (name == "turn_points") return set_flag(options.turn_points, name, value);
-  if (name == "jumps") return set_flag(options.jumps, name, value);
-  if (name == "smooth") return set_flag(options.smooth, name, value);
-  return set_limit(options.limits, name, value);
-}
-
-bool set_parameter(HolonomicOptions& options, std::string_view name, double value) {
-  if (name == "smooth") return set_flag(options.smooth, name, value);
-  return set_limit(options.limits, name, value);
 }
 
 }  // namespace mvnplan::planners

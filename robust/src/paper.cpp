@@ -636,8 +636,8 @@ const char* to_string(PaperStatus s) {
     case PaperStatus::Incomplete: return "incomplete";
     case PaperStatus::Timeout: return "timeout";
     case PaperStatus::NoPath: return "no_path";
-    case PaperStatus::StartInvalid: return "start_invalid";
-    case PaperStatus::GoalInvalid: return "goal_invalid";
+    case PaperStatus::StartInvalid: return "invalid_start";
+    case PaperStatus::GoalInvalid: return "invalid_goal";
   }
   return "?";
 }
@@ -650,8 +650,8 @@ planners::PlanStatus as_plan_status(PaperStatus s, bool has_path) {
     case PaperStatus::Timeout: return planners::PlanStatus::Timeout;
     // Step 1 (mvn, on the conservative model) found nothing: that proves nothing.
     case PaperStatus::NoPath: return planners::PlanStatus::Incomplete;
-    case PaperStatus::StartInvalid: return planners::PlanStatus::StartInvalid;
-    case PaperStatus::GoalInvalid: return planners::PlanStatus::GoalInvalid;
+    case PaperStatus::StartInvalid: return planners::PlanStatus::InvalidStart;
+    case PaperStatus::GoalInvalid: return planners::PlanStatus::InvalidGoal;
   }
   return planners::PlanStatus::NoPath;
 }
@@ -687,8 +687,8 @@ PaperRobustResult plan_robust_paper(const planners::ModelCache& cache, const Pos
   out.message = out.plain.message;
   if (!out.plain.solved()) {
     switch (out.plain.status) {
-      case planners::PlanStatus::StartInvalid: out.status = PaperStatus::StartInvalid; break;
-      case planners::PlanStatus::GoalInvalid: out.status = PaperStatus::GoalInvalid; break;
+      case planners::PlanStatus::InvalidStart: out.status = PaperStatus::StartInvalid; break;
+      case planners::PlanStatus::InvalidGoal: out.status = PaperStatus::GoalInvalid; break;
       case planners::PlanStatus::Timeout:
         out.status = PaperStatus::Timeout;
         out.limit = PaperLimit::Time;

@@ -310,7 +310,7 @@ int main(int argc, char** argv) {
         row.expanded += static_cast<double>(res.stats.expanded);
         row.layer_expanded += static_cast<double>(MVNPLAN_STAT(res.stats.turn_layer_expanded));
         if (MVNPLAN_STAT(res.stats.components_differ)) ++row.components;
-        if (res.status == PlanStatus::StartInvalid || res.status == PlanStatus::GoalInvalid) ++row.invalid;
+        if (res.status == PlanStatus::InvalidStart || res.status == PlanStatus::InvalidGoal) ++row.invalid;
         if (res.solved()) {
           ++row.solved;
           row.turns.push_back(static_cast<double>(res.stats.rotations));

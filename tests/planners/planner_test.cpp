@@ -49,11 +49,11 @@ void run_queries(const Scene& scene, const cspace::GridFrame& frame, std::mt1993
       tally.ms[p] += r.stats.time_ms;
       tally.capped += r.stats.capped;
       if (!start_ok) {
-        EXPECT_EQ(r.status, PlanStatus::StartInvalid) << who;
+        EXPECT_EQ(r.status, PlanStatus::InvalidStart) << who;
         continue;
       }
       if (!goal_ok) {
-        EXPECT_EQ(r.status, PlanStatus::GoalInvalid) << who;
+        EXPECT_EQ(r.status, PlanStatus::InvalidGoal) << who;
         continue;
       }
       // Not solved: Incomplete, for the model's resolution or the theta-return limit (counted).
@@ -175,9 +175,9 @@ TEST(planners_plan, InvalidStartAndGoal) {
     auto run = [&](const Pose& s, const Pose& g) {
       return p == 0 ? plan_mvn(model, frame, s, g) : plan_holonomic(model, frame, s, g);
     };
-    EXPECT_EQ(run(wall, ok).status, PlanStatus::StartInvalid);
-    EXPECT_EQ(run(ok, wall).status, PlanStatus::GoalInvalid);
-    EXPECT_EQ(run({-5.0, 0.5, 0.0}, ok).status, PlanStatus::StartInvalid);  // outside the grid
+    EXPECT_EQ(run(wall, ok).status, PlanStatus::InvalidStart);
+    EXPECT_EQ(run(ok, wall).status, PlanStatus::InvalidGoal);
+    EXPECT_EQ(run({-5.0, 0.5, 0.0}, ok).status, PlanStatus::InvalidStart);  // outside the grid
     EXPECT_THROW((void)run({std::nan(""), 0.0, 0.0}, ok), std::invalid_argument);
     const PlanResult same = run(ok, ok);
     ASSERT_TRUE(same.solved()) << same.message;

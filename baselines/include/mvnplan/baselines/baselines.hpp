@@ -77,6 +77,13 @@ struct BaselineOptions {
   bool verbose = false;  ///< OMPL's console output (process-global log level)
 };
 
+/// ompl::base::PlannerStatus::StatusType by name, for code that does not include OMPL (the
+/// values are checked against OMPL's in ompl_plan.cpp).
+enum class OmplStatus : int {
+  Unknown = 0, InvalidStart, InvalidGoal, UnrecognizedGoalType, Timeout, ApproximateSolution, ExactSolution, Crash,
+  Abort
+};
+
 /// The outcome of one run. Lengths are of the reference point P's path.
 struct BaselineResult {
   std::string space;
@@ -88,6 +95,8 @@ struct BaselineResult {
   /// time limit + margin and was killed).
   std::string status;
   std::string detail;   ///< OMPL's status text, the exception, or the signal
+  /// What OMPL's benchmark log records for the run (ABORT when OMPL never answered).
+  OmplStatus ompl_status = OmplStatus::Abort;
   bool solved = false;  ///< a path was returned (exact or approximate)
   bool exact = false;   ///< it reaches the goal (OMPL's EXACT_SOLUTION)
   /// The exact post-check passed: turn_in_place: validation::check_path on poses; reeds_shepp and

@@ -1,7 +1,7 @@
-// The planners a suite can name, by registry entry (docs/bench.md "Adding a planner"). Each entry
-// turns a suite's planner configuration into a BenchPlanner that plans one query on a map's
-// context; the harness does everything else (isolation, metrics, Monte Carlo, results). Adding a
-// planner is one row of planner_table() in src/registry.cpp plus its adapter.
+// The planners a suite can name: every planner of the registry (mvnplan::planner_registry,
+// planners/planner.hpp; docs/bench.md "Adding a planner"), each turned by one adapter into a
+// BenchPlanner that plans one query on a map's context; the harness does everything else
+// (isolation, metrics, Monte Carlo, results).
 #pragma once
 
 #include <functional>
@@ -17,7 +17,9 @@
 #include "mvnplan/geometry/geometry.hpp"
 #include "mvnplan/harness/results.hpp"
 #include "mvnplan/harness/suite.hpp"
+#include "mvnplan/baselines/registry.hpp"
 #include "mvnplan/planners/cache.hpp"
+#include "mvnplan/planners/planner.hpp"
 
 namespace mvnplan::harness {
 
@@ -26,8 +28,9 @@ struct Query {
   std::string label;  ///< e.g. "scen line 123" or "generated 4"
 };
 
-/// Everything built once per map and robot in one process: the map, the robot, the baselines'
-/// world (raster, clearance field, exact checkers), and on demand the MVN model with its cache.
+/// Everything built once per map and robot in one process: the planners' workspace (the map,
+/// the robot, on demand the MVN model with its cache) and the baselines' world (raster,
+/// clearance field, exact checkers), built at once.
 class MapContext {
  public:
   MapContext(const SuiteMap& spec, geometry::Map map, geometry::Robot robot);
@@ -36,50 +39,33 @@ class MapContext {
   ~MapContext();
 
   [[nodiscard]] const SuiteMap& spec() const { return spec_; }
-  [[nodiscard]] const geometry::Map& map() const { return map_; }
-  [[nodiscard]] const geometry::Robot& robot() const { return robot_; }
+  [[nodiscard]] const geometry::Map& map() const { return workspace_.map(); }
+  [[nodiscard]] const geometry::Robot& robot() const { return workspace_.robot(); }
   [[nodiscard]] const baselines::BaselineWorld& world() const { return *world_; }
   [[nodiscard]] double world_ms() const { return world_ms_; }
   /// The MVN model and its per-model cache, built on first call (model_ms: both builds).
-  [[nodiscard]] const cspace::BuiltModel& model();
+  [[nodiscard]] const cspace::BuiltModel& model() { return workspace_.model(); }
   /// The options the model is built with (the suite map's sectors and resolution).
-  [[nodiscard]] cspace::ModelOptions model_options() const {
-    return cspace::ModelOptions{.sectors = spec_.angles, .resolution = spec_.resolution};
-  }
-  [[nodiscard]] const planners::ModelCache& cache();
-  [[nodiscard]] double model_ms() const { return model_ms_; }
-  [[nodiscard]] bool model_built() const { return built_ != nullptr; }
+  [[nodiscard]] const cspace::ModelOptions& model_options() const { return workspace_.model_options(); }
+  [[nodiscard]] const planners::ModelCache& cache() { return workspace_.cache(); }
+  [[nodiscard]] double model_ms() const { return workspace_.model_ms(); }
+  [[nodiscard]] bool model_built() const { return workspace_.model_built(); }
+  [[nodiscard]] planners::Workspace& workspace() { return workspace_; }
 
  private:
   SuiteMap spec_;
-  geometry::Map map_;
-  geometry::Robot robot_;
-  std::unique_ptr<baselines::BaselineWorld> world_;
+  planners::Workspace workspace_;
+  const baselines::BaselineWorld* world_ = nullptr;
   double world_ms_ = 0;
-  std::unique_ptr<cspace::BuiltModel> built_;
-  std::unique_ptr<planners::ModelCache> cache_;
-  double model_ms_ = 0;
 };
 
-/// What a robust planner (paper section 8.3) reports besides its path: its claim and how it
-/// changed the plain path (the harness records it next to the Monte Carlo rate it measures).
-struct RobustOutcome {
-  double requested_probability = kNaN;
-  double claimed_probability = kNaN;  ///< the requested one when certified, else the certified lower bound
-  bool certified = false;
-  int relocalisations_added = 0;  ///< relocalisation points besides start and goal
-  int intermediate_points = 0;    ///< Case 1/2/3 intermediate points (section 8.3)
-  int waypoints_added = 0;        ///< poses beyond the plain (step 1) path's
-  int drive_splits = 0, replans = 0, risk_nodes = 0, rounds = 0, unresolved_tracks = 0;
-  uint64_t certificate_runs = 0, certificate_successes = 0;
-  double plain_time_s = kNaN, plain_length_m = kNaN;  ///< step 1 (plan_mvn) inside the robust call
-  double certificate_s = kNaN;
-};
+/// What a robust planner (paper section 8.3) reports besides its path (planners/planner.hpp).
+using RobustOutcome = planners::RobustClaim;
 
 /// What one planner run returns to the harness.
 struct RunOutcome {
-  /// "solved", "no_path", "invalid_start", "invalid_goal", "approximate", "timeout", "crashed",
-  /// "error".
+  /// A planners::PlanStatus word (planners::to_string): "solved", "no_path", "incomplete",
+  /// "invalid_start", "invalid_goal", "timeout", "approximate", "invalid", "crashed", "error".
   std::string status = "no_path";
   std::string detail;
   /// The path: CONTRACT poses when contract_path, else dense samples along curves.

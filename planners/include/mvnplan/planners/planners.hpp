@@ -126,8 +126,9 @@ struct ParamInfo {
   std::string range;  ///< "lo:hi"
   std::string help;
 };
-/// Sets a named parameter; false when the name is unknown. Throws std::invalid_argument when
-/// the value is out of range.
+/// Sets a named parameter through its declaration (params.hpp: every switch of the options, the
+/// accelerations included); false when the name is unknown. Throws std::invalid_argument
+/// "NAME must be ..., got VALUE" when the value is out of range.
 bool set_parameter(MvnOptions& options, std::string_view name, double value);
 bool set_parameter(HolonomicOptions& options, std::string_view name, double value);
 

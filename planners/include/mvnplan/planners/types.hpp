@@ -7,7 +7,9 @@
 #pragma once
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -30,11 +32,18 @@ enum class PlanStatus {
   NoPath,        ///< proven: no collision-free path exists (only planners that can prove it say so)
   Incomplete,    ///< no path found, proving nothing: a limit or the model's resolution cut the search
                  ///< (PlanStats::limit names it; or, never expected, the final model check failed)
-  StartInvalid,  ///< the start configuration is not inside CONFIG
-  GoalInvalid,   ///< the goal configuration is not inside CONFIG
+  InvalidStart,  ///< the start configuration is not inside the planner's model (CONFIG)
+  InvalidGoal,   ///< the goal configuration is not inside the planner's model (CONFIG)
   Timeout,       ///< the stop condition (time limit or cancellation) ended the query first
+  Approximate,   ///< a path that ends short of the goal (OMPL's approximate solutions only)
+  InvalidPath,   ///< the planner returned a path that fails the exact check (OMPL's discrete checks)
+  Crashed,       ///< the planner's process died (a signal), isolated runs only
+  Error,         ///< the planner threw (its message is the result's detail)
 };
+/// "solved", "no_path", "incomplete", "invalid_start", "invalid_goal", "timeout",
+/// "approximate", "invalid", "crashed", "error".
 [[nodiscard]] const char* to_string(PlanStatus status);
+[[nodiscard]] std::optional<PlanStatus> plan_status_from_string(std::string_view word);
 
 /// When a query must stop: a deadline on the steady clock and an optional cancellation flag
 /// (set by another thread). Every search loop asks `reached()` every few expansions; a query
@@ -47,6 +56,11 @@ struct StopCondition {
   /// No time limit for seconds <= 0 or infinite.
   [[nodiscard]] static StopCondition after_seconds(double seconds);
   [[nodiscard]] bool limited() const { return deadline != Clock::time_point::max() || cancel != nullptr; }
+  /// Seconds until the deadline (0 when past it, infinity without one).
+  [[nodiscard]] double seconds_left() const {
+    if (deadline == Clock::time_point::max()) return std::numeric_limits<double>::infinity();
+    return std::max(0.0, std::chrono::duration<double>(deadline - Clock::now()).count());
+  }
   [[nodiscard]] bool reached() const {
     if (cancel != nullptr && cancel->load(std::memory_order_relaxed)) return true;
     return deadline != Clock::time_point::max() && Clock::now() >= deadline;
