@@ -26,7 +26,6 @@ add_executable(mvnplan
   cmd_demo.cpp
   cmd_plan.cpp
   cmd_reproduce.cpp
-  output.cpp
   plan_robust.cpp
   reproduce_robust.cpp
   svg.cpp

@@ -10,22 +10,14 @@
 
 #include "mvnplan/geometry/robot.hpp"
 #include "mvnplan/geometry/types.hpp"
+#include "mvnplan/validation/path_file.hpp"
 
 namespace mvnplan::app {
 
-/// The noise model a robust path was planned for (CONTRACT.md "Odometry noise model").
-struct Uncertainty {
-  double probability = 0.9;
-  geometry::Odometry odometry;
-};
-
-struct PathDoc {
-  std::string status = "solved";  ///< "solved" or "no_path"
-  std::vector<geometry::Pose> poses;
-  std::vector<int> relocalize;
-  std::optional<Uncertainty> uncertainty;
-  nlohmann::ordered_json stats = nlohmann::ordered_json::object();
-};
+/// The path file's contents; the one writer is validation/path_file.hpp.
+using validation::PathDoc;
+using validation::Uncertainty;
+using validation::without_timings;
 
 /// Throws geometry::InputError(file, place, problem) on anything malformed, including a step
 /// between consecutive poses that is neither a rotation in place nor a straight forward
@@ -39,8 +31,6 @@ struct PathDoc {
 [[nodiscard]] std::string path_json(const PathDoc& path);
 /// The same with the reproducible mode given rather than the process-wide setting.
 [[nodiscard]] std::string path_json(const PathDoc& path, bool reproducible);
-/// The stats without their "_ms" entries (recursively).
-[[nodiscard]] nlohmann::ordered_json without_timings(const nlohmann::ordered_json& stats);
 void set_reproducible_output(bool on);
 /// True under `plan --reproducible` (e.g. for leaving times out of a picture's caption).
 [[nodiscard]] bool reproducible_output();

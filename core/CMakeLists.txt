@@ -2,7 +2,9 @@
 # type, and (docs/api.md) the one atomic writer and the one fork isolator. The standard library
 # only: no CGAL, OMPL, Boost or CLI here.
 add_library(mvnplan_core
+  src/atomic_file.cpp
   src/input_error.cpp
+  src/isolate.cpp
 )
 add_library(mvnplan::core ALIAS mvnplan_core)
 target_include_directories(mvnplan_core PUBLIC

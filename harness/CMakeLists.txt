@@ -12,6 +12,8 @@ add_library(mvnplan_harness
   src/metrics.cpp
   src/process.cpp
   src/runner.cpp
+  src/record_fields.cpp
+  src/ompl_log.cpp
   src/results.cpp
   src/report.cpp
   src/verify.cpp

@@ -1,143 +1,31 @@
+// The baselines' fork isolator: mvnplan::run_isolated (core/isolate.hpp) with a BaselineResult
+// carried as JSON through the pipe.
 #include "mvnplan/baselines/isolate.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <exception>
-#include <stdexcept>
 #include <string>
+
+#include "mvnplan/core/isolate.hpp"
 
 namespace mvnplan::baselines {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-BaselineResult outcome(std::string status, std::string detail) {
-  BaselineResult r;
-  r.status = std::move(status);
-  r.detail = std::move(detail);
-  return r;
-}
-
-void write_all(int fd, const std::string& data) {
-  size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return;  // the parent went away; nothing to do
-    }
-    done += static_cast<size_t>(n);
-  }
-}
-
-[[noreturn]] void child_main(int fd, const std::function<BaselineResult()>& work) {
-  std::string text;
-  try {
-    text = to_json(work());
-  } catch (const std::exception& e) {
-    text = to_json(outcome("error", e.what()));
-  } catch (...) {
-    text = to_json(outcome("error", "unknown exception"));
-  }
-  write_all(fd, text);
-  ::close(fd);
-  std::fflush(nullptr);
-  ::_exit(0);
-}
-
-std::string describe_signal(int sig) {
-  const char* name = ::strsignal(sig);
-  return "signal " + std::to_string(sig) + " (" + (name ? name : "unknown") + ")";
-}
-
-}  // namespace
-
 BaselineResult run_isolated(const std::function<BaselineResult()>& work, double timeout_s) {
-  if (!(timeout_s > 0)) throw std::invalid_argument("run_isolated: timeout_s must be positive");
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe2: ") + std::strerror(errno));
-  std::fflush(nullptr);  // buffered output would otherwise be written twice
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    const int err = errno;
-    ::close(fds[0]);
-    ::close(fds[1]);
-    throw std::runtime_error(std::string("fork: ") + std::strerror(err));
-  }
-  if (pid == 0) {
-    ::close(fds[0]);
-    child_main(fds[1], work);
-  }
-  ::close(fds[1]);
-
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-  const auto remaining_ms = [&]() {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    return static_cast<int>(std::max<long long>(0, left));
-  };
-  std::string data;
-  bool timed_out = false;
-  char buffer[65536];
-  for (;;) {
-    pollfd p{fds[0], POLLIN, 0};
-    const int ready = ::poll(&p, 1, remaining_ms());
-    if (ready < 0) {
-      if (errno == EINTR) continue;
-      break;
+  const IsolatedOutcome child = mvnplan::run_isolated([&]() { return to_json(work()); }, timeout_s);
+  if (child.status == "ok") {
+    try {
+      return result_from_json(child.payload);
+    } catch (const std::exception& e) {
+      BaselineResult r;
+      r.status = "crashed";
+      r.detail = "unreadable result from the child: ";
+      r.detail.append(e.what());
+      return r;
     }
-    if (ready == 0) {
-      timed_out = true;
-      break;
-    }
-    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-    if (n < 0) {
-      if (errno == EINTR || errno == EAGAIN) continue;
-      break;
-    }
-    if (n == 0) break;  // the child closed the pipe (done or dead)
-    data.append(buffer, static_cast<size_t>(n));
   }
-  ::close(fds[0]);
-
-  // Reap the child; one that has not exited by the deadline is killed.
-  if (timed_out) ::kill(pid, SIGKILL);
-  int status = 0;
-  for (;;) {
-    const pid_t w = ::waitpid(pid, &status, timed_out ? 0 : WNOHANG);
-    if (w == pid) break;
-    if (w < 0 && errno == EINTR) continue;
-    if (w < 0) return outcome("crashed", std::string("waitpid: ") + std::strerror(errno));
-    if (remaining_ms() == 0) {  // closed its pipe but still running
-      timed_out = true;
-      ::kill(pid, SIGKILL);
-      continue;  // now wait blocking
-    }
-    ::usleep(1000);
-  }
-  if (timed_out) {
-    return outcome("timeout", "killed after " + std::to_string(timeout_s) + " s");
-  }
-  if (WIFSIGNALED(status)) return outcome("crashed", describe_signal(WTERMSIG(status)));
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    return outcome("crashed", "exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-  }
-  try {
-    return result_from_json(data);
-  } catch (const std::exception& e) {
-    return outcome("crashed", std::string("unreadable result from the child: ") + e.what());
-  }
+  BaselineResult r;
+  r.status = child.status;
+  r.detail = child.detail;
+  return r;
 }
 
 }  // namespace mvnplan::baselines

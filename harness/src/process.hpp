@@ -1,8 +1,7 @@
 // Process helpers of the harness: memory of this process, and running work in a forked child.
 #pragma once
 
-#include <functional>
-#include <string>
+#include "mvnplan/core/isolate.hpp"
 
 namespace mvnplan::harness::detail {
 
@@ -12,14 +11,8 @@ namespace mvnplan::harness::detail {
 /// Resets the peak to the current resident size (/proc/self/clear_refs, "5"); false if refused.
 bool reset_peak_rss();
 
-struct ChildOutcome {
-  std::string status;  ///< "ok", "crashed", "timeout"
-  std::string detail;
-  std::string payload;  ///< what `work` returned (status "ok")
-};
-/// Forks; the child runs `work` and sends its result through a pipe, then _exit(0)s. The parent
-/// waits at most timeout_s, then kills it (SIGKILL). A child that dies by a signal or exits
-/// without a result is "crashed" (detail: the signal).
-[[nodiscard]] ChildOutcome run_in_child(const std::function<std::string()>& work, double timeout_s);
+/// Work run in a forked child: mvnplan::run_isolated (mvnplan/core/isolate.hpp).
+using ChildOutcome = mvnplan::IsolatedOutcome;
+using mvnplan::run_isolated;
 
 }  // namespace mvnplan::harness::detail

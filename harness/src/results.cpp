@@ -2,7 +2,6 @@
 #include "mvnplan/harness/results.hpp"
 
 #include <sqlite3.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -13,7 +12,10 @@
 #include <set>
 #include <sstream>
 
+#include "mvnplan/core/atomic_file.hpp"
 #include "mvnplan/geometry/error.hpp"
+#include "mvnplan/validation/path_file.hpp"
+#include "record_fields.hpp"
 
 namespace mvnplan::harness {
 namespace {
@@ -22,9 +24,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-double read_number(const json& j, const char* key) {
-  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
-}
 
 std::string format(double v) {
   if (!std::isfinite(v)) return "";
@@ -38,76 +37,6 @@ std::string csv_field(const std::string& s) {
   std::string out = "\"";
   for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
   return out + "\"";
-}
-
-// The run properties of the benchmark log and the runs table, in order (OMPL's names where OMPL
-// has one: time, solved, status, memory, "solution length", "solution clearance").
-struct Property {
-  const char* name;
-  const char* type;
-};
-const std::vector<Property>& properties() {
-  static const std::vector<Property> p = {
-      {"time", "REAL"},
-      {"solved", "BOOLEAN"},
-      {"status", "ENUM"},
-      {"memory", "REAL"},
-      {"time to first solution", "REAL"},
-      {"time to final solution", "REAL"},
-      {"solution length", "REAL"},
-      {"solution clearance", "REAL"},
-      {"mean clearance", "REAL"},
-      {"rotations", "INTEGER"},
-      {"turned angle", "REAL"},
-      {"cusps", "INTEGER"},
-      {"valid exact", "BOOLEAN"},
-      {"monte carlo success rate", "REAL"},
-      {"monte carlo runs", "INTEGER"},
-      {"model time", "REAL"},
-      {"seed", "INTEGER"},
-      {"run status", "VARCHAR(32)"},
-      {"claimed probability", "REAL"},
-      {"certified", "BOOLEAN"},
-      {"relocalisations", "INTEGER"},
-      {"intermediate points", "INTEGER"},
-  };
-  return p;
-}
-
-// The OMPL planner status (ompl::base::PlannerStatus) of a record.
-int status_code(const RunRecord& r) {
-  if (r.ompl_status >= 0) return r.ompl_status;
-  if (r.status == "solved") return r.success || r.reference ? 6 : 5;
-  if (r.status == "invalid_start") return 1;
-  if (r.status == "invalid_goal") return 2;
-  if (r.status == "timeout" || r.status == "no_path") return 4;
-  if (r.status == "crashed" || r.status == "error") return 7;
-  return 8;
-}
-
-std::vector<std::string> property_values(const RunRecord& r) {
-  return {format(r.time_total_s),
-          r.success ? "1" : "0",
-          std::to_string(status_code(r)),
-          format(r.memory_mib),
-          format(r.time_first_s),
-          format(r.time_final_s),
-          format(r.length_m),
-          format(r.clearance_min_m),
-          format(r.clearance_mean_m),
-          std::to_string(r.rotations),
-          format(r.turned_rad),
-          std::to_string(r.cusps),
-          r.valid_exact ? "1" : "0",
-          format(r.mc_rate),
-          std::to_string(r.mc_runs),
-          format(r.model_ms / 1000),
-          std::to_string(r.seed),
-          r.status,
-          format(r.claimed_probability),
-          r.certified ? "1" : "0",
-          std::to_string(r.relocalisations_added),
-          std::to_string(r.intermediate_points)};
 }
 
 const char* kStatusNames[] = {"Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout",
@@ -211,134 +140,26 @@ void check(int rc, sqlite3* db, const std::string& what) {
 }  // namespace
 
 json to_json(const RunRecord& r) {
-  json progress = json::array();
-  for (const auto& [t, c] : r.progress) progress.push_back({number(t), number(c)});
-  json j = {{"task", r.task},
-          {"map", r.map},
-          {"query", r.query},
-          {"query_label", r.query_label},
-          {"start", {r.start[0], r.start[1], r.start[2]}},
-          {"goal", {r.goal[0], r.goal[1], r.goal[2]}},
-          {"planner", r.planner},
-          {"kind", r.kind},
-          {"run", r.run},
-          {"seed", r.seed},
-          {"status", r.status},
-          {"detail", r.detail},
-          {"ompl_status", r.ompl_status},
-          {"reference", r.reference},
-          {"success", r.success},
-          {"valid_exact", r.valid_exact},
-          {"time_first_s", number(r.time_first_s)},
-          {"time_final_s", number(r.time_final_s)},
-          {"time_total_s", number(r.time_total_s)},
-          {"model_ms", number(r.model_ms)},
-          {"length_m", number(r.length_m)},
-          {"rotations", r.rotations},
-          {"turned_rad", number(r.turned_rad)},
-          {"cusps", r.cusps},
-          {"poses", r.poses},
-          {"clearance_min_m", number(r.clearance_min_m)},
-          {"clearance_mean_m", number(r.clearance_mean_m)},
-          {"mc_runs", r.mc_runs},
-          {"mc_successes", r.mc_successes},
-          {"mc_rate", number(r.mc_rate)},
-          {"mc_lo", number(r.mc_lo)},
-          {"mc_hi", number(r.mc_hi)},
-          {"memory_mib", number(r.memory_mib)},
-          {"cost", number(r.cost)},
-          {"progress", progress}};
-  if (!r.relocalize.empty()) j["relocalize"] = r.relocalize;
-  if (!r.path.empty()) {
-    j["path"] = r.path;
-    j["contract"] = r.contract_path;
-  }
-  if (r.robust) {
-    j["robust"] = {{"requested_probability", number(r.requested_probability)},
-                   {"claimed_probability", number(r.claimed_probability)},
-                   {"certified", r.certified},
-                   {"relocalisations_added", r.relocalisations_added},
-                   {"intermediate_points", r.intermediate_points},
-                   {"waypoints_added", r.waypoints_added},
-                   {"drive_splits", r.drive_splits},
-                   {"replans", r.replans},
-                   {"risk_nodes", r.risk_nodes},
-                   {"certificate_rounds", r.certificate_rounds},
-                   {"unresolved_tracks", r.unresolved_tracks},
-                   {"certificate_runs", r.certificate_runs},
-                   {"certificate_successes", r.certificate_successes},
-                   {"plain_time_s", number(r.plain_time_s)},
-                   {"plain_length_m", number(r.plain_length_m)},
-                   {"certificate_s", number(r.certificate_s)}};
+  // The fields of the one table (record_fields.hpp); the robust planners' under "robust".
+  json j = json::object();
+  for (const auto& f : detail::record_fields()) {
+    if ((f.outputs & detail::kJsonl) == 0 || (f.robust && !r.robust)) continue;
+    json v = f.get(r);
+    if (v.is_null() && f.type != detail::FieldType::Real) continue;  // left out: not there
+    (f.robust ? j["robust"][f.name] : j[f.name]) = std::move(v);
   }
   return j;
 }
 
 RunRecord record_from_json(const json& j) {
   RunRecord r;
-  r.task = j.at("task").get<uint64_t>();
-  r.map = j.value("map", "");
-  r.query = j.value("query", 0);
-  r.query_label = j.value("query_label", "");
-  if (j.contains("start")) {
-    for (int i = 0; i < 3; ++i) r.start[i] = j.at("start")[i].get<double>(), r.goal[i] = j.at("goal")[i].get<double>();
-  }
-  r.planner = j.value("planner", "");
-  r.kind = j.value("kind", "");
-  r.run = j.value("run", 0);
-  r.seed = j.value("seed", uint64_t{0});
-  r.status = j.value("status", "");
-  r.detail = j.value("detail", "");
-  r.ompl_status = j.value("ompl_status", -1);
-  r.reference = j.value("reference", false);
-  r.success = j.value("success", false);
-  r.valid_exact = j.value("valid_exact", false);
-  r.time_first_s = read_number(j, "time_first_s");
-  r.time_final_s = read_number(j, "time_final_s");
-  r.time_total_s = read_number(j, "time_total_s");
-  r.model_ms = read_number(j, "model_ms");
-  if (!std::isfinite(r.model_ms)) r.model_ms = 0;
-  r.length_m = read_number(j, "length_m");
-  r.rotations = j.value("rotations", 0);
-  r.turned_rad = read_number(j, "turned_rad");
-  r.cusps = j.value("cusps", 0);
-  r.poses = j.value("poses", 0);
-  r.clearance_min_m = read_number(j, "clearance_min_m");
-  r.clearance_mean_m = read_number(j, "clearance_mean_m");
-  r.mc_runs = j.value("mc_runs", uint64_t{0});
-  r.mc_successes = j.value("mc_successes", uint64_t{0});
-  r.mc_rate = read_number(j, "mc_rate");
-  r.mc_lo = read_number(j, "mc_lo");
-  r.mc_hi = read_number(j, "mc_hi");
-  r.memory_mib = read_number(j, "memory_mib");
-  r.cost = read_number(j, "cost");
-  if (j.contains("relocalize")) r.relocalize = j.at("relocalize").get<std::vector<int>>();
-  if (j.contains("path")) r.path = j.at("path").get<std::vector<std::array<double, 3>>>();
-  r.contract_path = j.value("contract", true);
-  if (j.contains("robust")) {
-    const json& b = j.at("robust");
-    r.robust = true;
-    r.requested_probability = read_number(b, "requested_probability");
-    r.claimed_probability = read_number(b, "claimed_probability");
-    r.certified = b.value("certified", false);
-    r.relocalisations_added = b.value("relocalisations_added", 0);
-    r.intermediate_points = b.value("intermediate_points", 0);
-    r.waypoints_added = b.value("waypoints_added", 0);
-    r.drive_splits = b.value("drive_splits", 0);
-    r.replans = b.value("replans", 0);
-    r.risk_nodes = b.value("risk_nodes", 0);
-    r.certificate_rounds = b.value("certificate_rounds", 0);
-    r.unresolved_tracks = b.value("unresolved_tracks", 0);
-    r.certificate_runs = b.value("certificate_runs", uint64_t{0});
-    r.certificate_successes = b.value("certificate_successes", uint64_t{0});
-    r.plain_time_s = read_number(b, "plain_time_s");
-    r.plain_length_m = read_number(b, "plain_length_m");
-    r.certificate_s = read_number(b, "certificate_s");
-  }
-  if (j.contains("progress")) {
-    for (const auto& p : j.at("progress")) {
-      r.progress.emplace_back(p[0].is_null() ? kNaN : p[0].get<double>(), p[1].is_null() ? kNaN : p[1].get<double>());
-    }
+  (void)j.at("task");  // every record has one (shards merge by it)
+  const json* robust = j.contains("robust") && j.at("robust").is_object() ? &j.at("robust") : nullptr;
+  r.robust = robust != nullptr;
+  for (const auto& f : detail::record_fields()) {
+    if ((f.outputs & detail::kJsonl) == 0) continue;
+    const json& from = f.robust ? (robust ? *robust : json::object()) : j;
+    if (from.contains(f.name)) f.set(r, from.at(f.name));
   }
   return r;
 }
@@ -386,127 +207,187 @@ RunMeta meta_from_json(const json& j) {
   return m;
 }
 
-void write_atomically(const fs::path& path, const std::string& contents) {
-  const fs::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << contents;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw geometry::InputError(path.string(), "file", "cannot be written");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw geometry::InputError(path.string(), "file", "cannot be written (rename failed)");
-  }
-}
+void write_atomically(const fs::path& path, const std::string& contents) { write_file_atomically(path, contents); }
 
-/// Pose indices separated by spaces ("0 4 9").
-static std::string relocalize_text(const std::vector<int>& relocalize) {
+std::string csv(const std::vector<RunRecord>& records) {
+  // The fields of the one table (record_fields.hpp) that results.csv holds, in its order.
+  std::vector<const detail::RecordField*> fields;
+  for (const auto& f : detail::record_fields()) {
+    if ((f.outputs & detail::kCsv) != 0) fields.push_back(&f);
+  }
   std::string s;
-  for (int i : relocalize) {
-    if (!s.empty()) s.push_back(' ');
-    s.append(std::to_string(i));
+  for (const auto* f : fields) {
+    if (f->type == detail::FieldType::Pose) {
+      for (const char* axis : {"_x", "_y", "_theta"}) {
+        if (!s.empty()) s.push_back(',');
+        s.append(f->name);
+        s.append(axis);
+      }
+      continue;
+    }
+    if (!s.empty()) s.push_back(',');
+    s.append(f->name);
+  }
+  s.push_back('\n');
+  for (const auto& r : records) {
+    bool first = true;
+    const auto cell = [&](const std::string& text) {
+      if (!first) s.push_back(',');
+      first = false;
+      s.append(csv_field(text));
+    };
+    for (const auto* f : fields) {
+      const json v = f->get(r);
+      if (f->type == detail::FieldType::Pose) {
+        for (const auto& x : v) cell(format(x.get<double>()));
+      } else if (f->type == detail::FieldType::Indices) {
+        std::string list;  // pose indices separated by spaces ("0 4 9")
+        if (v.is_array()) {
+          for (const auto& i : v) {
+            if (!list.empty()) list.push_back(' ');
+            list.append(std::to_string(i.get<int>()));
+          }
+        }
+        cell(list);
+      } else {
+        cell(detail::value_text(*f, v));
+      }
+    }
+    s.push_back('\n');
   }
   return s;
 }
 
-std::string csv(const std::vector<RunRecord>& records) {
+namespace {
+
+// A planner entry of a log: its name, common properties and runs.
+struct LogPlanner {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> settings;
+  std::vector<const RunRecord*> runs;
+};
+
+// The planners of an experiment in suite order; `qualified` names them MAP/qNN/ID and adds the
+// map and the query to their common properties (the whole run as one experiment).
+std::vector<LogPlanner> log_planners(const RunMeta& meta, const Experiment& e, bool qualified) {
+  std::vector<LogPlanner> out;
+  for (const auto& id : planner_order(meta, e)) {
+    LogPlanner p;
+    p.name = qualified ? experiment_name(e) + "/" + id : id;
+    p.settings = planner_settings(meta, id);
+    if (qualified) {
+      p.settings.emplace_back("map", e.map);
+      p.settings.emplace_back("query", std::to_string(e.query));
+    }
+    for (const auto* r : e.runs) {
+      if (r->planner == id) p.runs.push_back(r);
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// One experiment in OMPL's benchmark log format (ompl::tools::Benchmark::saveResultsToStream;
+// docs/bench.md "Results"). OMPL's readers read one experiment per file.
+std::string log_text(const RunMeta& meta, const std::string& name, const std::string& setup,
+                     const std::vector<LogPlanner>& planners) {
   std::ostringstream s;
-  s << "task,map,query,query_label,planner,kind,run,seed,status,success,valid_exact,reference,time_first_s,"
-       "time_final_s,time_total_s,model_ms,length_m,rotations,turned_rad,cusps,poses,clearance_min_m,"
-       "clearance_mean_m,mc_runs,mc_successes,mc_rate,mc_lo,mc_hi,memory_mib,cost,start_x,start_y,start_theta,"
-       "goal_x,goal_y,goal_theta,claimed_probability,certified,relocalize,relocalisations_added,intermediate_points,"
-       "waypoints_added,plain_time_s,plain_length_m,detail\n";
-  for (const auto& r : records) {
-    s << r.task << "," << csv_field(r.map) << "," << r.query << "," << csv_field(r.query_label) << ","
-      << csv_field(r.planner) << "," << r.kind << "," << r.run << "," << r.seed << "," << r.status << ","
-      << r.success << "," << r.valid_exact << "," << r.reference << "," << format(r.time_first_s) << ","
-      << format(r.time_final_s) << "," << format(r.time_total_s) << "," << format(r.model_ms) << ","
-      << format(r.length_m) << "," << r.rotations << "," << format(r.turned_rad) << "," << r.cusps << "," << r.poses
-      << "," << format(r.clearance_min_m) << "," << format(r.clearance_mean_m) << "," << r.mc_runs << ","
-      << r.mc_successes << "," << format(r.mc_rate) << "," << format(r.mc_lo) << "," << format(r.mc_hi) << ","
-      << format(r.memory_mib) << "," << format(r.cost) << "," << format(r.start[0]) << "," << format(r.start[1])
-      << "," << format(r.start[2]) << "," << format(r.goal[0]) << "," << format(r.goal[1]) << ","
-      << format(r.goal[2]) << "," << format(r.claimed_probability) << "," << (r.robust ? (r.certified ? "1" : "0") : "")
-      << "," << csv_field(relocalize_text(r.relocalize)) << "," << r.relocalisations_added << ","
-      << r.intermediate_points << "," << r.waypoints_added << "," << format(r.plain_time_s) << ","
-      << format(r.plain_length_m) << "," << csv_field(r.detail) << "\n";
+  s << "mvnplan version 0.1.0\n";  // "<library> version <x>"
+  s << "Experiment " << name << "\n";
+  s << "Running on " << (meta.hostname.empty() ? "unknown" : meta.hostname) << "\n";
+  s << "Starting at " << meta.date << "\n";
+  s << "<<<|\n" << setup << "|>>>\n";
+  s << "<<<|\n" << meta.cpu << "\n|>>>\n";
+  s << meta.seed << " is the random seed\n";
+  s << meta.time_limit_s << " seconds per run\n";
+  s << 0 << " MB per run\n";
+  s << meta.runs << " runs per planner\n";
+  s << meta.total_s << " seconds spent to collect the data\n";
+  s << "1 enum type\nstatus";
+  for (const char* status : kStatusNames) s << "|" << status;
+  s << "\n";
+  const auto properties = detail::run_properties();
+  s << planners.size() << " planners\n";
+  for (const auto& p : planners) {
+    s << p.name << "\n";
+    s << p.settings.size() << " common properties\n";
+    for (const auto& [k, v] : p.settings) s << k << " = " << v << "\n";
+    s << properties.size() << " properties for each run\n";
+    for (const auto* f : properties) s << detail::property_name(*f) << " " << detail::property_type(*f) << "\n";
+    s << p.runs.size() << " runs\n";
+    for (const auto* r : p.runs) {
+      for (const auto* f : properties) s << detail::value_text(*f, f->get(*r)) << "; ";
+      s << "\n";
+    }
+    bool any_progress = false;
+    for (const auto* r : p.runs) any_progress = any_progress || !r->progress.empty();
+    if (any_progress) {
+      s << "2 progress properties for each run\ntime REAL\nbest cost REAL\n";
+      s << p.runs.size() << " runs\n";
+      for (const auto* r : p.runs) {
+        for (const auto& [t, c] : distinct_times(r->progress)) s << format(t) << "," << format(c) << ",;";
+        s << "\n";
+      }
+    }
+    s << ".\n";
   }
   return s.str();
 }
 
-std::string ompl_log(const RunMeta& meta, const std::vector<RunRecord>& records) {
-  // OMPL's benchmark log (ompl::tools::Benchmark::saveResultsToStream), one experiment per
-  // (map, query), concatenated; ompl_benchmark_statistics.py reads one experiment per file, so
-  // write_results also writes each experiment to logs/.
-  std::ostringstream all;
-  for (const auto& e : experiments(records)) {
-    std::ostringstream s;
-    s << "mvnplan version 0.1.0\n";  // "<library> version <x>"
-    s << "Experiment " << experiment_name(e) << "\n";
-    s << "Running on " << (meta.hostname.empty() ? "unknown" : meta.hostname) << "\n";
-    s << "Starting at " << meta.date << "\n";
-    s << "<<<|\n" << setup_text(meta, e) << "|>>>\n";
-    s << "<<<|\n" << meta.cpu << "\n|>>>\n";
-    s << meta.seed << " is the random seed\n";
-    s << meta.time_limit_s << " seconds per run\n";
-    s << 0 << " MB per run\n";
-    s << meta.runs << " runs per planner\n";
-    s << meta.total_s << " seconds spent to collect the data\n";
-    s << "1 enum type\nstatus";
-    for (const char* name : kStatusNames) s << "|" << name;
-    s << "\n";
-    const auto order = planner_order(meta, e);
-    s << order.size() << " planners\n";
-    for (const auto& id : order) {
-      s << id << "\n";
-      const auto settings = planner_settings(meta, id);
-      s << settings.size() << " common properties\n";
-      for (const auto& [k, v] : settings) s << k << " = " << v << "\n";
-      s << properties().size() << " properties for each run\n";
-      for (const auto& p : properties()) s << p.name << " " << p.type << "\n";
-      std::vector<const RunRecord*> runs;
-      for (const auto* r : e.runs) {
-        if (r->planner == id) runs.push_back(r);
-      }
-      s << runs.size() << " runs\n";
-      for (const auto* r : runs) {
-        for (const auto& v : property_values(*r)) s << v << "; ";
-        s << "\n";
-      }
-      bool any_progress = false;
-      for (const auto* r : runs) any_progress = any_progress || !r->progress.empty();
-      if (any_progress) {
-        s << "2 progress properties for each run\ntime REAL\nbest cost REAL\n";
-        s << runs.size() << " runs\n";
-        for (const auto* r : runs) {
-          for (const auto& [t, c] : distinct_times(r->progress)) s << format(t) << "," << format(c) << ",;";
-          s << "\n";
-        }
-      }
-      s << ".\n";
+// The setup of the whole run: every map with its robot and queries.
+std::string run_setup_text(const RunMeta& meta) {
+  std::ostringstream s;
+  s << "suite " << meta.suite_name << "\n";
+  for (const auto& m : meta.maps) {
+    s << "map " << m.at("name").get<std::string>() << ": " << m.at("file").get<std::string>() << ", robot "
+      << m.at("robot_file").get<std::string>() << "\n";
+    const auto& q = m.at("queries");
+    for (size_t i = 0; i < q.size(); ++i) {
+      s << "query " << i << " " << q[i].at("label").get<std::string>() << ": start " << q[i].at("start").dump()
+        << " goal " << q[i].at("goal").dump() << "\n";
     }
-    all << s.str();
   }
-  return all.str();
+  s << "monte carlo " << meta.mc_runs << " runs, seed " << meta.mc_seed << "\n";
+  return s.str();
+}
+
+}  // namespace
+
+std::string ompl_log(const RunMeta& meta, const std::vector<RunRecord>& records) {
+  std::string all;
+  for (const auto& e : experiments(records)) {
+    all.append(log_text(meta, experiment_name(e), setup_text(meta, e), log_planners(meta, e, false)));
+  }
+  return all;
+}
+
+std::string ompl_run_log(const RunMeta& meta, const std::vector<RunRecord>& records) {
+  std::vector<LogPlanner> planners;
+  for (const auto& e : experiments(records)) {
+    for (auto& p : log_planners(meta, e, true)) planners.push_back(std::move(p));
+  }
+  return log_text(meta, meta.suite_name.empty() ? "suite" : meta.suite_name, run_setup_text(meta), planners);
+}
+
+std::vector<std::pair<std::string, std::string>> ompl_experiment_logs(const RunMeta& meta,
+                                                                      const std::vector<RunRecord>& records) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& e : experiments(records)) {
+    std::string name = experiment_name(e);
+    std::replace(name.begin(), name.end(), '/', '_');
+    out.emplace_back("logs/" + name + ".log",
+                     log_text(meta, experiment_name(e), setup_text(meta, e), log_planners(meta, e, false)));
+  }
+  return out;
 }
 
 void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector<RunRecord>& records) {
-  // Written under a temporary name and renamed at the end, like every other output file.
-  std::error_code ec;
-  const fs::path file = target.string() + ".tmp" + std::to_string(::getpid());
-  fs::remove(file, ec);
+  // Built in memory, then written by the one atomic writer like every other output file.
   sqlite3* db = nullptr;
-  if (sqlite3_open(file.string().c_str(), &db) != SQLITE_OK) {
+  if (sqlite3_open(":memory:", &db) != SQLITE_OK) {
     const std::string msg = db ? sqlite3_errmsg(db) : "out of memory";
     sqlite3_close(db);
-    throw geometry::InputError(file.string(), "file", "cannot be created: " + msg);
+    throw geometry::InputError(target.string(), "file", "cannot be created: " + msg);
   }
   const auto exec = [&](const std::string& sql) { check(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), db, sql); };
   try {
@@ -525,7 +406,8 @@ void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector
         "FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);"
         "CREATE TABLE progress (runid INTEGER, time REAL, PRIMARY KEY (runid, time), "
         "FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);");
-    for (const auto& p : properties()) exec("ALTER TABLE runs ADD " + column(p.name) + " " + p.type);
+    const auto properties = detail::run_properties();
+    for (const auto* p : properties) exec("ALTER TABLE runs ADD " + column(detail::property_name(*p)) + " " + detail::property_type(*p));
     exec("ALTER TABLE progress ADD best_cost REAL");
     for (size_t i = 0; i < std::size(kStatusNames); ++i) {
       exec("INSERT INTO enums VALUES ('status', " + std::to_string(i) + ", '" + kStatusNames[i] + "')");
@@ -536,9 +418,9 @@ void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector
     sqlite3_stmt* insert_run = nullptr;
     sqlite3_stmt* insert_progress = nullptr;
     std::string run_sql = "INSERT INTO runs (experimentid, plannerid";
-    for (const auto& p : properties()) run_sql += ", " + column(p.name);
+    for (const auto* p : properties) run_sql += ", " + column(detail::property_name(*p));
     run_sql += ") VALUES (?, ?";
-    for (size_t i = 0; i < properties().size(); ++i) run_sql += ", ?";
+    for (size_t i = 0; i < properties.size(); ++i) run_sql += ", ?";
     run_sql += ")";
     check(sqlite3_prepare_v2(db, "INSERT INTO experiments VALUES (NULL, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)", -1,
                              &insert_experiment, nullptr), db, "prepare");
@@ -597,15 +479,19 @@ void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector
           if (r->planner != id) continue;
           sqlite3_bind_int64(insert_run, 1, experiment);
           sqlite3_bind_int64(insert_run, 2, config);
-          const auto values = property_values(*r);
-          for (size_t i = 0; i < values.size(); ++i) {
+          for (size_t i = 0; i < properties.size(); ++i) {
             const int col = static_cast<int>(i) + 3;
-            if (values[i].empty()) {
-              sqlite3_bind_null(insert_run, col);
-            } else if (std::string(properties()[i].type).rfind("VARCHAR", 0) == 0) {
-              text(insert_run, col, values[i]);
+            const json v = properties[i]->get(*r);
+            if (v.is_string()) {
+              text(insert_run, col, v.get<std::string>());
+            } else if (v.is_boolean()) {
+              sqlite3_bind_int(insert_run, col, v.get<bool>() ? 1 : 0);
+            } else if (v.is_number_integer()) {
+              sqlite3_bind_int64(insert_run, col, v.get<sqlite3_int64>());
+            } else if (v.is_number()) {
+              real(insert_run, col, v.get<double>());
             } else {
-              sqlite3_bind_double(insert_run, col, std::stod(values[i]));
+              sqlite3_bind_null(insert_run, col);
             }
           }
           step(insert_run);
@@ -623,15 +509,18 @@ void write_sqlite(const fs::path& target, const RunMeta& meta, const std::vector
     exec("COMMIT");
   } catch (...) {
     sqlite3_close(db);
-    fs::remove(file, ec);
     throw;
   }
-  sqlite3_close(db);
-  fs::rename(file, target, ec);
-  if (ec) {
-    fs::remove(file, ec);
-    throw geometry::InputError(target.string(), "file", "cannot be written (rename failed)");
+  sqlite3_int64 size = 0;
+  unsigned char* bytes = sqlite3_serialize(db, "main", &size, 0);
+  if (bytes == nullptr) {
+    sqlite3_close(db);
+    throw geometry::InputError(target.string(), "file", "cannot be serialised");
   }
+  const std::string contents(reinterpret_cast<const char*>(bytes), static_cast<size_t>(size));
+  sqlite3_free(bytes);
+  sqlite3_close(db);
+  write_file_atomically(target, contents);
 }
 
 namespace {
@@ -668,36 +557,53 @@ std::string path_file_name(const RunRecord& r) {
 }
 
 std::string path_file_text(const RunRecord& r, const json& noise) {
-  json doc = json::object();
-  doc["format"] = r.contract_path ? "mvnplan-path/1" : "mvnplan-curve/1";
-  doc["status"] = r.success || r.status == "solved" || r.status == "invalid" ? "solved" : "no_path";
-  doc["poses"] = r.path;
-  if (!r.relocalize.empty()) doc["relocalize"] = r.relocalize;
+  // The one path writer (validation/path_file.hpp), as `mvnplan plan` writes the file.
+  validation::PathDoc doc;
+  doc.status = r.success || r.status == "solved" || r.status == "invalid" ? "solved" : "no_path";
+  for (const auto& p : r.path) doc.poses.push_back({p[0], p[1], p[2]});
+  doc.relocalize = r.relocalize;
   if (r.robust && std::isfinite(r.claimed_probability)) {
-    json u = {{"probability", r.claimed_probability}};
-    if (noise.is_object()) {
-      for (const char* key : {"sigma_d", "sigma_drift", "sigma_rot", "initial_sigma"}) {
-        if (noise.contains(key)) u[key] = noise.at(key);
-      }
+    validation::Uncertainty u;
+    u.probability = r.claimed_probability;
+    if (noise.is_object()) {  // the robot file's odometry block; its defaults where it has no key
+      u.odometry.sigma_d = noise.value("sigma_d", u.odometry.sigma_d);
+      u.odometry.sigma_drift = noise.value("sigma_drift", u.odometry.sigma_drift);
+      u.odometry.sigma_rot = noise.value("sigma_rot", u.odometry.sigma_rot);
+      if (noise.contains("initial_sigma")) u.odometry.initial_sigma = noise.at("initial_sigma").get<std::array<double, 3>>();
     }
-    doc["uncertainty"] = u;
+    doc.uncertainty = u;
   }
-  doc["stats"] = {{"planner", r.kind},
-                  {"id", r.planner},
-                  {"map", r.map},
-                  {"query", r.query},
-                  {"query_label", r.query_label},
-                  {"run", r.run},
-                  {"seed", r.seed},
-                  {"bench_status", r.status},
-                  {"valid_exact", r.valid_exact},
-                  {"time_ms", number(r.time_total_s * 1000)},
-                  {"length_m", number(r.length_m)},
-                  {"rotations", r.rotations}};
-  if (!r.contract_path) {
-    doc["stats"]["motion"] = "curves sampled densely; not a CONTRACT path (no checker reads it as one)";
+  auto& st = doc.stats;
+  st["planner"] = r.kind;
+  st["id"] = r.planner;
+  st["map"] = r.map;
+  st["query"] = r.query;
+  st["query_label"] = r.query_label;
+  st["run"] = r.run;
+  st["seed"] = r.seed;
+  st["bench_status"] = r.status;
+  st["valid_exact"] = r.valid_exact;
+  st["time_ms"] = number(r.time_total_s * 1000);
+  st["length_m"] = number(r.length_m);
+  st["rotations"] = r.rotations;
+  if (r.robust) {  // under the keys of `mvnplan plan`'s robust path file (app/plan_core.cpp)
+    st["requested_probability"] = number(r.requested_probability);
+    st["claimed_probability"] = number(r.claimed_probability);
+    st["robust"] = {{"intermediate_points", r.intermediate_points},
+                    {"risk_nodes", r.risk_nodes},
+                    {"replans", r.replans},
+                    {"relocalisations_added", r.relocalisations_added},
+                    {"drive_splits", r.drive_splits},
+                    {"unresolved_tracks", r.unresolved_tracks},
+                    {"certified", r.certified},
+                    {"certificate", {{"runs", r.certificate_runs}, {"successes", r.certificate_successes},
+                                     {"rounds", r.certificate_rounds}}},
+                    {"plain", {{"time_ms", number(r.plain_time_s * 1000)}, {"length_m", number(r.plain_length_m)}}},
+                    {"waypoints_added", r.waypoints_added},
+                    {"certificate_ms", number(r.certificate_s * 1000)}};
   }
-  return doc.dump() + "\n";
+  if (!r.contract_path) st["motion"] = "curves sampled densely; not a CONTRACT path (no checker reads it as one)";
+  return validation::path_file_json(doc, false, r.contract_path ? validation::kPathFormat : validation::kCurveFormat);
 }
 
 void write_results(const fs::path& dir, const RunMeta& meta, std::vector<RunRecord> records) {
@@ -722,18 +628,14 @@ void write_results(const fs::path& dir, const RunMeta& meta, std::vector<RunReco
   for (const auto& r : records) lines += to_json(r).dump() + "\n";
   write_atomically(dir / "runs.jsonl", lines);
   write_atomically(dir / "results.csv", csv(records));
-  write_atomically(dir / "results.log", ompl_log(meta, records));
-  for (const auto& e : experiments(records)) {
-    std::vector<RunRecord> part;
-    for (const auto* r : e.runs) part.push_back(*r);
-    std::string name = experiment_name(e);
-    std::replace(name.begin(), name.end(), '/', '_');
-    write_atomically(dir / "logs" / (name + ".log"), ompl_log(meta, part));
-  }
-  const fs::path db_tmp = dir / ("results.db.tmp" + std::to_string(::getpid()));
-  write_sqlite(db_tmp, meta, records);
-  fs::rename(db_tmp, dir / "results.db", ec);
-  if (ec) throw geometry::InputError((dir / "results.db").string(), "file", "cannot be written");
+  // OMPL's logs: each experiment (map, query) in a file of its own under logs/ (the logs of an
+  // earlier run into the same folder go first), and the whole run as one experiment.
+  fs::remove_all(dir / "logs", ec);
+  fs::create_directories(dir / "logs", ec);
+  if (ec) throw geometry::InputError((dir / "logs").string(), "folder", "cannot be created: " + ec.message());
+  for (const auto& [name, text] : ompl_experiment_logs(meta, records)) write_atomically(dir / name, text);
+  write_atomically(dir / "results.log", ompl_run_log(meta, records));
+  write_sqlite(dir / "results.db", meta, records);
   write_atomically(dir / "meta.json", to_json(meta).dump(1) + "\n");
 }
 

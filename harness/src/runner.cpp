@@ -313,7 +313,7 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
   try {
     if (traits.uses_model) (void)context.cache();  // built once per worker, outside the run's time and memory
     if (traits.isolate) {
-      const auto child = detail::run_in_child(
+      const auto child = detail::run_isolated(
           [&] {
             const bool reset = detail::reset_peak_rss();
             const double before = detail::rss_mib();

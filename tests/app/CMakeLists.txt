@@ -8,7 +8,7 @@ add_dependencies(corpus_test mvnplan)
 mvnplan_add_test(NAME determinism_test SOURCES determinism_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(determinism_test mvnplan)
 # The atomic writer of every output file.
-mvnplan_add_test(NAME output_test SOURCES output_test.cpp ${PROJECT_SOURCE_DIR}/app/output.cpp LIBS mvnplan::geometry)
+mvnplan_add_test(NAME output_test SOURCES output_test.cpp LIBS mvnplan::core mvnplan::geometry)
 target_include_directories(output_test PRIVATE ${PROJECT_SOURCE_DIR}/app)
 # The cases are listed at build time (gtest_discover_tests): relink when the manifest changes.
 set_property(TARGET corpus_test APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/tests/corpus/manifest.txt)

@@ -1,4 +1,4 @@
-// The atomic writer (app/output.cpp): a file appears whole under its name or not at all,
+// The atomic writer (core/src/atomic_file.cpp): a file appears whole under its name or not at all,
 // and no temporary file is left behind.
 #include <gtest/gtest.h>
 

@@ -3,15 +3,18 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/harness/metrics.hpp"
+#include "mvnplan/harness/ompl_log.hpp"
 #include "mvnplan/harness/results.hpp"
 #include "mvnplan/harness/suite.hpp"
 
@@ -235,6 +238,85 @@ TEST(Results, SqliteHasOmplsTablesAndCanBeMergedFromShards) {
   for (std::string l; std::getline(csv, l);) ++lines;
   EXPECT_EQ(lines, 4);
   EXPECT_TRUE(fs::exists(merged / "logs" / "m_q00.log"));
+}
+
+// One table of fields writes every file: a field of runs.jsonl is a column of results.csv, the
+// runs read back equal, and the log's run properties are the columns of the runs table.
+TEST(Results, EveryFileHoldsTheSameFields) {
+  auto records = sample_records();
+  auto& r = records[0];
+  r.kind = "mvn-robust", r.robust = true, r.certified = true, r.claimed_probability = 0.8;
+  r.requested_probability = 0.9, r.relocalisations_added = 1, r.intermediate_points = 2, r.waypoints_added = 3;
+  r.drive_splits = 4, r.replans = 5, r.risk_nodes = 6, r.certificate_rounds = 7, r.unresolved_tracks = 8;
+  r.certificate_runs = 9, r.certificate_successes = 8, r.plain_time_s = 0.5, r.plain_length_m = 1.5;
+  r.certificate_s = 0.25, r.relocalize = {0, 2}, r.path = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+  const fs::path dir = temp_dir("fields");
+  harness::write_results(dir, sample_meta(), records);
+
+  std::ifstream csv(dir / "results.csv");
+  std::string header;
+  std::getline(csv, header);
+  std::set<std::string> columns;
+  std::istringstream cells(header);
+  for (std::string c; std::getline(cells, c, ',');) columns.insert(c);
+  const nlohmann::json j = harness::to_json(r);
+  for (const auto& [key, value] : j.items()) {
+    if (key == "robust") {
+      for (const auto& [k, v] : value.items()) EXPECT_TRUE(columns.count(k)) << k;
+    } else if (key == "start" || key == "goal") {
+      EXPECT_TRUE(columns.count(key + "_x") && columns.count(key + "_theta")) << key;
+    } else if (key != "progress" && key != "path" && key != "contract") {
+      EXPECT_TRUE(columns.count(key)) << key;  // the structured ones: the log's progress, paths/
+    }
+  }
+  const harness::RunRecord back = harness::record_from_json(j);
+  EXPECT_EQ(harness::to_json(back), j);
+
+  const auto log = harness::read_ompl_log((dir / "logs" / "m_q00.log").string());
+  EXPECT_EQ(log.run_count(), records.size());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "results.db").string().c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT * FROM runs LIMIT 0", -1, &st, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_column_count(st), static_cast<int>(log.planners.at(0).properties.size()) + 3);
+  for (size_t i = 0; i < log.planners[0].properties.size(); ++i) {
+    std::string name = log.planners[0].properties[i].name;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    EXPECT_EQ(sqlite3_column_name(st, static_cast<int>(i) + 3), name);
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+}
+
+// The log reader follows OMPL's documented format and refuses what OMPL's reader would misread.
+TEST(Results, OmplLogReaderChecksTypesAndCounts) {
+  const std::string log = harness::ompl_log(sample_meta(), sample_records());
+  const auto e = harness::parse_ompl_log(log, "x.log");
+  EXPECT_EQ(e.name, "m/q00");
+  EXPECT_EQ(e.host, "host");
+  ASSERT_EQ(e.planners.size(), 2u);
+  EXPECT_EQ(e.planners[0].name, "mvn");
+  EXPECT_EQ(e.planners[1].runs.size(), 2u);
+  EXPECT_EQ(e.planners[1].progress.at(0).size(), 2u);  // the duplicate time merged
+  EXPECT_EQ(e.run_count(), 3u);
+  // Two experiments in a file: OMPL's reader would read the first only.
+  EXPECT_THROW((void)harness::parse_ompl_log(log + log, "x.log"), geometry::InputError);
+  // A value not of its declared type: "yes" for the first run's BOOLEAN "solved".
+  const auto& properties = e.planners[0].properties;
+  const size_t index = static_cast<size_t>(
+      std::find_if(properties.begin(), properties.end(), [](const auto& p) { return p.name == "solved"; }) -
+      properties.begin());
+  ASSERT_LT(index, properties.size());
+  EXPECT_EQ(properties[index].type, "BOOLEAN");
+  std::string bad = log;
+  size_t at = bad.find(" runs\n", bad.find(" properties for each run\n")) + 6;
+  for (size_t k = 0; k < index; ++k) at = bad.find("; ", at) + 2;
+  bad.replace(at, bad.find("; ", at) - at, "yes");
+  EXPECT_THROW((void)harness::parse_ompl_log(bad, "x.log"), geometry::InputError);
+  // A count that does not match.
+  std::string short_runs = log;
+  short_runs.replace(short_runs.find("2 runs\n"), 7, "3 runs\n");
+  EXPECT_THROW((void)harness::parse_ompl_log(short_runs, "x.log"), geometry::InputError);
 }
 
 TEST(Suite, BadInputNamesFileAndPlace) {

@@ -1,7 +1,8 @@
 // One row per run, and the files a benchmark writes (docs/bench.md "Results"): runs.jsonl (the
 // records, what shards merge from), results.csv, results.db (SQLite in the layout of OMPL's
 // benchmark database: experiments, plannerConfigs, enums, runs, progress; Planner Arena reads
-// it) and results.log (OMPL's benchmark log format, which ompl_benchmark_statistics.py reads).
+// it), results.log and logs/ (OMPL's benchmark log format, which ompl_benchmark_statistics.py
+// reads). Every file's per-run fields come from one table (src/record_fields.hpp).
 #pragma once
 
 #include <array>
@@ -87,8 +88,8 @@ struct RunMeta {
 [[nodiscard]] nlohmann::json to_json(const RunMeta& m);
 [[nodiscard]] RunMeta meta_from_json(const nlohmann::json& j);
 
-/// Writes meta.json, runs.jsonl, results.csv, results.log and results.db into `dir` (created),
-/// each atomically. Records are sorted by task.
+/// Writes meta.json, runs.jsonl, results.csv, results.log, logs/MAP_qNN.log, results.db and
+/// paths/ into `dir` (created), each file atomically. Records are sorted by task.
 void write_results(const std::filesystem::path& dir, const RunMeta& meta, std::vector<RunRecord> records);
 
 /// Where write_results puts a run's path, relative to the results folder:
@@ -106,12 +107,20 @@ void read_results(const std::filesystem::path& dir, RunMeta& meta, std::vector<R
 void merge_results(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& out,
                    bool allow_partial = false);
 
-/// The OMPL benchmark log text and the SQLite database (exposed for tests).
+/// OMPL's benchmark log format (docs/bench.md "Results"), whose readers read one experiment per
+/// file. ompl_log: one experiment per (map, query), one after the other when there are several.
+/// ompl_experiment_logs: the same, each as its own file (logs/MAP_qNN.log, relative to the
+/// results folder, and its text). ompl_run_log: the whole run as one experiment whose planners
+/// are named MAP/qNN/PLANNER (results.log).
 [[nodiscard]] std::string ompl_log(const RunMeta& meta, const std::vector<RunRecord>& records);
+[[nodiscard]] std::vector<std::pair<std::string, std::string>> ompl_experiment_logs(
+    const RunMeta& meta, const std::vector<RunRecord>& records);
+[[nodiscard]] std::string ompl_run_log(const RunMeta& meta, const std::vector<RunRecord>& records);
+/// The SQLite database and the CSV text (exposed for tests).
 void write_sqlite(const std::filesystem::path& file, const RunMeta& meta, const std::vector<RunRecord>& records);
 [[nodiscard]] std::string csv(const std::vector<RunRecord>& records);
 
-/// Writes `contents` to `path` through a temporary file and a rename.
+/// Writes `contents` to `path` with the project's one atomic writer (mvnplan/core/atomic_file.hpp).
 void write_atomically(const std::filesystem::path& path, const std::string& contents);
 
 }  // namespace mvnplan::harness

@@ -1,4 +1,5 @@
-#include "output.hpp"
+// The atomic writer (atomic_file.hpp).
+#include "mvnplan/core/atomic_file.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -10,10 +11,11 @@
 #include <csignal>
 #include <cstring>
 #include <random>
+#include <string>
 
-#include "mvnplan/geometry/error.hpp"
+#include "mvnplan/core/input_error.hpp"
 
-namespace mvnplan::app {
+namespace mvnplan {
 namespace {
 
 // The temporary file being written, so that SIGINT, SIGTERM or SIGHUP removes it before the
@@ -45,7 +47,7 @@ void install_cleanup_handlers() {
 }
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& problem) {
-  throw geometry::InputError(path.string(), "output", problem);
+  throw InputError(path.string(), "output", problem);
 }
 
 }  // namespace
@@ -107,4 +109,4 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   g_temp_active = false;
 }
 
-}  // namespace mvnplan::app
+}  // namespace mvnplan
