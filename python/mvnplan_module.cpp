@@ -528,24 +528,6 @@ py::object simulate(const std::shared_ptr<Map>& map, const std::shared_ptr<Robot
 
 // ---- benchmark results ----
 
-/// A record flattened for a table: start and goal as _x, _y, _theta columns (as results.csv
-/// has them), objects as "key.subkey" columns.
-Json flat_record(const Json& record) {
-  Json out = Json::object();
-  for (const auto& [key, value] : record.items()) {
-    if ((key == "start" || key == "goal") && value.is_array() && value.size() == 3) {
-      out[key + "_x"] = value[0];
-      out[key + "_y"] = value[1];
-      out[key + "_theta"] = value[2];
-    } else if (value.is_object()) {
-      for (const auto& [sub, v] : value.items()) out[key + "." + sub] = v;
-    } else {
-      out[key] = value;
-    }
-  }
-  return out;
-}
-
 py::object load_results(const py::object& folder, bool as_frame) {
   const std::string dir = path_text(folder, "load_results");
   py::object pandas;
@@ -563,7 +545,7 @@ py::object load_results(const py::object& folder, bool as_frame) {
     std::vector<harness::RunRecord> records;
     harness::read_results(dir, meta, records);
     Json rows = Json::array();
-    for (const auto& rec : records) rows.push_back(as_frame ? flat_record(harness::to_json(rec)) : harness::to_json(rec));
+    for (const auto& rec : records) rows.push_back(as_frame ? harness::flat_record(rec) : harness::to_json(rec));
     text = rows.dump();
   }
   py::object rows = from_json_text(text);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mvnplan/baselines/baselines.hpp"
+#include "mvnplan/validation/path_file.hpp"
 
 namespace mvnplan::baselines {
 
@@ -103,24 +104,21 @@ std::string contract_path_json(const BaselineResult& r) {
     throw std::invalid_argument("contract_path_json: only turn_in_place paths are CONTRACT.md paths, not '" +
                                 r.space + "'");
   }
+  // The one path writer (validation/path_file.hpp).
   const bool ok = r.success();
-  json j;
-  j["format"] = "mvnplan-path/1";
-  j["status"] = ok ? "solved" : "no_path";
-  json poses = json::array();
-  if (ok) {
-    for (const auto& p : r.poses) poses.push_back({p.x, p.y, p.theta});
-  }
-  j["poses"] = std::move(poses);
-  j["stats"] = {{"planner", "ompl-" + r.planner},
-                {"space", r.space},
-                {"ompl_status", r.status},
-                {"time_ms", number(r.time_total_s * 1000)},
-                {"time_to_first_ms", number(r.time_to_first_s * 1000)},
-                {"length_m", number(r.length_m)},
-                {"turned_rad", number(r.turned_rad)},
-                {"rotations", r.rotations}};
-  return j.dump() + "\n";
+  validation::PathDoc doc;
+  doc.status = ok ? "solved" : "no_path";
+  if (ok) doc.poses = r.poses;
+  auto& st = doc.stats;
+  st["planner"] = "ompl-" + r.planner;
+  st["space"] = r.space;
+  st["ompl_status"] = r.status;
+  st["time_ms"] = number(r.time_total_s * 1000);
+  st["time_to_first_ms"] = number(r.time_to_first_s * 1000);
+  st["length_m"] = number(r.length_m);
+  st["turned_rad"] = number(r.turned_rad);
+  st["rotations"] = r.rotations;
+  return validation::path_file_json(doc, false);
 }
 
 }  // namespace mvnplan::baselines

@@ -164,6 +164,24 @@ RunRecord record_from_json(const json& j) {
   return r;
 }
 
+json flat_record(const RunRecord& r) {
+  // The fields of the one table (record_fields.hpp) under their results.csv names.
+  json out = json::object();
+  for (const auto& f : detail::record_fields()) {
+    if ((f.outputs & detail::kJsonl) == 0) continue;
+    const json v = f.robust && !r.robust ? json(nullptr) : f.get(r);
+    if (f.type == detail::FieldType::Pose) {
+      const std::string name = f.name;
+      out[name + "_x"] = v[0];
+      out[name + "_y"] = v[1];
+      out[name + "_theta"] = v[2];
+    } else {
+      out[f.name] = v;
+    }
+  }
+  return out;
+}
+
 json to_json(const RunMeta& m) {
   return {{"format", "mvnplan-bench-results/1"},
           {"suite_name", m.suite_name},

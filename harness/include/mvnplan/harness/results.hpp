@@ -67,6 +67,10 @@ struct RunRecord {
 
 [[nodiscard]] nlohmann::json to_json(const RunRecord& r);
 [[nodiscard]] RunRecord record_from_json(const nlohmann::json& j);
+/// The record as one flat object under results.csv's column names (start and goal as _x, _y,
+/// _theta; the robust planners' fields beside the others, null for the other planners; the
+/// lists as arrays), e.g. for a table of runs.
+[[nodiscard]] nlohmann::json flat_record(const RunRecord& r);
 
 /// What the results were made with (stored in meta.json and the experiments table).
 struct RunMeta {
