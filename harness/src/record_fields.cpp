@@ -94,7 +94,7 @@ const std::vector<RecordField> kFields = {
      [](const RunRecord& r) { return r.robust ? json(r.certified) : json(nullptr); },
      [](RunRecord& r, const json& v) { if (v.is_boolean()) r.certified = v.get<bool>(); }},
     // A list: OMPL's run properties are scalars (the path files hold it).
-    {"relocalize", T::Indices, kJsonl | kCsv, nullptr, false, [](const RunRecord& r) { return json(r.relocalize); },
+    {"relocalize", T::Indices, kJsonl | kCsv, nullptr, false, [](const RunRecord& r) { return r.relocalize.empty() ? json(nullptr) : json(r.relocalize); },
      [](RunRecord& r, const json& v) { if (v.is_array()) r.relocalize = v.get<std::vector<int>>(); }},
     {"relocalisations_added", T::Integer, kAll, nullptr, true, MVNPLAN_INT(relocalisations_added)},
     {"intermediate_points", T::Integer, kAll, nullptr, true, MVNPLAN_INT(intermediate_points)},
@@ -126,9 +126,12 @@ const std::vector<RecordField> kFields = {
          r.progress.emplace_back(p[0].is_null() ? kNaN : p[0].get<double>(), p[1].is_null() ? kNaN : p[1].get<double>());
        }
      }},
-    {"path", T::Series, kJsonl, nullptr, false, [](const RunRecord& r) { return json(r.path); },
+    {"path", T::Series, kJsonl, nullptr, false,
+     [](const RunRecord& r) { return r.path.empty() ? json(nullptr) : json(r.path); },
      [](RunRecord& r, const json& v) { if (v.is_array()) r.path = v.get<std::vector<std::array<double, 3>>>(); }},
-    {"contract", T::Boolean, kJsonl, nullptr, false, MVNPLAN_BOOL(contract_path)},
+    {"contract", T::Boolean, kJsonl, nullptr, false,
+     [](const RunRecord& r) { return r.path.empty() ? json(nullptr) : json(r.contract_path); },
+     [](RunRecord& r, const json& v) { if (v.is_boolean()) r.contract_path = v.get<bool>(); }},
 };
 
 #undef MVNPLAN_INT

@@ -20,7 +20,7 @@ enum class FieldType {
   Text,     ///< a string
   Enum,     ///< an integer naming an entry of OMPL's enum of the same name ("status")
   Pose,     ///< (x, y, theta): a JSON array, CSV columns NAME_x, NAME_y, NAME_theta
-  Indices,  ///< a list of ints: a JSON array (left out when empty), CSV "0 4 9"
+  Indices,  ///< a list of ints: a JSON array (missing when empty), CSV "0 4 9"
   Series,   ///< structured data only JSON holds (progress, the path)
 };
 
@@ -36,7 +36,8 @@ struct RecordField {
   /// has one (time, solved, status, memory, solution length, solution clearance, ...).
   const char* property;
   bool robust;           ///< under runs.jsonl's "robust" object (written for robust planners only)
-  nlohmann::json (*get)(const RunRecord&);  ///< the value; null when missing
+  /// The value; null when missing (runs.jsonl leaves a missing value out, but a real's: null).
+  nlohmann::json (*get)(const RunRecord&);
   void (*set)(RunRecord&, const nlohmann::json&);  ///< reads it back from runs.jsonl (never null)
 };
 
