@@ -1,6 +1,6 @@
 # mvnplan::core — the value types and services every other library shares: the input-error
-# type, the one atomic writer (atomic_file.hpp) and the one fork isolator (isolate.hpp). The standard library
-# only: no CGAL, OMPL, Boost or CLI here.
+# type, the one atomic writer (atomic_file.hpp) and the one fork isolator (isolate.hpp). The
+# standard library only: no CGAL, OMPL, Boost or CLI here.
 add_library(mvnplan_core
   src/atomic_file.cpp
   src/input_error.cpp
