@@ -41,7 +41,7 @@ target_include_directories(mvnplan_baselines PUBLIC
 target_compile_features(mvnplan_baselines PUBLIC cxx_std_20)
 target_link_libraries(mvnplan_baselines
   PUBLIC mvnplan::geometry mvnplan::validation
-  PRIVATE mvnplan_ompl_thirdparty nlohmann_json::nlohmann_json mvnplan_warnings)
+  PRIVATE mvnplan::planners mvnplan_ompl_thirdparty nlohmann_json::nlohmann_json mvnplan_warnings)
 
 # The numbers of docs/baselines.md: a few apartment queries, every space and planner (isolated),
 # and the cost of one validity check. Built on demand:

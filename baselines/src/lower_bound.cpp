@@ -5,8 +5,10 @@
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <queue>
+#include <utility>
 #include <vector>
+
+#include "mvnplan/planners/best_first.hpp"
 
 namespace mvnplan::baselines {
 
@@ -51,6 +53,71 @@ bool attach(const geometry::BlockedGrid& grid, Vec2 p, Corner& out) {
   return found;
 }
 
+// Dijkstra with the octile heuristic (A*) on the corner lattice of the free cells: a corner
+// joins its 8 neighbours through an edge of a free cell (axis) or across a free cell (diagonal);
+// costs in cells (axis 1, diagonal sqrt 2).
+class CornerSearch {
+ public:
+  using Item = std::pair<double, size_t>;  // (f = g + h, vertex)
+  using Open = planners::search::BinaryHeap<Item>;
+  using Search = planners::search::BestFirst<CornerSearch>;
+
+  CornerSearch(const geometry::BlockedGrid& grid, const Corner& start, const Corner& goal)
+      : grid_(grid), n_(grid.side() + 1), goal_(goal), target_(index(goal.i, goal.j)),
+        dist_(static_cast<size_t>(n_) * static_cast<size_t>(n_), std::numeric_limits<double>::infinity()) {
+    dist_[index(start.i, start.j)] = 0;
+    start_ = {octile(goal.i - start.i, goal.j - start.j), index(start.i, start.j)};
+  }
+  [[nodiscard]] const Item& start() const { return start_; }
+  [[nodiscard]] double distance() const { return dist_[target_]; }
+
+  [[nodiscard]] static size_t id(const Item& item) { return item.second; }
+  static planners::search::Visit visit(const Item&, Search&) { return planners::search::Visit::Accepted; }
+  [[nodiscard]] bool is_goal(const Item& item) const { return item.second == target_; }
+  void expand(const Item& item, Search& search) {
+    const size_t v = item.second;
+    const int i = static_cast<int>(v % static_cast<size_t>(n_)), j = static_cast<int>(v / static_cast<size_t>(n_));
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const int ni = i + di, nj = j + dj;
+        if (ni < 0 || nj < 0 || ni >= n_ || nj >= n_ || !usable(i, j, di, dj)) continue;
+        const size_t w = index(ni, nj);
+        const double g = dist_[v] + ((di != 0 && dj != 0) ? kSqrt2 : 1.0);
+        if (g < dist_[w]) {
+          dist_[w] = g;
+          search.push({g + octile(goal_.i - ni, goal_.j - nj), w});
+        }
+      }
+    }
+  }
+
+ private:
+  [[nodiscard]] size_t index(int i, int j) const {
+    return static_cast<size_t>(j) * static_cast<size_t>(n_) + static_cast<size_t>(i);
+  }
+  [[nodiscard]] static double octile(int di, int dj) {
+    const int a = std::abs(di), b = std::abs(dj);
+    return std::max(a, b) + (kSqrt2 - 1) * std::min(a, b);
+  }
+  [[nodiscard]] bool usable(int i, int j, int di, int dj) const {
+    if (di != 0 && dj != 0) return cell_free(grid_, i + std::min(di, 0), j + std::min(dj, 0));
+    if (dj == 0) {
+      const int ci = i + std::min(di, 0);
+      return cell_free(grid_, ci, j) || cell_free(grid_, ci, j - 1);
+    }
+    const int cj = j + std::min(dj, 0);
+    return cell_free(grid_, i, cj) || cell_free(grid_, i - 1, cj);
+  }
+
+  const geometry::BlockedGrid& grid_;
+  int n_;
+  Corner goal_;
+  size_t target_;
+  std::vector<double> dist_;
+  Item start_;
+};
+
 }  // namespace
 
 LowerBound grid_lower_bound_detail(const geometry::BlockedGrid& grid, Vec2 start, Vec2 goal) {
@@ -60,56 +127,14 @@ LowerBound grid_lower_bound_detail(const geometry::BlockedGrid& grid, Vec2 start
   Corner cs, cg;
   if (!attach(grid, start, cs) || !attach(grid, goal, cg)) return lb;
 
-  // A* on the corner lattice, costs in cells (axis 1, diagonal sqrt 2), octile heuristic.
-  const int n = grid.side() + 1;
-  const auto index = [n](int i, int j) { return static_cast<size_t>(j) * static_cast<size_t>(n) + i; };
-  const auto octile = [](int di, int dj) {
-    const int a = std::abs(di), b = std::abs(dj);
-    return std::max(a, b) + (kSqrt2 - 1) * std::min(a, b);
-  };
-  const auto usable = [&](int i, int j, int di, int dj) {
-    if (di != 0 && dj != 0) return cell_free(grid, i + std::min(di, 0), j + std::min(dj, 0));
-    if (dj == 0) {
-      const int ci = i + std::min(di, 0);
-      return cell_free(grid, ci, j) || cell_free(grid, ci, j - 1);
-    }
-    const int cj = j + std::min(dj, 0);
-    return cell_free(grid, i, cj) || cell_free(grid, i - 1, cj);
-  };
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> dist(static_cast<size_t>(n) * static_cast<size_t>(n), kInf);
-  std::vector<uint8_t> closed(dist.size(), 0);
-  using Item = std::pair<double, size_t>;  // (f = g + h, vertex)
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  dist[index(cs.i, cs.j)] = 0;
-  open.emplace(octile(cg.i - cs.i, cg.j - cs.j), index(cs.i, cs.j));
-  const size_t target = index(cg.i, cg.j);
-  while (!open.empty()) {
-    const size_t v = open.top().second;
-    open.pop();
-    if (closed[v]) continue;
-    closed[v] = 1;
-    ++lb.expanded;
-    if (v == target) break;
-    const int i = static_cast<int>(v % static_cast<size_t>(n)),
-              j = static_cast<int>(v / static_cast<size_t>(n));
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        if (di == 0 && dj == 0) continue;
-        const int ni = i + di, nj = j + dj;
-        if (ni < 0 || nj < 0 || ni >= n || nj >= n || !usable(i, j, di, dj)) continue;
-        const size_t w = index(ni, nj);
-        const double g = dist[v] + ((di != 0 && dj != 0) ? kSqrt2 : 1.0);
-        if (g < dist[w]) {
-          dist[w] = g;
-          open.emplace(g + octile(cg.i - ni, cg.j - nj), w);
-        }
-      }
-    }
-  }
-  if (!std::isfinite(dist[target])) return lb;
+  CornerSearch corners(grid, cs, cg);
+  CornerSearch::Search search(corners, {});
+  search.push(corners.start());
+  search.run();
+  lb.expanded = search.expanded();
+  if (!std::isfinite(corners.distance())) return lb;
   lb.reachable = true;
-  lb.lattice_length = dist[target] * grid.spec.resolution;
+  lb.lattice_length = corners.distance() * grid.spec.resolution;
   // Rounded towards smaller values: a bound must not grow by rounding.
   const double from_lattice = lb.lattice_length / kOctileRatio * (1 - 1e-12) - cs.offset - cg.offset;
   lb.bound = std::max(lb.euclidean * (1 - 1e-15), from_lattice);

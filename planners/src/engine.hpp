@@ -38,30 +38,20 @@ enum class Entry : uint8_t {
   JumpGoal,  ///< the same into the goal point (then the last rotation, goal_turn)
 };
 
+/// A search node as the drawing reads it (Engine::draw): a window of a code, how it was entered
+/// and, for a jump, the drive. Each search extends it with its own bookkeeping (mvn.cpp's
+/// WindowNode, holonomic.cpp's CodeNode).
 struct Node {
   uint32_t code = 0;
   uint32_t parent = kNoNode;
   Region window;
-  /// Reach(code, window), the image of the window in its code (7.3): its index in the search's
-  /// RegionStore (kNoNode: not computed yet). Kept out of the node, which is written for every
-  /// window generated while far fewer images are needed.
-  uint32_t image = 0xFFFFFFFFu;
-  V2 crossing;
-  double g = 0, f = 0;
-  double in_dir = std::numeric_limits<double>::quiet_NaN();  ///< heading of the crossing leg into it
-  /// mvn's turn estimate: the straight line from `anchor` (where the last turn was) can cross
-  /// every window since with a heading of `cone` (allowed in every code crossed).
-  V2 anchor;
-  Arcs cone;
-  // Jumps: the heading of the drive, the world point it ends at, the last rotation (JumpGoal).
+  V2 crossing;  ///< the window's middle (where cost and heuristic are evaluated)
+  Entry entry = Entry::Start;
+  int theta_returns = 0;  ///< returns (SearchLimits::max_theta_returns) in the run of THETA windows ending here
+  // Jumps (mvn): the heading of the drive, the world point it ends at, the last rotation (JumpGoal).
   double jump_heading = 0.0;
   V2 world;
   double goal_turn = 0.0;
-  Entry entry = Entry::Start;
-  bool closed = false;
-  bool superseded = false;  ///< an image stored later holds this window: never expanded
-  uint32_t next_in_code = 0xFFFFFFFFu;  ///< mvn: the node stored before it in the same code
-  int theta_returns = 0;  ///< returns (SearchLimits::max_theta_returns) in the run of THETA windows ending here
 };
 
 /// The theta_returns of a child of node `n` entering `code` with `entry`; `node(id)` gives the
@@ -80,25 +70,26 @@ int theta_returns(const Node& n, const Nodes& node, uint32_t code, Entry entry) 
 }
 
 /// Nodes in chunks: references stay valid while it grows, and a push allocates once per chunk.
+template <class T>
 class NodeStore {
  public:
   [[nodiscard]] size_t size() const { return size_; }
-  Node& operator[](size_t k) { return chunks_[k >> kShift][k & kMask]; }
-  const Node& operator[](size_t k) const { return chunks_[k >> kShift][k & kMask]; }
-  Node& push_back(Node&& n) {
-    if ((size_ >> kShift) == chunks_.size()) chunks_.push_back(std::make_unique<Node[]>(kChunk));
-    Node& slot = (*this)[size_];
+  T& operator[](size_t k) { return chunks_[k >> kShift][k & kMask]; }
+  const T& operator[](size_t k) const { return chunks_[k >> kShift][k & kMask]; }
+  T& push_back(T&& n) {
+    if ((size_ >> kShift) == chunks_.size()) chunks_.push_back(std::make_unique<T[]>(kChunk));
+    T& slot = (*this)[size_];
     slot = std::move(n);
     ++size_;
     return slot;
   }
-  Node& emplace_back() { return push_back(Node{}); }
+  T& emplace_back() { return push_back(T{}); }
 
  private:
   // 128 nodes a chunk (about 60 KiB): below malloc's mmap threshold, so a search reuses the
   // heap's pages instead of faulting in fresh ones.
   static constexpr size_t kShift = 7, kChunk = size_t{1} << kShift, kMask = kChunk - 1;
-  std::vector<std::unique_ptr<Node[]>> chunks_;
+  std::vector<std::unique_ptr<T[]>> chunks_;
   size_t size_ = 0;
 };
 
@@ -123,7 +114,7 @@ class RegionStore {
 };
 
 /// Per code met by a search: the windows stored in it and the last one stored (the head of its
-/// list through Node::next_in_code). A small open-addressing table over the codes met (a few
+/// list through WindowNode::next_in_code). A small open-addressing table over the codes met (a few
 /// hundred to thousands), instead of two arrays over every code of the model: a query then
 /// writes a few pages of memory, not the arrays' hundreds of kilobytes.
 class CodeSlots {

@@ -21,18 +21,21 @@
 // plan_mvn first tries the turn-point layer (turns.hpp): straight drives between points of
 // codes where every heading is free. It is an acceleration: when it finds nothing the window
 // search below runs (unless `windows` is off), and the window search decides.
-#include <queue>
+#include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "common.hpp"
 #include "mvnplan/mvn/create.hpp"
 #include "mvnplan/mvn/tree.hpp"
+#include "mvnplan/planners/best_first.hpp"
 #include "mvnplan/planners/planners.hpp"
 #include "smooth.hpp"
 #include "turns.hpp"
 
 namespace mvnplan::planners {
 namespace {
+
 
 using namespace detail;
 
@@ -87,291 +90,191 @@ void validate(const MvnOptions& o) {
   }
 }
 
-}  // namespace
 
-PlanResult plan_mvn(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start, const Pose& goal,
-                    const MvnOptions& options) {
-  require_finite(start, goal);
-  validate(options);
-  const ModelCache cache(model, frame);
-  PlanResult result = plan_mvn(cache, start, goal, options);
-  result.stats.stages.insert(result.stats.stages.begin(), {"cache", cache.build_ms()});
-  result.stats.time_ms += cache.build_ms();
-  return result;
-}
+// A window node of the search (7.3: an input window Wi of a code C1) with its bookkeeping.
+struct WindowNode : Node {
+  /// Im(Wi) = Reach(code, window): its index in ImageStore's regions (kNoNode: not computed
+  /// yet). Kept out of the node, which is written for every window generated while far fewer
+  /// images are needed.
+  uint32_t image = kNoNode;
+  double g = 0, f = 0;
+  /// The turn estimate: the straight line from `anchor` (where the last turn was) can cross
+  /// every window since with a heading of `cone` (allowed in every code crossed).
+  V2 anchor;
+  Arcs cone;
+  bool superseded = false;          ///< an image stored later holds this window: never expanded
+  uint32_t next_in_code = kNoNode;  ///< the node stored before it in the same code
+};
 
-PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal, const MvnOptions& options) {
-  require_finite(start, goal);
-  validate(options);
-  const CacheData& data = cache.data();
-  const cspace::Model& model = cache.model();
-  const cspace::GridFrame& frame = cache.frame();
-  PlanResult result;
-  PlanStats& stats = result.stats;
-  stats.planner = planner_name(PlannerKind::Mvn);
-  Stopwatch clock(stats);
-  Engine engine(data, start, goal, options.check);
-  std::vector<uint32_t> start_codes;
-  if (auto early = locate(engine, start, goal, result, start_codes)) {
-    clock.lap("locate");
-    clock.total();
-    return result;  // (filled by locate; the laps above are in it)
-  }
-  clock.lap("locate");
+// The stored windows and their image codes, stored inside the cell codes (7.3). A code's stored
+// windows are also kept in a list (CodeSlots::head, WindowNode::next_in_code); while a code
+// holds at most kListed windows the list is what "i ∈ C ∪ O" consults (the same answer: the
+// tree only narrows the candidates down to the images meeting MVN[i]); beyond that, its images
+// go into the tree and the tree answers.
+class ImageStore {
+ public:
+  ImageStore(const cspace::Model& model, const Engine& engine, PlanStats& stats)
+      : model_(model), engine_(engine), stats_(stats), tree_(model.space) {}
 
-  // The heuristic of both stages: the distance field of the cells free in some sector toward
-  // the goal (octile, 8-connected), out to twice the start's distance; computed when a stage
-  // needs it (the turn-point layer after a few hundred expansions, the window search always).
-  DistanceField field;
-  field.cache = &data;
-  field.goal = engine.goal_point();
-  field.from = engine.start_point();
+  WindowNode& operator[](uint32_t id) { return nodes_[id]; }
+  [[nodiscard]] size_t size() const { return nodes_.size(); }
+  [[nodiscard]] uint32_t count(uint32_t code) const { return slots_.count(code); }
 
-  // The turn-point layer (an acceleration; the window search below decides completeness).
-  if (options.turn_points) {
-    TurnLayerOptions to;
-    to.radius = options.turn_radius;
-    to.rotation_weight = options.rotation_weight;
-    to.turn_cost = options.turn_cost;
-    to.heuristic_weight = options.limits.heuristic_weight;
-    to.stop = options.limits.stop;
-    TurnLayerStats ts;
-    auto stations = plan_turn_points(data, start, goal, to, field, ts);
-    stats.turn_layer_expanded = ts.expanded;
-    stats.turn_layer_edges = ts.edges_checked;
-    const bool layer_timed_out = !stations && options.limits.stop.reached();
-    if (stations) {
-      std::vector<Station> straight = *stations;
-      const size_t changes = options.smooth ? straighten_polyline(data, start, goal, straight) : 0;
-      for (const auto* pts : {&straight, &*stations}) {
-        if (pts == &*stations && changes == 0) break;
-        auto poses = realise_polyline(data, start, goal, *pts);
-        if (poses && check_path_on_model(model, frame, *poses, options.check)) {
-          result.poses = std::move(*poses);
-          stats.smoothed = pts == &straight ? changes : 0;
-          break;
-        }
-      }
-      if (!result.poses.empty()) {
-        result.status = PlanStatus::Solved;
-        stats.method = "turn-points";
-        measure_path(result.poses, stats);
-        clock.lap("turn-points");
-        clock.total();
-        return result;
-      }
-    }
-    clock.lap("turn-points");
-    if (!options.windows) {
-      // "turn-points": the layer alone proves nothing when it finds no path.
-      result.status = layer_timed_out ? PlanStatus::Timeout : PlanStatus::Incomplete;
-      stats.limit = layer_timed_out ? "time" : "turn_points";
-      result.message = layer_timed_out ? "timeout: the time limit ended the turn-point layer"
-                                       : "incomplete: the turn-point layer found no path (it drives only between points "
-                                         "where every heading is free, so it proves nothing)";
-      clock.total();
-      return result;
-    }
-  }
-  if (options.component_split) {
-    if (auto split = split_components(engine, result)) {
-      clock.lap("components");
-      clock.total();
-      return result;  // (filled by split_components)
-    }
-    clock.lap("components");
-  }
-
-  const V2 pg = engine.goal_point();
-  // h*(i): the length of the shortest 8-connected chain of cells free in some sector from the
-  // crossing point's cell to the goal's (the distance field above).
-  field.ensure();
-  clock.lap("field");
-  auto h_of = [&](uint32_t code, V2 p) { return field.at(p, engine.info(code).rect); };
-  const double lambda = options.rotation_weight;
-  const double tau = options.turn_cost;
-  const double hw = options.limits.heuristic_weight;
-  NodeStore nodes;  // (references stay valid while it grows)
-  // The image codes, stored inside the cell codes (7.3). A code's stored windows are also kept
-  // in a list (slots.head(code), Node::next_in_code); while a code holds at most kListed windows the
-  // list is what "i ∈ C ∪ O" consults (the same answer: the tree only narrows the candidates
-  // down to the images meeting MVN[i]); beyond that, its images go into the tree and the tree
-  // answers.
-  constexpr uint32_t kListed = 8;
-  mvn::MvnTree images(model.space);
-  CodeSlots slots;  // per code met: windows stored, the list's head
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  std::vector<mvn::Code> codes, image_codes;
-  std::vector<uint32_t> seen, near;
-  const ModelIndex& idx = data.index();
-
-  auto crossing_of = [](const Region& w) { return w.size() == 2 ? 0.5 * (w[0] + w[1]) : centroid(w); };
   // Im(Wi) of a stored node, computed on first use (7.3): when the node is expanded, when a
   // window of its code is offered or stored, or when its code's images go into the tree. Most
   // codes the search meets get one window that is never expanded, so most images never are.
-  RegionStore images_of;  // Node::image
-  auto image_of = [&](uint32_t id) -> const Region& {
-    Node& n = nodes[id];
-    if (n.image == kNoNode) n.image = images_of.push_back(engine.reach_of(n.code, n.window));
-    return images_of.get(n.image);
-  };
-  auto insert_image = [&](uint32_t id) {
-    const Node& n = nodes[id];
-    region_codes(model.space, model.codes[n.code], engine.info(n.code), image_of(id), image_codes);
-    for (const mvn::Code& c : image_codes) images.insert(c, id);
-    stats.image_codes += image_codes.size();
-  };
-  // The stored nodes of `code` whose images may hold `region` (ids, sorted, unique).
-  auto stored_meeting = [&](uint32_t code, const Region& region) {
-    seen.clear();
-    if (slots.count(code) <= kListed) {
-      for (uint32_t v = slots.head(code); v != kNoNode; v = nodes[v].next_in_code) seen.push_back(v);
+  const Region& image_of(uint32_t id) {
+    WindowNode& n = nodes_[id];
+    if (n.image == kNoNode) n.image = images_.push_back(engine_.reach_of(n.code, n.window));
+    return images_.get(n.image);
+  }
+
+  // The stored nodes of `code` whose images may hold `region` (ids, sorted, unique; valid until
+  // the next call).
+  const std::vector<uint32_t>& meeting(uint32_t code, const Region& region) {
+    seen_.clear();
+    if (slots_.count(code) <= kListed) {
+      for (uint32_t v = slots_.head(code); v != kNoNode; v = nodes_[v].next_in_code) seen_.push_back(v);
     } else {
-      region_codes(model.space, model.codes[code], engine.info(code), region, codes);
-      for (const mvn::Code& c : codes) {
-        images.for_each_intersecting(c, [&](const mvn::Code&, mvn::MvnTree::Value v) { seen.push_back(v); });
+      region_codes(model_.space, model_.codes[code], engine_.info(code), region, codes_);
+      for (const mvn::Code& c : codes_) {
+        tree_.for_each_intersecting(c, [&](const mvn::Code&, mvn::MvnTree::Value v) { seen_.push_back(v); });
       }
     }
-    std::sort(seen.begin(), seen.end());
-    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
-  };
-  auto store = [&](Node&& n) {  // (by reference: a Node is large)
-    const auto id = static_cast<uint32_t>(nodes.size());
+    std::sort(seen_.begin(), seen_.end());
+    seen_.erase(std::unique(seen_.begin(), seen_.end()), seen_.end());
+    return seen_;
+  }
+
+  // Adds a node (by reference: a WindowNode is large); `closed(id)` tells the closed nodes.
+  // Returns its id.
+  template <class Closed>
+  uint32_t store(WindowNode&& n, const Closed& closed) {
+    const auto id = static_cast<uint32_t>(nodes_.size());
     // Open nodes of the same code whose windows lie in the new image are redundant now (the
     // image is needed here only when the code holds such a node).
     bool open_in_code = false;
-    for (uint32_t v = slots.head(n.code); v != kNoNode && !open_in_code; v = nodes[v].next_in_code) {
-      open_in_code = !nodes[v].closed && !nodes[v].superseded;
+    for (uint32_t v = slots_.head(n.code); v != kNoNode && !open_in_code; v = nodes_[v].next_in_code) {
+      open_in_code = !closed(v) && !nodes_[v].superseded;
     }
     if (open_in_code) {
-      n.image = images_of.push_back(engine.reach_of(n.code, n.window));
-      const Region& image = images_of.get(n.image);
-      stored_meeting(n.code, image);
-      for (uint32_t other : seen) {
-        Node& o = nodes[other];
-        if (o.code == n.code && !o.closed && !o.superseded && contains(image, o.window, 1e-9))
-          o.superseded = true;
+      n.image = images_.push_back(engine_.reach_of(n.code, n.window));
+      const Region& image = images_.get(n.image);
+      for (uint32_t other : meeting(n.code, image)) {
+        WindowNode& o = nodes_[other];
+        if (o.code == n.code && !closed(other) && !o.superseded && contains(image, o.window, 1e-9)) o.superseded = true;
       }
     }
     const uint32_t code = n.code;
-    CodeSlots::Slot& slot = slots.at(code);
+    CodeSlots::Slot& slot = slots_.at(code);
     n.next_in_code = slot.head;
     slot.head = id;
     const uint32_t stored = ++slot.count;
-    open.push({n.f, id});
-    nodes.push_back(std::move(n));
-    ++stats.generated;
-    if (stored == 1) ++stats.codes_visited;
+    nodes_.push_back(std::move(n));
+    ++stats_.generated;
+    if (stored == 1) ++stats_.codes_visited;
     if (stored == kListed + 1) {
-      for (uint32_t v = slots.head(code); v != kNoNode; v = nodes[v].next_in_code) insert_image(v);
+      for (uint32_t v = slots_.head(code); v != kNoNode; v = nodes_[v].next_in_code) insert_image(v);
     } else if (stored > kListed + 1) {
       insert_image(id);
     }
     return id;
-  };
-
-  // PLANNING(S, G), S = the image codes holding the source configuration.
-  // "O = {S}; /* Initialize an Open list O with the code S */  Compute f*(S);"
-  for (uint32_t c : start_codes) {
-    Node s;
-    s.code = c;
-    s.window = engine.start_window(c);
-    s.crossing = engine.start_point();
-    s.g = 0;
-    s.f = hw * h_of(c, s.crossing);
-    s.in_dir = cspace::GridFrame::wrap(start.theta);
-    s.anchor = s.crossing;
-    s.cone = intersect_arcs({engine.info(c).arc}, {Arc{s.in_dir, 0.0}});
-    s.entry = Entry::Start;
-    store(std::move(s));
   }
-  // "C = {∅}; /* Initialize a Closed list C including no element */" (Node::closed)
-  std::optional<uint32_t> success;
-  bool timed_out = false;
-  std::vector<Candidate> children;
-  // "WHILE O ≠ ∅ DO"
-  while (!open.empty()) {
-    // "Choose a MVN n from O such the F*(n) is minimum;"
-    const auto [f, n_id] = open.top();
-    open.pop();
-    if (nodes[n_id].closed || nodes[n_id].superseded || f != nodes[n_id].f) continue;  // stale entry
-    ++stats.expanded;
-    // "IF G ∩ n THEN Return(Success)": the goal configuration lies in n' and its image holds it.
-    if (engine.meets_goal(nodes[n_id].code, image_of(n_id))) {
-      success = n_id;
-      break;
+
+ private:
+  static constexpr uint32_t kListed = 8;
+
+  void insert_image(uint32_t id) {
+    const WindowNode& n = nodes_[id];
+    region_codes(model_.space, model_.codes[n.code], engine_.info(n.code), image_of(id), image_codes_);
+    for (const mvn::Code& c : image_codes_) tree_.insert(c, id);
+    stats_.image_codes += image_codes_.size();
+  }
+
+  const cspace::Model& model_;
+  const Engine& engine_;
+  PlanStats& stats_;
+  NodeStore<WindowNode> nodes_;  // (references stay valid while it grows)
+  RegionStore images_;           // WindowNode::image
+  mvn::MvnTree tree_;            // the image codes (value: node id)
+  CodeSlots slots_;              // per code met: windows stored, the list's head
+  std::vector<mvn::Code> codes_, image_codes_;
+  std::vector<uint32_t> seen_;
+};
+
+// PLANNING(S, G) of 7.3 as a best-first search over window nodes: f = g + w h*, the open list
+// of (f, node), the closed list in the search.
+class WindowSearch {
+ public:
+  using Item = std::pair<double, uint32_t>;  // (f, node)
+  using Open = search::BinaryHeap<Item>;
+  using Search = search::BestFirst<WindowSearch>;
+
+  WindowSearch(const CacheData& data, const Engine& engine, const Pose& goal, const MvnOptions& options,
+               const DistanceField& field, ImageStore& nodes, PlanStats& stats)
+      : data_(data), engine_(engine), goal_(goal), options_(options), field_(field), nodes_(nodes), stats_(stats) {}
+
+  // "O = {S}; /* Initialize an Open list O with the code S */  Compute f*(S);"
+  void seed(const std::vector<uint32_t>& start_codes, double start_theta, Search& search) {
+    for (uint32_t c : start_codes) {
+      WindowNode s;
+      s.code = c;
+      s.window = engine_.start_window(c);
+      s.crossing = engine_.start_point();
+      s.g = 0;
+      s.f = options_.limits.heuristic_weight * h(c, s.crossing);
+      s.anchor = s.crossing;
+      s.cone = intersect_arcs({engine_.info(c).arc}, {Arc{cspace::GridFrame::wrap(start_theta), 0.0}});
+      s.entry = Entry::Start;
+      store(std::move(s), search);
     }
-    if (stats.expanded >= options.limits.max_expansions) {
-      stats.expansions_cut = true;
-      break;
-    }
-    if ((stats.expanded & 63) == 1 && options.limits.stop.reached()) {
-      timed_out = true;
-      break;
-    }
-    // "ELSE { Put n in C;"
-    nodes[n_id].closed = true;
-    // "FOR Each neighbour n' of n DO": n' is the code the window n enters (nodes[n_id].code).
-    // "FOR Each neighbour m of n' DO { Compute the Image window Im(n'); Compute the codes
-    //  MVN[Im(n')];" -- Engine::children: Im(n') met with the output window toward each m.
-    const uint32_t via = nodes[n_id].code;
-    engine.children(via, image_of(n_id), children);
-    // "FOR each Code i of MVN[Im(n')] DO { f(i) = g*(n) + cost(n, i) + h*(i);
-    //  IF i ∉ (C ∪ O) THEN { Add i to O with f*(i) = f; Attach a pointer from i to n; }
-    //  ELSE IF f(i) < f*(i) DO { f*(i) = f(i); Modify the pointer toward n;
-    //  IF i ∈ C THEN put it in O; Erase i from C; }"
-    // i is in C ∪ O when a stored image of the same code holds its window (the image tree
-    // finds the stored image codes meeting MVN[i]): every point of i is reachable through
-    // that node already. A stored window equal to i takes the better f.
-    // `theta_limited`: the theta-return limit drops i unless a stored image holds it (counted
-    // only then: a dominated window loses nothing).
-    auto offer = [&](Node&& i, bool theta_limited) {
-      if (slots.count(i.code) > 0) {
-        stored_meeting(i.code, i.window);
-        for (uint32_t other : seen) {
-          Node& o = nodes[other];
-          if (o.code != i.code || !contains(image_of(other), i.window, 1e-9)) continue;
-          if (!o.superseded && i.entry == o.entry && contains(i.window, o.window, 1e-9) &&
-              contains(o.window, i.window, 1e-9) && i.f < o.f - 1e-9 && i.g < o.g - 1e-9) {
-            o.g = i.g;
-            o.f = i.f;
-            o.parent = n_id;
-            o.anchor = i.anchor;
-            o.cone = std::move(i.cone);
-            o.jump_heading = i.jump_heading;
-            o.goal_turn = i.goal_turn;
-            if (o.closed) ++stats.reopened;
-            o.closed = false;
-            open.push({o.f, other});
-          } else {
-            ++stats.pruned;
-          }
-          return;
-        }
-      }
-      if (theta_limited) {
-        ++stats.theta_cut;
-        return;
-      }
-      if (slots.count(i.code) >= options.limits.max_windows_per_code) {
-        ++stats.capped;
-        return;
-      }
-      store(std::move(i));
-    };
-    const Arcs via_arc{engine.info(via).arc};
-    for (Candidate& cand : children) {
-      const Node& n = nodes[n_id];
+  }
+
+  [[nodiscard]] static uint32_t id(const Item& item) { return item.second; }
+  // "Choose a MVN n from O such the F*(n) is minimum;" (an entry whose node improved since, or
+  // whose window a later image holds, is stale).
+  search::Visit visit(const Item& item, Search&) {
+    const WindowNode& n = nodes_[item.second];
+    return n.superseded || item.first != n.f ? search::Visit::Stale : search::Visit::Accepted;
+  }
+  // "IF G ∩ n THEN Return(Success)": the goal configuration lies in n' and its image holds it.
+  bool is_goal(const Item& item) { return engine_.meets_goal(nodes_[item.second].code, nodes_.image_of(item.second)); }
+  // "ELSE { Put n in C;" (the search closed it) "FOR Each neighbour n' of n DO": n' is the code
+  // the window n enters.
+  void expand(const Item& item, Search& search) {
+    expand_windows(item.second, search);
+    if (options_.jumps && engine_.info(nodes_[item.second].code).full(data_.sectors())) expand_jumps(item.second, search);
+  }
+
+ private:
+  // h*(i): the length of the shortest 8-connected chain of cells free in some sector from the
+  // crossing point's cell to the goal's (the distance field).
+  [[nodiscard]] double h(uint32_t code, V2 p) const { return field_.at(p, engine_.info(code).rect); }
+
+  void store(WindowNode&& n, Search& search) {
+    const double f = n.f;
+    const uint32_t id = nodes_.store(std::move(n), [&](uint32_t v) { return search.closed(v); });
+    search.push({f, id});
+  }
+
+  // "FOR Each neighbour m of n' DO { Compute the Image window Im(n'); Compute the codes
+  //  MVN[Im(n')];" -- Engine::children: Im(n') met with the output window toward each m.
+  void expand_windows(uint32_t n_id, Search& search) {
+    const double lambda = options_.rotation_weight, tau = options_.turn_cost;
+    const uint32_t via = nodes_[n_id].code;
+    engine_.children(via, nodes_.image_of(n_id), children_);
+    const Arcs via_arc{engine_.info(via).arc};
+    for (Candidate& cand : children_) {
+      const WindowNode& n = nodes_[n_id];
       const int returns =
-          theta_returns(n, [&](uint32_t id) -> const Node* { return &nodes[id]; }, cand.code, cand.entry);
-      const CodeInfo& to = engine.info(cand.code);
+          theta_returns(n, [&](uint32_t id) -> const Node* { return &nodes_[id]; }, cand.code, cand.entry);
+      const CodeInfo& to = engine_.info(cand.code);
       // cost(n, i), evaluated at the crossing points (window middles): their distance, plus
       // turn_cost + rotation_weight x the angle wherever the straight line from the last turn
       // can no longer cross the windows with a heading every code crossed allows (the turn
       // the straight drawing will make there; a THETA window is a turn unless the line's
       // headings reach the new sectors).
-      const V2 cp = crossing_of(cand.window);
+      const V2 cp = cand.window.size() == 2 ? 0.5 * (cand.window[0] + cand.window[1]) : centroid(cand.window);
       V2 anchor = n.anchor;
       Arcs cone;
       double turn = 0.0;
@@ -392,86 +295,260 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
           turn = tau + lambda * arc_gap(n.cone, cone);
         }
       }
-      Node i;
+      WindowNode i;
       i.code = cand.code;
       i.parent = n_id;
       i.window = std::move(cand.window);
       i.crossing = cp;
       i.g = n.g + norm(cp - n.crossing) + turn;
-      i.f = i.g + hw * h_of(i.code, cp);
+      i.f = i.g + options_.limits.heuristic_weight * h(i.code, cp);
       i.anchor = anchor;
       i.cone = std::move(cone);
       i.entry = cand.entry;
       i.theta_returns = returns;
-      offer(std::move(i), returns > static_cast<int>(options.limits.max_theta_returns));
+      offer(std::move(i), returns > static_cast<int>(options_.limits.max_theta_returns), search);
     }
-    // Jumps (an acceleration; docs/planners.md): in a full-rotation code the robot can reach the
-    // centre and turn there to any heading, so a strict straight drive from the centre to a
-    // turn point (the centre of another full-rotation code) or into the goal is a move too.
-    if (options.jumps && engine.info(via).full(data.sectors())) {
-      const Arcs n_cone = nodes[n_id].cone;  // (nodes grows below)
-      const V2 n_crossing = nodes[n_id].crossing;
-      const double n_g = nodes[n_id].g;
-      const Rect& r = engine.info(via).rect;
-      const double cx = idx.x_of(0.5 * (r.x0 + r.x1)), cy = idx.y_of(0.5 * (r.y0 + r.y1));
-      const V2 c = cell_point(idx, cx, cy);
-      const double g0 = n_g + norm(c - n_crossing);
-      auto jump_cost = [&](double phi) {
-        const Arcs line{Arc{phi, 0.0}};
-        return intersect_arcs(n_cone, line).empty() ? tau + lambda * arc_gap(n_cone, line) : 0.0;
-      };
-      auto jump_node = [&](uint32_t code, V2 p, double wx, double wy, double phi, Entry entry) {
-        Node i;
-        i.code = code;
-        i.parent = n_id;
-        i.window = {p};
-        i.crossing = p;
-        i.g = g0 + norm(p - c) + jump_cost(phi);
-        i.f = i.g + hw * h_of(code, p);
-        i.anchor = c;
-        i.cone = {Arc{phi, 0.0}};
-        i.entry = entry;
-        i.jump_heading = phi;
-        i.world = {wx, wy};
-        return i;
-      };
-      const double phi_goal = std::atan2(goal.y - cy, goal.x - cx);
-      if (data.strict_drive(c, pg, phi_goal)) {
-        if (const auto t = strict_turn(data, pg, phi_goal, goal.theta)) {
-          for (uint32_t gc : engine.goal_codes()) {
-            Node i = jump_node(gc, pg, goal.x, goal.y, phi_goal, Entry::JumpGoal);
-            i.goal_turn = *t;
-            i.g += std::abs(*t) > 0 ? tau + lambda * std::abs(*t) : 0.0;
-            i.f = i.g;
-            offer(std::move(i), false);
-            break;
-          }
+  }
+
+  // Jumps (an acceleration; docs/planners.md): in a full-rotation code the robot can reach the
+  // centre and turn there to any heading, so a strict straight drive from the centre to a turn
+  // point (the centre of another full-rotation code) or into the goal is a move too.
+  void expand_jumps(uint32_t n_id, Search& search) {
+    const double lambda = options_.rotation_weight, tau = options_.turn_cost, hw = options_.limits.heuristic_weight;
+    const ModelIndex& idx = data_.index();
+    const V2 pg = engine_.goal_point();
+    const uint32_t via = nodes_[n_id].code;
+    const Arcs n_cone = nodes_[n_id].cone;  // (nodes grow below)
+    const V2 n_crossing = nodes_[n_id].crossing;
+    const double n_g = nodes_[n_id].g;
+    const Rect& r = engine_.info(via).rect;
+    const double cx = idx.x_of(0.5 * (r.x0 + r.x1)), cy = idx.y_of(0.5 * (r.y0 + r.y1));
+    const V2 c = cell_point(idx, cx, cy);
+    const double g0 = n_g + norm(c - n_crossing);
+    auto jump_cost = [&](double phi) {
+      const Arcs line{Arc{phi, 0.0}};
+      return intersect_arcs(n_cone, line).empty() ? tau + lambda * arc_gap(n_cone, line) : 0.0;
+    };
+    auto jump_node = [&](uint32_t code, V2 p, double wx, double wy, double phi, Entry entry) {
+      WindowNode i;
+      i.code = code;
+      i.parent = n_id;
+      i.window = {p};
+      i.crossing = p;
+      i.g = g0 + norm(p - c) + jump_cost(phi);
+      i.f = i.g + hw * h(code, p);
+      i.anchor = c;
+      i.cone = {Arc{phi, 0.0}};
+      i.entry = entry;
+      i.jump_heading = phi;
+      i.world = {wx, wy};
+      return i;
+    };
+    const double phi_goal = std::atan2(goal_.y - cy, goal_.x - cx);
+    if (data_.strict_drive(c, pg, phi_goal)) {
+      if (const auto t = strict_turn(data_, pg, phi_goal, goal_.theta)) {
+        for (uint32_t gc : engine_.goal_codes()) {
+          WindowNode i = jump_node(gc, pg, goal_.x, goal_.y, phi_goal, Entry::JumpGoal);
+          i.goal_turn = *t;
+          i.g += std::abs(*t) > 0 ? tau + lambda * std::abs(*t) : 0.0;
+          i.f = i.g;
+          offer(std::move(i), false, search);
+          break;
         }
       }
-      data.turn_points_near(c, options.turn_radius, near);
-      for (uint32_t t : near) {
-        const TurnPoint& tp = data.turn_points()[t];
-        if (tp.code == via) continue;
-        const double phi = std::atan2(tp.y - cy, tp.x - cx);
-        if (!data.strict_drive(c, tp.p, phi)) continue;
-        offer(jump_node(tp.code, tp.p, tp.x, tp.y, phi, Entry::Jump), false);
-      }
+    }
+    data_.turn_points_near(c, options_.turn_radius, near_);
+    for (uint32_t t : near_) {
+      const TurnPoint& tp = data_.turn_points()[t];
+      if (tp.code == via) continue;
+      const double phi = std::atan2(tp.y - cy, tp.x - cx);
+      if (!data_.strict_drive(c, tp.p, phi)) continue;
+      offer(jump_node(tp.code, tp.p, tp.x, tp.y, phi, Entry::Jump), false, search);
     }
   }
-  clock.lap("search");
-  // "Return(NO SOLUTION);"
-  if (!success) {
-    report_not_found(result, "the window search", timed_out, options.limits);
-    clock.total();
-    return result;
+
+  // "FOR each Code i of MVN[Im(n')] DO { f(i) = g*(n) + cost(n, i) + h*(i);
+  //  IF i ∉ (C ∪ O) THEN { Add i to O with f*(i) = f; Attach a pointer from i to n; }
+  //  ELSE IF f(i) < f*(i) DO { f*(i) = f(i); Modify the pointer toward n;
+  //  IF i ∈ C THEN put it in O; Erase i from C; }"
+  // i is in C ∪ O when a stored image of the same code holds its window (the image tree finds
+  // the stored image codes meeting MVN[i]): every point of i is reachable through that node
+  // already. A stored window equal to i takes the better f. `theta_limited`: the theta-return
+  // limit drops i unless a stored image holds it (counted only then: a dominated window loses
+  // nothing).
+  void offer(WindowNode&& i, bool theta_limited, Search& search) {
+    if (nodes_.count(i.code) > 0) {
+      for (uint32_t other : nodes_.meeting(i.code, i.window)) {
+        WindowNode& o = nodes_[other];
+        if (o.code != i.code || !contains(nodes_.image_of(other), i.window, 1e-9)) continue;
+        if (!o.superseded && i.entry == o.entry && contains(i.window, o.window, 1e-9) &&
+            contains(o.window, i.window, 1e-9) && i.f < o.f - 1e-9 && i.g < o.g - 1e-9) {
+          o.g = i.g;
+          o.f = i.f;
+          o.parent = i.parent;
+          o.anchor = i.anchor;
+          o.cone = std::move(i.cone);
+          o.jump_heading = i.jump_heading;
+          o.goal_turn = i.goal_turn;
+          if (search.reopen(other)) ++stats_.reopened;
+          search.push({o.f, other});
+        } else {
+          ++stats_.pruned;
+        }
+        return;
+      }
+    }
+    if (theta_limited) {
+      ++stats_.theta_cut;
+      return;
+    }
+    if (nodes_.count(i.code) >= options_.limits.max_windows_per_code) {
+      ++stats_.capped;
+      return;
+    }
+    store(std::move(i), search);
   }
+
+  const CacheData& data_;
+  const Engine& engine_;
+  const Pose& goal_;
+  const MvnOptions& options_;
+  const DistanceField& field_;
+  ImageStore& nodes_;
+  PlanStats& stats_;
+  std::vector<Candidate> children_;
+  std::vector<uint32_t> near_;
+};
+
+// The turn-point layer (turns.hpp; an acceleration, the window search decides completeness).
+// True when it finished the query: a path, or ("turn-points") no window search after it.
+bool try_turn_points(const ModelCache& cache, const Pose& start, const Pose& goal,
+                     const MvnOptions& options, DistanceField& field, PlanResult& result, Stopwatch& clock) {
+  const CacheData& data = cache.data();
+  PlanStats& stats = result.stats;
+  TurnLayerOptions to;
+  to.radius = options.turn_radius;
+  to.rotation_weight = options.rotation_weight;
+  to.turn_cost = options.turn_cost;
+  to.heuristic_weight = options.limits.heuristic_weight;
+  to.stop = options.limits.stop;
+  TurnLayerStats ts;
+  auto stations = plan_turn_points(data, start, goal, to, field, ts);
+  stats.turn_layer_expanded = ts.expanded;
+  stats.turn_layer_edges = ts.edges_checked;
+  const bool layer_timed_out = !stations && options.limits.stop.reached();
+  if (stations) {
+    std::vector<Station> straight = *stations;
+    const size_t changes = options.smooth ? straighten_polyline(data, start, goal, straight) : 0;
+    for (const auto* pts : {&straight, &*stations}) {
+      if (pts == &*stations && changes == 0) break;
+      auto poses = realise_polyline(data, start, goal, *pts);
+      if (poses && check_path_on_model(cache.model(), cache.frame(), *poses, options.check)) {
+        result.poses = std::move(*poses);
+        stats.smoothed = pts == &straight ? changes : 0;
+        break;
+      }
+    }
+    if (!result.poses.empty()) {
+      result.status = PlanStatus::Solved;
+      stats.method = "turn-points";
+      measure_path(result.poses, stats);
+      clock.lap("turn-points");
+      return true;
+    }
+  }
+  clock.lap("turn-points");
+  if (options.windows) return false;
+  // "turn-points": the layer alone proves nothing when it finds no path.
+  result.status = layer_timed_out ? PlanStatus::Timeout : PlanStatus::Incomplete;
+  stats.limit = layer_timed_out ? "time" : "turn_points";
+  result.message = layer_timed_out ? "timeout: the time limit ended the turn-point layer"
+                                   : "incomplete: the turn-point layer found no path (it drives only between points "
+                                     "where every heading is free, so it proves nothing)";
+  return true;
+}
+
+// The window search's path: the node chain from the goal node back to a start node, drawn with
+// one straight line through as many windows as one heading crosses (7.3) and checked.
+void draw_path(Engine& engine, ImageStore& nodes, uint32_t goal_node, const ModelCache& cache,
+               const MvnOptions& options, PlanResult& result, Stopwatch& clock) {
   std::vector<const Node*> chain;
-  for (uint32_t v = *success; v != kNoNode && chain.size() <= nodes.size(); v = nodes[v].parent) {
+  for (uint32_t v = goal_node; v != kNoNode && chain.size() <= nodes.size(); v = nodes[v].parent) {
     chain.push_back(&nodes[v]);
   }
   std::reverse(chain.begin(), chain.end());
-  finish(engine, chain, Drawing::Straight, model, frame, options.check, options.smooth, result, clock);
-  if (result.solved()) stats.method = "windows";
+  finish(engine, chain, Drawing::Straight, cache.model(), cache.frame(), options.check, options.smooth, result, clock);
+  if (result.solved()) result.stats.method = "windows";
+}
+
+}  // namespace
+
+PlanResult plan_mvn(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& start, const Pose& goal,
+                    const MvnOptions& options) {
+  require_finite(start, goal);
+  validate(options);
+  const ModelCache cache(model, frame);
+  PlanResult result = plan_mvn(cache, start, goal, options);
+  result.stats.stages.insert(result.stats.stages.begin(), {"cache", cache.build_ms()});
+  result.stats.time_ms += cache.build_ms();
+  return result;
+}
+
+PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal, const MvnOptions& options) {
+  require_finite(start, goal);
+  validate(options);
+  const CacheData& data = cache.data();
+  PlanResult result;
+  PlanStats& stats = result.stats;
+  stats.planner = planner_name(PlannerKind::Mvn);
+  Stopwatch clock(stats);
+  Engine engine(data, start, goal, options.check);
+  std::vector<uint32_t> start_codes;
+  if (auto early = locate(engine, start, goal, result, start_codes)) {
+    clock.lap("locate");
+    clock.total();
+    return result;  // (filled by locate; the laps above are in it)
+  }
+  clock.lap("locate");
+
+  // The heuristic of both stages: the distance field of the cells free in some sector toward
+  // the goal (octile, 8-connected), out to twice the start's distance; computed when a stage
+  // needs it (the turn-point layer after a few hundred expansions, the window search always).
+  DistanceField field;
+  field.cache = &data;
+  field.goal = engine.goal_point();
+  field.from = engine.start_point();
+  if (options.turn_points && try_turn_points(cache, start, goal, options, field, result, clock)) {
+    clock.total();
+    return result;
+  }
+  if (options.component_split) {
+    if (auto split = split_components(engine, result)) {
+      clock.lap("components");
+      clock.total();
+      return result;  // (filled by split_components)
+    }
+    clock.lap("components");
+  }
+  field.ensure();
+  clock.lap("field");
+
+  // PLANNING(S, G), S = the image codes holding the source configuration; "C = {∅};" (the
+  // search's closed set). "WHILE O ≠ ∅ DO" ... "Return(NO SOLUTION);"
+  ImageStore nodes(cache.model(), engine, stats);
+  WindowSearch policy(data, engine, goal, options, field, nodes, stats);
+  WindowSearch::Search search(policy, {options.limits.max_expansions, options.limits.stop});
+  policy.seed(start_codes, start.theta, search);
+  const auto outcome = search.run();
+  stats.expanded = search.expanded();
+  stats.expansions_cut = outcome.stop == search::Stop::MaxExpansions;
+  clock.lap("search");
+  if (!outcome.goal) {
+    report_not_found(result, "the window search", outcome.stop == search::Stop::Time, options.limits);
+    clock.total();
+    return result;
+  }
+  draw_path(engine, nodes, outcome.goal->second, cache, options, result, clock);
   clock.total();
   return result;
 }

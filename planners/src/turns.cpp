@@ -5,8 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <queue>
+#include <utility>
 
+#include "mvnplan/planners/best_first.hpp"
 #include "smooth.hpp"
 
 namespace mvnplan::planners::detail {
@@ -79,6 +80,147 @@ std::vector<double> ray_headings(const CacheData& cache, V2 p, double theta, boo
   return out;
 }
 
+// The lazy weighted A* over turn points: an open-list item is an edge (from -> v) with the g it
+// gives v, checked only when popped (the rotation at the tail, the drive, and at the goal the
+// last rotation); a node is closed by the first of its edges that passes.
+class TurnSearch {
+ public:
+  struct Item {
+    double f, g;
+    uint32_t v, from;
+    double phi;
+    bool operator>(const Item& b) const { return f > b.f; }
+  };
+  using Open = search::BinaryHeap<Item>;
+  using Search = search::BestFirst<TurnSearch>;
+
+  TurnSearch(const CacheData& cache, const Pose& goal, const TurnLayerOptions& o, DistanceField& field,
+             TurnLayerStats& stats, std::vector<Point> pts)
+      : cache_(cache),
+        o_(o),
+        field_(field),
+        stats_(stats),
+        pts_(std::move(pts)),
+        base_(static_cast<uint32_t>(pts_.size())),
+        tg_(goal.theta),
+        r2_(o.radius * o.radius),
+        grid_{0, 0, static_cast<double>(cache.side()), static_cast<double>(cache.side())} {
+    const size_t total = base_ + cache.turn_points().size();
+    heading_.assign(total, 0.0);
+    parent_.assign(total, kNone);
+    gval_.assign(total, 0.0);
+    best_.assign(total, std::numeric_limits<double>::infinity());
+  }
+
+  // The start (point 0) closed with its heading, its edges pushed.
+  void seed(double start_theta, Search& search) {
+    heading_[0] = wrap(start_theta);
+    search.close(0);
+    push_edges(0, search);
+  }
+  [[nodiscard]] uint32_t parent(uint32_t v) const { return parent_[v]; }
+  [[nodiscard]] Point point(uint32_t v) const {
+    if (v < base_) return pts_[v];
+    const TurnPoint& t = cache_.turn_points()[v - base_];
+    return {t.x, t.y, t.p, Kind::Turn, 0.0};
+  }
+
+  [[nodiscard]] static uint32_t id(const Item& item) { return item.v; }
+  // A long search: the distance field guides better than the straight line; re-rank.
+  void before_pop(Search& search) {
+    if (field_.ready || search.expanded() < o_.field_after) return;
+    field_.ensure();
+    search.open().rekey([&](Item& x) {
+      if (point(x.v).kind != Kind::Goal) x.f = x.g + h(point(x.v).p);
+    });
+  }
+  // Lazy edge check: the rotation at the tail, the drive, and at the goal the last rotation.
+  search::Visit visit(const Item& it, Search&) {
+    const Point pu = point(it.from), pv = point(it.v);
+    double phi = it.phi;
+    if (std::abs(wrap(phi - heading_[it.from])) <= 1e-12) phi = heading_[it.from];
+    const auto t = strict_turn(cache_, pu.p, heading_[it.from], phi);
+    bool ok = t.has_value() && cache_.strict_drive(pu.p, pv.p, phi);
+    if (ok && pv.kind == Kind::Goal) ok = strict_turn(cache_, pv.p, phi, tg_).has_value();
+    if (!ok) {
+      ++stats_.edges_failed;
+      if (it.g == best_[it.v]) best_[it.v] = std::numeric_limits<double>::infinity();
+      return search::Visit::Rejected;
+    }
+    parent_[it.v] = it.from;
+    heading_[it.v] = phi;
+    gval_[it.v] = it.g;
+    return search::Visit::Accepted;
+  }
+  bool is_goal(const Item& it) const { return point(it.v).kind == Kind::Goal; }
+  void expand(const Item& it, Search& search) { push_edges(it.v, search); }
+
+ private:
+  [[nodiscard]] double h(V2 p) const { return o_.heuristic_weight * field_.at(p, grid_); }
+  [[nodiscard]] double rot_cost(double a) const {
+    const double d = abs_turn(a);
+    return d <= 1e-12 ? 0.0 : o_.rotation_weight * d + o_.turn_cost;
+  }
+
+  // The edge a -> v (a closed) when it improves v (lazy A*: only improvements, reset when the
+  // best one fails).
+  void push_from(uint32_t a, const Point& pa, uint32_t v, const Point& pv, Search& search) {
+    if (search.closed(v) || v == a) return;
+    const double dx = pv.x - pa.x, dy = pv.y - pa.y;
+    if (dx * dx + dy * dy <= kSame * kSame) return;
+    const double length = norm(pv.p - pa.p);
+    if (gval_[a] + length >= best_[v]) return;  // (the rest of the cost is >= 0)
+    double phi = std::atan2(dy, dx);
+    if (pv.kind == Kind::StartRay) {
+      if (pa.kind != Kind::Start) return;
+      phi = pv.psi;
+    } else if (pv.kind == Kind::Goal && pa.kind == Kind::GoalRay) {
+      phi = pa.psi;
+    }
+    double c = length + rot_cost(phi - heading_[a]);
+    if (pv.kind == Kind::Goal) c += rot_cost(tg_ - phi);
+    const double g = gval_[a] + c;
+    if (g >= best_[v]) return;
+    best_[v] = g;
+    search.push({g + (pv.kind == Kind::Goal ? 0.0 : h(pv.p)), g, v, a, phi});
+    ++stats_.generated;
+  }
+
+  // The edges from u (closed) to its candidates; with `via` (u's parent, closed), also the
+  // edges from via to them (any-angle: skipping u removes the turn there when the drive from
+  // via passes; checked lazily like the others).
+  void push_edges(uint32_t u, Search& search) {
+    const Point pu = point(u);
+    const uint32_t via = parent_[u];
+    auto push = [&](uint32_t v) {
+      const Point pv = point(v);
+      push_from(u, pu, v, pv, search);
+      if (via != kNone && pv.kind != Kind::StartRay) push_from(via, point(via), v, pv, search);
+    };
+    push(1);
+    for (uint32_t v = 2; v < base_; ++v) {
+      const V2 d = pts_[v].p - pu.p;
+      if (pts_[v].kind == Kind::StartRay ? pu.kind == Kind::Start : dot(d, d) <= r2_) push(v);
+    }
+    cache_.turn_points_near(pu.p, o_.radius, near_);
+    for (uint32_t t : near_) push(base_ + t);
+  }
+
+  const CacheData& cache_;
+  const TurnLayerOptions& o_;
+  DistanceField& field_;
+  TurnLayerStats& stats_;
+  std::vector<Point> pts_;
+  uint32_t base_;
+  double tg_, r2_;
+  Rect grid_;
+  std::vector<double> heading_;  // arrival heading of a closed point
+  std::vector<uint32_t> parent_;
+  std::vector<double> gval_;
+  std::vector<double> best_;
+  std::vector<uint32_t> near_;
+};
+
 }  // namespace
 
 std::optional<std::vector<Station>> plan_turn_points(const CacheData& cache, const Pose& start, const Pose& goal,
@@ -103,133 +245,16 @@ std::optional<std::vector<Station>> plan_turn_points(const CacheData& cache, con
   for (double psi : ray_headings(cache, ps, ts, false)) ray_points(cache, start, psi, false, ray, 3, Kind::StartRay, pts);
   for (double psi : ray_headings(cache, pg, tg, true)) ray_points(cache, goal, psi, true, ray, 3, Kind::GoalRay, pts);
   stats.ray_points = pts.size() - 2;
-  const auto base = static_cast<uint32_t>(pts.size());
-  const auto& tps = cache.turn_points();
-  const size_t total = base + tps.size();
-  auto point = [&](uint32_t v) -> Point {
-    if (v < base) return pts[v];
-    const TurnPoint& t = tps[v - base];
-    return {t.x, t.y, t.p, Kind::Turn, 0.0};
-  };
-
-  std::vector<double> heading(total, 0.0);    // arrival heading of a closed point
-  std::vector<uint32_t> parent(total, kNone);
-  std::vector<uint8_t> closed(total, 0);
-  std::vector<double> gval(total, 0.0);
-  std::vector<double> best(total, std::numeric_limits<double>::infinity());
-
-  struct Item {
-    double f, g;
-    uint32_t v, from;
-    double phi;
-    bool operator>(const Item& b) const { return f > b.f; }
-  };
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
-  const double hw = o.heuristic_weight;
-  const Rect grid{0, 0, static_cast<double>(cache.side()), static_cast<double>(cache.side())};
-  auto h = [&](V2 p) { return hw * field.at(p, grid); };
-  auto rot_cost = [&](double a) {
-    const double d = abs_turn(a);
-    return d <= 1e-12 ? 0.0 : o.rotation_weight * d + o.turn_cost;
-  };
-  const double r2 = o.radius * o.radius;
-
-  std::vector<uint32_t> near;
-  // Pushes the edges from u (closed) to its candidates; with `via` (u's parent, closed), also
-  // the edges from via to them (any-angle: skipping u removes the turn there when the drive
-  // from via passes; checked lazily like the others).
-  auto expand = [&](uint32_t u) {
-    const Point pu = point(u);
-    const uint32_t via = parent[u];
-    auto push_from = [&](uint32_t a, const Point& pa, uint32_t v, const Point& pv) {
-      if (closed[v] || v == a) return;
-      const double dx = pv.x - pa.x, dy = pv.y - pa.y;
-      if (dx * dx + dy * dy <= kSame * kSame) return;
-      const double length = norm(pv.p - pa.p);
-      if (gval[a] + length >= best[v]) return;  // (the rest of the cost is >= 0)
-      double phi = std::atan2(dy, dx);
-      if (pv.kind == Kind::StartRay) {
-        if (pa.kind != Kind::Start) return;
-        phi = pv.psi;
-      } else if (pv.kind == Kind::Goal && pa.kind == Kind::GoalRay) {
-        phi = pa.psi;
-      }
-      double c = length + rot_cost(phi - heading[a]);
-      if (pv.kind == Kind::Goal) c += rot_cost(tg - phi);
-      const double g = gval[a] + c;
-      if (g >= best[v]) return;  // lazy A*: only improvements (reset when the best one fails)
-      best[v] = g;
-      open.push({g + (pv.kind == Kind::Goal ? 0.0 : h(pv.p)), g, v, a, phi});
-      ++stats.generated;
-    };
-    auto push = [&](uint32_t v) {
-      const Point pv = point(v);
-      push_from(u, pu, v, pv);
-      if (via != kNone && pv.kind != Kind::StartRay) push_from(via, point(via), v, pv);
-    };
-    push(1);
-    for (uint32_t v = 2; v < base; ++v) {
-      const V2 d = pts[v].p - pu.p;
-      if (pts[v].kind == Kind::StartRay ? pu.kind == Kind::Start : dot(d, d) <= r2) push(v);
-    }
-    cache.turn_points_near(pu.p, o.radius, near);
-    for (uint32_t t : near) push(base + t);
-  };
-
-  heading[0] = wrap(ts);
-  closed[0] = 1;
-  expand(0);
-  bool found = false;
-  while (!open.empty() && stats.expanded < o.max_expansions) {
-    if ((stats.edges_checked & 63) == 0 && o.stop.reached()) break;
-    if (!field.ready && stats.expanded >= o.field_after) {
-      // A long search: the distance field guides better than the straight line; re-rank.
-      field.ensure();
-      std::vector<Item> items;
-      items.reserve(open.size());
-      while (!open.empty()) {
-        Item x = open.top();
-        open.pop();
-        if (point(x.v).kind != Kind::Goal) x.f = x.g + h(point(x.v).p);
-        items.push_back(x);
-      }
-      open = decltype(open)(std::greater<>(), std::move(items));
-    }
-    const Item it = open.top();
-    open.pop();
-    if (closed[it.v]) continue;
-    ++stats.edges_checked;
-    const Point pu = point(it.from), pv = point(it.v);
-    // Lazy edge check: the rotation at the tail, the drive, and at the goal the last rotation.
-    double phi = it.phi;
-    if (std::abs(wrap(phi - heading[it.from])) <= 1e-12) phi = heading[it.from];
-    const auto t = strict_turn(cache, pu.p, heading[it.from], phi);
-    bool ok = t.has_value() && cache.strict_drive(pu.p, pv.p, phi);
-    std::optional<double> last;
-    if (ok && pv.kind == Kind::Goal) {
-      last = strict_turn(cache, pv.p, phi, tg);
-      ok = last.has_value();
-    }
-    if (!ok) {
-      ++stats.edges_failed;
-      if (it.g == best[it.v]) best[it.v] = std::numeric_limits<double>::infinity();
-      continue;
-    }
-    closed[it.v] = 1;
-    parent[it.v] = it.from;
-    heading[it.v] = phi;
-    gval[it.v] = it.g;
-    ++stats.expanded;
-    if (pv.kind == Kind::Goal) {
-      found = true;
-      break;
-    }
-    expand(it.v);
-  }
-  if (!found) return std::nullopt;
+  TurnSearch policy(cache, goal, o, field, stats, std::move(pts));
+  TurnSearch::Search search(policy, {o.max_expansions, o.stop, search::LimitCheck::BeforePop});
+  policy.seed(ts, search);
+  const auto outcome = search.run();
+  stats.expanded = search.expanded();
+  stats.edges_checked = search.checked();
+  if (outcome.stop != search::Stop::Goal) return std::nullopt;
 
   std::vector<Station> out;
-  for (uint32_t v = 1; v != kNone; v = parent[v]) out.push_back({point(v).x, point(v).y});
+  for (uint32_t v = 1; v != kNone; v = policy.parent(v)) out.push_back({policy.point(v).x, policy.point(v).y});
   std::reverse(out.begin(), out.end());
   return out;
 }

@@ -1,6 +1,7 @@
 mvnplan_add_test(NAME planners_check_test SOURCES check_test.cpp LIBS mvnplan::planners mvnplan::geometry)
 mvnplan_add_test(NAME planners_test SOURCES planner_test.cpp LIBS mvnplan::planners mvnplan::geometry)
 mvnplan_add_test(NAME planners_fast_test SOURCES fast_test.cpp LIBS mvnplan::planners mvnplan::geometry)
+mvnplan_add_test(NAME planners_best_first_test SOURCES best_first_test.cpp LIBS mvnplan::planners)
 # Not a test: query time, expanded nodes, rotations and length on a generated 512 x 512 rooms map
 # and the shared maps (docs/planners.md, "Measurements"). Built on demand.
 add_executable(planners_perf EXCLUDE_FROM_ALL perf_main.cpp)
