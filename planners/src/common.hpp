@@ -42,6 +42,25 @@ std::optional<PlanResult> locate(Engine& engine, const Pose& start, const Pose& 
 /// model; a finer model may. The components are computed once per ModelCache, on first use.
 std::optional<PlanResult> split_components(const Engine& engine, PlanResult& result);
 
+/// locate(), then the lap "locate"; true when locate finished the result (then timed in total).
+inline bool finished_by_locate(Engine& engine, const Pose& start, const Pose& goal, PlanResult& result,
+                               std::vector<uint32_t>& start_codes, Stopwatch& clock) {
+  const bool finished = locate(engine, start, goal, result, start_codes).has_value();
+  clock.lap("locate");
+  if (finished) clock.total();
+  return finished;
+}
+
+/// split_components() when `enabled`, then the lap "components"; true when it finished the
+/// result (then timed in total).
+inline bool finished_by_components(bool enabled, const Engine& engine, PlanResult& result, Stopwatch& clock) {
+  if (!enabled) return false;
+  const bool finished = split_components(engine, result).has_value();
+  clock.lap("components");
+  if (finished) clock.total();
+  return finished;
+}
+
 /// A search that ended without a path: Timeout when `timed_out`, else Incomplete; the message
 /// and PlanStats::limit name every limit that cut it (the counters in the stats), or
 /// "resolution" when none did (the conservative model was exhausted: no proof).

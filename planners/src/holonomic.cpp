@@ -167,20 +167,8 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
   Stopwatch clock(result.stats);
   Engine engine(cache.data(), start, goal, options.check);
   std::vector<uint32_t> start_codes;
-  if (auto early = locate(engine, start, goal, result, start_codes)) {
-    clock.lap("locate");
-    clock.total();
-    return result;  // (filled by locate; the laps above are in it)
-  }
-  clock.lap("locate");
-  if (options.component_split) {
-    if (auto split = split_components(engine, result)) {
-      clock.lap("components");
-      clock.total();
-      return result;  // (filled by split_components)
-    }
-    clock.lap("components");
-  }
+  if (finished_by_locate(engine, start, goal, result, start_codes, clock)) return result;
+  if (finished_by_components(options.component_split, engine, result, clock)) return result;
 
   // Heuristic: the distance field of the cells free in some sector toward the goal (octile,
   // 8-connected), out to twice the start's distance (docs/planners.md).

@@ -426,12 +426,11 @@ bool try_turn_points(const ModelCache& cache, const Pose& start, const Pose& goa
                      const MvnOptions& options, DistanceField& field, PlanResult& result, Stopwatch& clock) {
   const CacheData& data = cache.data();
   PlanStats& stats = result.stats;
-  TurnLayerOptions to;
-  to.radius = options.turn_radius;
-  to.rotation_weight = options.rotation_weight;
-  to.turn_cost = options.turn_cost;
-  to.heuristic_weight = options.limits.heuristic_weight;
-  to.stop = options.limits.stop;
+  const TurnLayerOptions to{.radius = options.turn_radius,
+                            .rotation_weight = options.rotation_weight,
+                            .turn_cost = options.turn_cost,
+                            .heuristic_weight = options.limits.heuristic_weight,
+                            .stop = options.limits.stop};
   TurnLayerStats ts;
   auto stations = plan_turn_points(data, start, goal, to, field, ts);
   stats.turn_layer_expanded = ts.expanded;
@@ -504,12 +503,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   Stopwatch clock(stats);
   Engine engine(data, start, goal, options.check);
   std::vector<uint32_t> start_codes;
-  if (auto early = locate(engine, start, goal, result, start_codes)) {
-    clock.lap("locate");
-    clock.total();
-    return result;  // (filled by locate; the laps above are in it)
-  }
-  clock.lap("locate");
+  if (finished_by_locate(engine, start, goal, result, start_codes, clock)) return result;
 
   // The heuristic of both stages: the distance field of the cells free in some sector toward
   // the goal (octile, 8-connected), out to twice the start's distance; computed when a stage
@@ -522,14 +516,7 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
     clock.total();
     return result;
   }
-  if (options.component_split) {
-    if (auto split = split_components(engine, result)) {
-      clock.lap("components");
-      clock.total();
-      return result;  // (filled by split_components)
-    }
-    clock.lap("components");
-  }
+  if (finished_by_components(options.component_split, engine, result, clock)) return result;
   field.ensure();
   clock.lap("field");
 

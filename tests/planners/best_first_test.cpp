@@ -188,61 +188,63 @@ TEST(PlannersBestFirst, ExhaustsTheReachableCells) {
   EXPECT_EQ(search.expanded(), 50u);  // the 5 x 10 cells left of the wall
 }
 
+// Dijkstra from cell 0 toward `goal` under `limits`.
+struct LimitedRun {
+  search::Stop stop = search::Stop::Exhausted;
+  bool goal_found = false;
+  size_t expanded = 0;         // as the search counts them
+  size_t expansions_seen = 0;  // the policy's expand() calls
+};
+LimitedRun run_limited(const Grid& grid, size_t goal, const search::Limits& limits) {
+  BinaryAStar policy{grid, goal, false};
+  BinaryAStar::Search search(policy, limits);
+  policy.seed(0, search);
+  const auto outcome = search.run();
+  return {outcome.stop, outcome.goal.has_value(), search.expanded(), policy.expansions_seen};
+}
+
 TEST(PlannersBestFirst, ReportsTheExpansionBudget) {
   const Grid grid = random_grid(31, 30, 30, 0.0);
   for (search::LimitCheck check : {search::LimitCheck::AfterGoalTest, search::LimitCheck::BeforePop}) {
-    BinaryAStar policy{grid, grid.index(29, 29), false};
     search::Limits limits;
     limits.max_expansions = 10;
     limits.check = check;
-    BinaryAStar::Search search(policy, limits);
-    policy.seed(0, search);
-    const auto outcome = search.run();
-    EXPECT_EQ(outcome.stop, search::Stop::MaxExpansions);
-    EXPECT_STREQ(search::stop_name(outcome.stop), "max_expansions");
-    EXPECT_FALSE(outcome.goal.has_value());
-    EXPECT_EQ(search.expanded(), 10u);
+    const LimitedRun run = run_limited(grid, grid.index(29, 29), limits);
+    EXPECT_EQ(run.stop, search::Stop::MaxExpansions);
+    EXPECT_STREQ(search::stop_name(run.stop), "max_expansions");
+    EXPECT_FALSE(run.goal_found);
+    EXPECT_EQ(run.expanded, 10u);
     // After the goal test the 10th node is not expanded; before the pop it was.
-    EXPECT_EQ(policy.expansions_seen, check == search::LimitCheck::AfterGoalTest ? 9u : 10u);
+    EXPECT_EQ(run.expansions_seen, check == search::LimitCheck::AfterGoalTest ? 9u : 10u);
   }
   // A goal found within the budget wins over it.
-  BinaryAStar policy{grid, 0, false};
-  search::Limits limits;
-  limits.max_expansions = 1;
-  BinaryAStar::Search search(policy, limits);
-  policy.seed(0, search);
-  EXPECT_EQ(search.run().stop, search::Stop::Goal);
+  search::Limits one;
+  one.max_expansions = 1;
+  EXPECT_EQ(run_limited(grid, 0, one).stop, search::Stop::Goal);
 }
 
 TEST(PlannersBestFirst, AsksTheStopCondition) {
   const Grid grid = random_grid(41, 40, 40, 0.0);
+  const size_t goal = grid.index(39, 39);
   std::atomic<bool> cancel{true};
   for (search::LimitCheck check : {search::LimitCheck::AfterGoalTest, search::LimitCheck::BeforePop}) {
-    BinaryAStar policy{grid, grid.index(39, 39), false};
     search::Limits limits;
     limits.stop.cancel = &cancel;
     limits.check = check;
-    BinaryAStar::Search search(policy, limits);
-    policy.seed(0, search);
-    const auto outcome = search.run();
-    EXPECT_EQ(outcome.stop, search::Stop::Time);
-    EXPECT_STREQ(search::stop_name(outcome.stop), "time");
+    const LimitedRun run = run_limited(grid, goal, limits);
+    EXPECT_EQ(run.stop, search::Stop::Time);
+    EXPECT_STREQ(search::stop_name(run.stop), "time");
     // Asked at the first expansion (after the goal test) or before the first pop.
-    EXPECT_EQ(search.expanded(), check == search::LimitCheck::AfterGoalTest ? 1u : 0u);
+    EXPECT_EQ(run.expanded, check == search::LimitCheck::AfterGoalTest ? 1u : 0u);
   }
   // A deadline in the past.
-  BinaryAStar policy{grid, grid.index(39, 39), false};
-  search::Limits limits;
-  limits.stop.deadline = StopCondition::Clock::now() - std::chrono::seconds(1);
-  BinaryAStar::Search search(policy, limits);
-  policy.seed(0, search);
-  EXPECT_EQ(search.run().stop, search::Stop::Time);
-  EXPECT_EQ(search.expanded(), 1u);
+  search::Limits past;
+  past.stop.deadline = StopCondition::Clock::now() - std::chrono::seconds(1);
+  const LimitedRun late = run_limited(grid, goal, past);
+  EXPECT_EQ(late.stop, search::Stop::Time);
+  EXPECT_EQ(late.expanded, 1u);
   // Not limited: the search runs to the goal.
-  BinaryAStar free_policy{grid, grid.index(39, 39), false};
-  BinaryAStar::Search free_search(free_policy, {});
-  free_policy.seed(0, free_search);
-  EXPECT_EQ(free_search.run().stop, search::Stop::Goal);
+  EXPECT_EQ(run_limited(grid, goal, {}).stop, search::Stop::Goal);
 }
 
 // A lazy policy: every third pop of a cell's first item fails its check; the failed items are
