@@ -7,11 +7,13 @@
 // when a vertex is expanded: one per face-adjacent code (MvnTree::neighbours, theta wrapping)
 // that the window's image reaches. A virtual root (vertex 0, never expanded) is the parent of the
 // nodes of the codes holding the start configuration. Edge weight: the distance between crossing
-// points (window middles); heuristic: the distance field toward the goal at the crossing point. The corridor is then drawn as in 7.1's holonomic reading: at every
-// window the robot stops, turns toward the next crossing point (the reachable point of the next
-// window nearest to it), and drives.
-#include <functional>
+// points (window middles); heuristic: the distance field toward the goal at the crossing point.
+// The corridor is then drawn as in 7.1's holonomic reading: at every window the robot stops,
+// turns toward the next crossing point (the reachable point of the next window nearest to it),
+// and drives.
+#include <algorithm>
 #include <limits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 

@@ -9,8 +9,8 @@
 // pass check_path_on_model (checked before returning; a failure would be reported as NoPath
 // with a message, never as a path).
 //
-// - plan_holonomic ("mvn-holonomic", section 7.1): A* over CONFIG codes (Boost.Graph
-//   astar_search_no_init_tree on an implicit graph), neighbours = face-adjacent codes through
+// - plan_holonomic ("mvn-holonomic", section 7.1): A* over CONFIG codes (the best-first
+//   search of best_first.hpp on an implicit graph), neighbours = face-adjacent codes through
 //   MvnTree::neighbours (theta wraps), cost = distance between crossing points. The path turns
 //   toward the next crossing point at every face it crosses.
 // - plan_mvn ("mvn", sections 7.2-7.4): PLANNING(S, G) over image codes stored in a multivalue
