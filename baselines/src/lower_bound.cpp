@@ -62,14 +62,13 @@ class CornerSearch {
   using Open = planners::search::BinaryHeap<Item>;
   using Search = planners::search::BestFirst<CornerSearch>;
 
-  CornerSearch(const geometry::BlockedGrid& grid, const Corner& start, const Corner& goal)
-      : grid_(grid), n_(grid.side() + 1), goal_(goal), target_(index(goal.i, goal.j)),
-        dist_(static_cast<size_t>(n_) * static_cast<size_t>(n_), std::numeric_limits<double>::infinity()) {
-    dist_[index(start.i, start.j)] = 0;
-    start_ = {octile(goal.i - start.i, goal.j - start.j), index(start.i, start.j)};
+  CornerSearch(const geometry::BlockedGrid& grid, const Corner& goal)
+      : grid_(grid), n_(grid.side() + 1), goal_(goal), target_(index(goal.i, goal.j)) {}
+  void seed(const Corner& start, Search& search) const {
+    search.improve(index(start.i, start.j), 0.0);
+    search.push({octile(goal_.i - start.i, goal_.j - start.j), index(start.i, start.j)});
   }
-  [[nodiscard]] const Item& start() const { return start_; }
-  [[nodiscard]] double distance() const { return dist_[target_]; }
+  [[nodiscard]] size_t target() const { return target_; }
 
   [[nodiscard]] static size_t id(const Item& item) { return item.second; }
   static planners::search::Visit visit(const Item&, Search&) { return planners::search::Visit::Accepted; }
@@ -83,11 +82,8 @@ class CornerSearch {
         const int ni = i + di, nj = j + dj;
         if (ni < 0 || nj < 0 || ni >= n_ || nj >= n_ || !usable(i, j, di, dj)) continue;
         const size_t w = index(ni, nj);
-        const double g = dist_[v] + ((di != 0 && dj != 0) ? kSqrt2 : 1.0);
-        if (g < dist_[w]) {
-          dist_[w] = g;
-          search.push({g + octile(goal_.i - ni, goal_.j - nj), w});
-        }
+        const double g = search.best_g(v) + ((di != 0 && dj != 0) ? kSqrt2 : 1.0);
+        if (search.improve(w, g)) search.push({g + octile(goal_.i - ni, goal_.j - nj), w});
       }
     }
   }
@@ -114,8 +110,6 @@ class CornerSearch {
   int n_;
   Corner goal_;
   size_t target_;
-  std::vector<double> dist_;
-  Item start_;
 };
 
 }  // namespace
@@ -127,14 +121,15 @@ LowerBound grid_lower_bound_detail(const geometry::BlockedGrid& grid, Vec2 start
   Corner cs, cg;
   if (!attach(grid, start, cs) || !attach(grid, goal, cg)) return lb;
 
-  CornerSearch corners(grid, cs, cg);
+  CornerSearch corners(grid, cg);
   CornerSearch::Search search(corners, {});
-  search.push(corners.start());
+  corners.seed(cs, search);
   search.run();
   lb.expanded = search.expanded();
-  if (!std::isfinite(corners.distance())) return lb;
+  const double distance = search.best_g(corners.target());
+  if (!std::isfinite(distance)) return lb;
   lb.reachable = true;
-  lb.lattice_length = corners.distance() * grid.spec.resolution;
+  lb.lattice_length = distance * grid.spec.resolution;
   // Rounded towards smaller values: a bound must not grow by rounding.
   const double from_lattice = lb.lattice_length / kOctileRatio * (1 - 1e-12) - cs.offset - cg.offset;
   lb.bound = std::max(lb.euclidean * (1 - 1e-15), from_lattice);

@@ -26,12 +26,11 @@ namespace {
 
 using namespace detail;
 
-// A node of the A* over codes (7.1): a window with its image, cost so far and rank.
+// A node of the A* over codes (7.1): a window with its image and the edge weight into it (its g
+// is the search's best_g).
 struct CodeNode : Node {
   uint32_t image = kNoNode;  ///< Im(Wi) = Reach(code, window) (7.3): its index in the graph's regions
-  double g = std::numeric_limits<double>::infinity();
-  double f = std::numeric_limits<double>::infinity();
-  double step = 0.0;  ///< the edge weight from its parent (0 from the root)
+  double step = 0.0;         ///< the edge weight from its parent (0 from the root)
 };
 
 // The implicit graph of search nodes and the A* policy over it: each node is created by the
@@ -47,8 +46,6 @@ class WindowGraph {
     CodeNode& root = nodes_.emplace_back();  // vertex 0: the virtual root (the start point)
     root.window = {engine.start_point()};
     root.crossing = engine.start_point();
-    root.g = 0;
-    root.f = 0;
   }
 
   [[nodiscard]] const CodeNode& node(uint32_t v) const { return nodes_[v]; }
@@ -57,6 +54,7 @@ class WindowGraph {
   void seed(const std::vector<uint32_t>& start_codes, Search& search) {
     fresh_.clear();
     for (uint32_t c : start_codes) fresh_.push_back(make(c, engine_.start_window(c), Entry::Start, 0));
+    search.improve(0, 0.0);
     relax(0, search);
   }
 
@@ -127,12 +125,10 @@ class WindowGraph {
   void relax(uint32_t u, Search& search) {
     for (uint32_t w : fresh_) {
       CodeNode& n = nodes_[w];
-      const double g = nodes_[u].g + n.step;
-      if (!(g < n.g)) continue;
-      n.g = g;
+      const double g = search.best_g(u) + n.step;
+      if (!search.improve(w, g)) continue;
       n.parent = u;
-      n.f = n.g + limits_.heuristic_weight * field_.at(n.crossing, engine_.info(n.code).rect);
-      search.push({n.f, w});
+      search.push({g + limits_.heuristic_weight * field_.at(n.crossing, engine_.info(n.code).rect), w});
     }
   }
 

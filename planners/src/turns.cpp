@@ -109,7 +109,6 @@ class TurnSearch {
     heading_.assign(total, 0.0);
     parent_.assign(total, kNone);
     gval_.assign(total, 0.0);
-    best_.assign(total, std::numeric_limits<double>::infinity());
   }
 
   // The start (point 0) closed with its heading, its edges pushed.
@@ -135,7 +134,7 @@ class TurnSearch {
     });
   }
   // Lazy edge check: the rotation at the tail, the drive, and at the goal the last rotation.
-  search::Visit visit(const Item& it, Search&) {
+  search::Visit visit(const Item& it, Search& search) {
     const Point pu = point(it.from), pv = point(it.v);
     double phi = it.phi;
     if (std::abs(wrap(phi - heading_[it.from])) <= 1e-12) phi = heading_[it.from];
@@ -144,7 +143,7 @@ class TurnSearch {
     if (ok && pv.kind == Kind::Goal) ok = strict_turn(cache_, pv.p, phi, tg_).has_value();
     if (!ok) {
       ++stats_.edges_failed;
-      if (it.g == best_[it.v]) best_[it.v] = std::numeric_limits<double>::infinity();
+      if (it.g == search.best_g(it.v)) search.forget(it.v);
       return search::Visit::Rejected;
     }
     parent_[it.v] = it.from;
@@ -169,7 +168,7 @@ class TurnSearch {
     const double dx = pv.x - pa.x, dy = pv.y - pa.y;
     if (dx * dx + dy * dy <= kSame * kSame) return;
     const double length = norm(pv.p - pa.p);
-    if (gval_[a] + length >= best_[v]) return;  // (the rest of the cost is >= 0)
+    if (gval_[a] + length >= search.best_g(v)) return;  // (the rest of the cost is >= 0)
     double phi = std::atan2(dy, dx);
     if (pv.kind == Kind::StartRay) {
       if (pa.kind != Kind::Start) return;
@@ -180,8 +179,7 @@ class TurnSearch {
     double c = length + rot_cost(phi - heading_[a]);
     if (pv.kind == Kind::Goal) c += rot_cost(tg_ - phi);
     const double g = gval_[a] + c;
-    if (g >= best_[v]) return;
-    best_[v] = g;
+    if (!search.improve(v, g)) return;
     search.push({g + (pv.kind == Kind::Goal ? 0.0 : h(pv.p)), g, v, a, phi});
     ++stats_.generated;
   }
@@ -216,8 +214,7 @@ class TurnSearch {
   Rect grid_;
   std::vector<double> heading_;  // arrival heading of a closed point
   std::vector<uint32_t> parent_;
-  std::vector<double> gval_;
-  std::vector<double> best_;
+  std::vector<double> gval_;  // g of a closed point (the search's best_g: of the best edge pushed)
   std::vector<uint32_t> near_;
 };
 

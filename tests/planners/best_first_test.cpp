@@ -92,19 +92,19 @@ struct GridAStar {
   const Grid& grid;
   size_t goal;
   bool use_h = true;
-  std::vector<double> g = std::vector<double>(grid.blocked.size(), kInf);
   std::vector<size_t> parent = std::vector<size_t>(grid.blocked.size(), SIZE_MAX);
   size_t expansions_seen = 0;
 
   [[nodiscard]] double heuristic(size_t v) const { return use_h ? grid.octile(v, goal) : 0.0; }
-  void seed(size_t s, Search& search) {
-    g[s] = 0;
+  template <class S>
+  void seed(size_t s, S& search) {
+    search.improve(s, 0.0);
     search.push({heuristic(s), s});
   }
   static size_t id(const Item& it) { return it.second; }
   template <class S>
-  search::Visit visit(const Item& it, S&) {
-    return it.first != g[it.second] + heuristic(it.second) ? search::Visit::Stale : search::Visit::Accepted;
+  search::Visit visit(const Item& it, S& search) {
+    return it.first != search.best_g(it.second) + heuristic(it.second) ? search::Visit::Stale : search::Visit::Accepted;
   }
   [[nodiscard]] bool is_goal(const Item& it) const { return it.second == goal; }
   template <class S>
@@ -112,10 +112,10 @@ struct GridAStar {
     ++expansions_seen;
     const size_t v = it.second;
     grid.for_each_neighbour(v, [&](size_t w, double c) {
-      if (search.closed(w) || g[v] + c >= g[w]) return;
-      g[w] = g[v] + c;
+      const double g = search.best_g(v) + c;
+      if (search.closed(w) || !search.improve(w, g)) return;
       parent[w] = v;
-      search.push({g[w] + heuristic(w), w});
+      search.push({g + heuristic(w), w});
     });
   }
 };
@@ -146,7 +146,7 @@ void expect_shortest_paths(uint32_t seed, bool use_h) {
     ASSERT_EQ(outcome.stop, search::Stop::Goal);
     ASSERT_TRUE(outcome.goal.has_value());
     EXPECT_EQ(outcome.goal->second, t);
-    EXPECT_NEAR(policy.g[t], truth[t], 1e-9);
+    EXPECT_NEAR(search.best_g(t), truth[t], 1e-9);
     // The path's cost along the parents is the distance found.
     double along = 0;
     for (size_t v = t; v != s; v = policy.parent[v]) {
@@ -247,18 +247,17 @@ TEST(PlannersBestFirst, AsksTheStopCondition) {
   EXPECT_EQ(run_limited(grid, goal, {}).stop, search::Stop::Goal);
 }
 
-// A lazy policy: every third pop of a cell's first item fails its check; the failed items are
-// counted as checks, not expansions, and the node stays open for its other items.
+// A lazy policy: every third pop fails its check; the failed items are counted as checks, not
+// expansions, and their nodes stay open.
 TEST(PlannersBestFirst, CountsRejectedChecks) {
   const Grid grid = random_grid(51, 12, 12, 0.0);
   struct Lazy : BinaryAStar {
     size_t pops = 0, rejected = 0;
+    std::vector<size_t> rejected_cells = {};
     search::Visit visit(const Item& it, search::BestFirst<Lazy>& s) {
       if (++pops % 3 == 0) {
         ++rejected;
-        // Pushed again, worse: the cell is reached later.
-        s.push({it.first + 0.5, it.second});
-        g[it.second] += 0.5;
+        rejected_cells.push_back(it.second);
         return search::Visit::Rejected;
       }
       return BinaryAStar::visit(it, s);
@@ -266,18 +265,27 @@ TEST(PlannersBestFirst, CountsRejectedChecks) {
   };
   Lazy policy{{grid, grid.index(11, 11), false}};
   search::BestFirst<Lazy> search(policy, {});
-  policy.g[0] = 0;
-  search.push({0.0, 0});
+  policy.seed(0, search);
   const auto outcome = search.run();
-  EXPECT_EQ(outcome.stop, search::Stop::Goal);
+  EXPECT_NE(outcome.stop, search::Stop::MaxExpansions);
   EXPECT_GT(policy.rejected, 0u);
   EXPECT_EQ(search.checked(), search.expanded() + policy.rejected);
+  for (size_t c : policy.rejected_cells) EXPECT_FALSE(search.closed(c));
 }
 
-TEST(PlannersBestFirst, ReopensClosedNodes) {
+TEST(PlannersBestFirst, KeepsTheClosedSetAndTheBestG) {
   const Grid grid = random_grid(61, 4, 4, 0.0);
   BinaryAStar policy{grid, 15, false};
   BinaryAStar::Search search(policy, {});
+  EXPECT_EQ(search.best_g(7), kInf);
+  EXPECT_TRUE(search.improve(7, 2.5));
+  EXPECT_FALSE(search.improve(7, 2.5));
+  EXPECT_FALSE(search.improve(7, 3.0));
+  EXPECT_TRUE(search.improve(7, 1.0));
+  EXPECT_EQ(search.best_g(7), 1.0);
+  search.forget(7);
+  EXPECT_EQ(search.best_g(7), kInf);
+  EXPECT_EQ(search.best_g(1u << 20), kInf);
   search.close(3);
   EXPECT_TRUE(search.closed(3));
   EXPECT_FALSE(search.closed(4));

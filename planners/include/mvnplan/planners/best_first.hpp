@@ -2,8 +2,9 @@
 // graph: the window search of 7.2-7.4 (mvn), the A* over codes of 7.1 (mvn-holonomic), the
 // turn-point layer and the grid lower bound of the baselines.
 //
-// The search owns the open list, the closed set, the counters and the stop checks; a policy
-// (the node type and its expansion) supplies the rest:
+// The search owns the open list, the closed set, the best g per node (best_g, improve; a policy
+// with its own rule for equal costs keeps g in its nodes), the counters and the stop checks; a
+// policy (the node type and its expansion) supplies the rest:
 //
 //   struct Policy {
 //     using Open = search::BinaryHeap<Item>;          // or DAryHeap, any open list below
@@ -191,6 +192,19 @@ class BestFirst {
     if (was) closed_[id] = 0;
     return was;
   }
+  /// The lowest g recorded for a node (infinity when none).
+  [[nodiscard]] double best_g(std::size_t id) const { return id < best_g_.size() ? best_g_[id] : kInf; }
+  /// Records g as the node's best when it is lower (true then).
+  bool improve(std::size_t id, double g) {
+    if (!(g < best_g(id))) return false;
+    if (id >= best_g_.size()) best_g_.resize(std::max<std::size_t>(id + 1, 2 * best_g_.size()), kInf);
+    best_g_[id] = g;
+    return true;
+  }
+  /// Forgets the node's best g (a lazy search whose best item failed its check).
+  void forget(std::size_t id) {
+    if (id < best_g_.size()) best_g_[id] = kInf;
+  }
   /// Accepted items (nodes closed by the loop).
   [[nodiscard]] std::size_t expanded() const { return expanded_; }
   /// Popped items that were not stale (accepted or rejected).
@@ -227,7 +241,9 @@ class BestFirst {
   Policy& policy_;
   Limits limits_;
   Open open_;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<uint8_t> closed_;
+  std::vector<double> best_g_;  // (infinity: none)
   std::size_t expanded_ = 0, checked_ = 0;
 };
 
