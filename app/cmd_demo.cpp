@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/planners/planners.hpp"
 #include "mvnplan/validation/exact.hpp"
 #include "path_io.hpp"
@@ -14,10 +15,6 @@
 
 namespace mvnplan::app {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 std::string fixed(double v, int digits = 1) {
   char buf[64];
@@ -74,11 +71,9 @@ int run_demo(const std::filesystem::path& data, const std::filesystem::path& out
   for (size_t i = 0; i < codes2.size(); ++i) tree2.insert(codes2[i], static_cast<mvn::MvnTree::Value>(i));
   const uint64_t quadtree = mvn::ntree_leaves(free2);
 
-  const cspace::GridFrame frame2{.x0 = grid.x0, .y0 = grid.y0, .resolution = grid.resolution,
-                                 .log2_side = grid.log2_side, .sectors = 1};
   Svg codes_svg(map.bounds());
   codes_svg.begin_group("free-codes");
-  for (const auto& c : codes2) draw_code_xy(codes_svg, frame2, c, code_style(c));
+  for (const auto& c : codes2) draw_code_xy(codes_svg, grid, c, code_style(c));
   codes_svg.end_group();
   draw_map(codes_svg, map);
   codes_svg.caption(map.name() + ": free space at " + fixed(grid.resolution, 3) + " m/cell, " +
@@ -129,11 +124,10 @@ int run_demo(const std::filesystem::path& data, const std::filesystem::path& out
 
   // 3. A path (section 7): from the kitchen to the bedroom.
   const geometry::Pose start{1.5, 3.5, 0.0}, goal{3.5, 7.0, std::numbers::pi};
-  const auto result = planners::plan_mvn(built.model, built.frame, {start.x, start.y, start.theta},
-                                         {goal.x, goal.y, goal.theta});
+  const auto result = planners::plan_mvn(built.model, built.frame, start, goal);
   PathDoc doc;
   doc.status = result.solved() ? "solved" : "no_path";
-  for (const auto& p : result.poses) doc.poses.push_back({p.x, p.y, p.theta});
+  doc.poses = result.poses;
   doc.stats["planner"] = result.stats.planner;
   doc.stats["time_ms"] = result.stats.time_ms;
   doc.stats["expanded"] = result.stats.expanded;

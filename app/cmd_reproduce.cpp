@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/planners/planners.hpp"
 
 #include "commands.hpp"
@@ -17,10 +18,6 @@
 
 namespace mvnplan::app {
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 
 // Positive-area overlap of a convex polygon (CCW) with the open unit cell (a, a+1) x (b, b+1).
@@ -48,12 +45,7 @@ RobotModelFigure robot_model_figure(const geometry::Robot& robot, int sectors, b
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<cspace::SectorMask> masks;
   if (grown) {
-    for (const auto& m : geometry::robot_sector_masks(robot, sectors, 1.0)) {
-      cspace::SectorMask mask;
-      mask.b_min = m.b_min;
-      for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
-      masks.push_back(mask);
-    }
+    masks = geometry::robot_sector_masks(robot, sectors, 1.0);
   } else {
     for (int s = 0; s < sectors; ++s) {
       const auto hull = geometry::swept_hull(robot, s, sectors);

@@ -76,6 +76,9 @@ void check_common_options(const CommonOptions& o);
 [[nodiscard]] geometry::Map load_map(const CommonOptions& o);
 
 void apply_noise_flags(const NoiseFlags& f, geometry::Odometry& odo);
+/// A library's InputError as the command line says it: the values the user gave by a flag
+/// (sectors, shard, the memory limit, the results folder, the checker) named by that flag.
+[[nodiscard]] geometry::InputError with_flags(const geometry::InputError& e);
 /// "a,b,c" into `count` finite numbers; throws InputError("command line", option, ...).
 [[nodiscard]] std::vector<double> split_numbers(const std::string& text, const std::string& option, size_t count);
 /// "x,y,theta" with theta in radians or with a "deg" suffix, wrapped to (-pi, pi].

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "core.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/mvn/code.hpp"
 
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
   try {
     return app::run_selected(cli);
   } catch (const geometry::InputError& e) {
-    std::fprintf(stderr, "mvnplan: %s\n", e.what());
+    std::fprintf(stderr, "mvnplan: %s\n", app::with_flags(e).what());
     return 2;
   } catch (const mvn::MvnError& e) {
     std::fprintf(stderr, "mvnplan: internal error: %s\n", e.what());

@@ -144,6 +144,21 @@ void apply_noise_flags(const NoiseFlags& f, geometry::Odometry& odo) {
   }
 }
 
+geometry::InputError with_flags(const geometry::InputError& e) {
+  if (const auto* big = dynamic_cast<const cspace::ModelTooLarge*>(&e)) {
+    const cspace::ModelTooLarge::Words flags{
+        .limit = "--max-memory", .resolution = "--resolution", .sectors = "--angles", .larger = "--max-memory"};
+    return {e.source(), e.place(),
+            cspace::ModelTooLarge::describe(big->side, big->sectors, big->need_bytes, big->limit_bytes, flags)};
+  }
+  const bool command_line = e.source() == "command line";
+  if (command_line && e.place() == "sectors") return {e.source(), "--angles", e.problem()};
+  if (command_line && e.place() == "shard") return {e.source(), "--shard", e.problem()};
+  if (e.place() == "results folder") return {e.source(), "--out", "cannot create the results folder"};
+  if (e.place() == "checker") return {e.source(), "file", e.problem() + " (--checker FILE)"};
+  return e;
+}
+
 void check_plan_values(const PlanOptions& o) {
   if (!(o.probability > 0 && o.probability < 1)) {
     throw geometry::InputError("command line", "--probability",

@@ -47,12 +47,8 @@ nlohmann::ordered_json simulate_report(const geometry::Map& map, const geometry:
   // The noise model: the path's own (robust plans carry it), else the robot's; flags override.
   geometry::Odometry odo = path.uncertainty ? path.uncertainty->odometry : robot.odometry();
   apply_noise_flags(flags, odo);
-  const validation::NoiseModel noise{.sigma_d = odo.sigma_d,
-                                     .sigma_drift = odo.sigma_drift,
-                                     .sigma_rot = odo.sigma_rot,
-                                     .initial_sigma = odo.initial_sigma};
   const validation::ExactWorld world(map, robot);
-  const auto r = validation::simulate(world, path.poses, path.relocalize, noise, runs, seed);
+  const auto r = validation::simulate(world, path.poses, path.relocalize, odo, runs, seed);
   nlohmann::ordered_json j;
   j["path"] = path_name;
   j["runs"] = r.runs;

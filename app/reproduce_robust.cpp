@@ -60,11 +60,6 @@ struct Outcome {
   double model_ms = 0;
 };
 
-validation::NoiseModel noise_model(const robust::Noise& n) {
-  return {.sigma_d = n.sigma_d, .sigma_drift = n.sigma_drift, .sigma_rot = n.sigma_rot,
-          .initial_sigma = n.initial_sigma, .step = n.step};
-}
-
 Outcome run_scene(const Scene& s) {
   Outcome out;
   const auto t0 = std::chrono::steady_clock::now();
@@ -75,28 +70,23 @@ Outcome run_scene(const Scene& s) {
   robust::RobustOptions options;
   options.probability = 0.9;
   options.noise = paper_noise();
-  const auto to_geometry = [](const std::vector<planners::Pose>& poses) {
-    std::vector<geometry::Pose> g;
-    for (const auto& p : poses) g.push_back({p.x, p.y, p.theta});
-    return g;
-  };
   robust::PaperRobustOptions paper_options;
   paper_options.probability = 0.9;
   paper_options.noise = paper_noise();
   out.paper = robust::plan_robust_paper(cache, s.start, s.goal, paper_options);
   if (out.paper.has_path()) {
-    const auto paper_poses = to_geometry(out.paper.poses);
+    const auto& paper_poses = out.paper.poses;
     out.paper_exact = validation::check_path(world, paper_poses).valid;
-    out.paper_mc = validation::simulate(world, paper_poses, out.paper.relocalize, noise_model(options.noise), 2000, 2);
+    out.paper_mc = validation::simulate(world, paper_poses, out.paper.relocalize, options.noise, 2000, 2);
   }
   out.result = robust::plan_robust(cache, world, s.start, s.goal, options);
   if (!out.result.solved()) return out;
-  const auto plain = to_geometry(out.result.plain.poses), robust_poses = to_geometry(out.result.poses);
+  const auto &plain = out.result.plain.poses, &robust_poses = out.result.poses;
   out.plain_exact = validation::check_path(world, plain).valid;
   out.robust_exact = validation::check_path(world, robust_poses).valid;
   // An independent seed: not the certificate's runs.
-  out.plain_mc = validation::simulate(world, plain, {}, noise_model(options.noise), 2000, 2);
-  out.robust_mc = validation::simulate(world, robust_poses, out.result.relocalize, noise_model(options.noise), 2000, 2);
+  out.plain_mc = validation::simulate(world, plain, {}, options.noise, 2000, 2);
+  out.robust_mc = validation::simulate(world, robust_poses, out.result.relocalize, options.noise, 2000, 2);
   return out;
 }
 

@@ -40,14 +40,8 @@ const Input& input(const std::string& name, int side) {
   const auto robot = geometry::Robot::load(root + "/data/wheelchair.json");
   const auto spec = geometry::choose_grid(map, resolution);
   Input in;
-  in.grid.log2_side = spec.log2_side;
-  in.grid.blocked = geometry::rasterize(map, spec).cells;
-  for (const auto& m : geometry::robot_sector_masks(robot, 64, spec.resolution)) {
-    cspace::SectorMask mask;
-    mask.b_min = m.b_min;
-    for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
-    in.masks.push_back(std::move(mask));
-  }
+  in.grid = geometry::rasterize(map, spec);
+  in.masks = geometry::robot_sector_masks(robot, 64, spec.resolution);
   return cache.emplace(std::make_pair(name, side), std::move(in)).first->second;
 }
 

@@ -1,7 +1,9 @@
 # mvnplan::core — the value types and services every other library shares: the input-error
-# type, and (docs/api.md) the one atomic writer and the one fork isolator. The standard library
-# only: no CGAL, OMPL, Boost or CLI here.
+# type, poses, angle wrapping, the grid frame, blocked grid and sector masks, the odometry noise
+# model, stage times, and (docs/api.md) the one atomic writer and the one fork isolator. The
+# standard library only: no CGAL, OMPL, Boost or CLI here.
 add_library(mvnplan_core
+  src/grid.cpp
   src/input_error.cpp
 )
 add_library(mvnplan::core ALIAS mvnplan_core)

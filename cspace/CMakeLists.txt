@@ -6,7 +6,7 @@ add_library(mvnplan::cspace ALIAS mvnplan_cspace)
 target_include_directories(mvnplan_cspace PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 find_package(Threads REQUIRED)
-target_link_libraries(mvnplan_cspace PUBLIC mvnplan::mvn PRIVATE Threads::Threads mvnplan_warnings)
+target_link_libraries(mvnplan_cspace PUBLIC mvnplan::core mvnplan::mvn PRIVATE Threads::Threads mvnplan_warnings)
 
 # mvnplan::cspace_geometry — the bridge from geometry/ (maps, robots) to cspace/.
 add_library(mvnplan_cspace_geometry

@@ -622,7 +622,15 @@ PYBIND11_MODULE(mvnplan, m) {
             "the configuration-space model, the planners of the benchmark registry, the exact check, the "
             "Monte Carlo under the odometry noise model, and benchmark results (docs/python.md).";
   m.attr("__version__") = MVNPLAN_VERSION;
-  py::register_exception<geometry::InputError>(m, "InputError", PyExc_ValueError);
+  // The command line's message: app::with_flags names the flags.
+  static PyObject* const input_error = py::exception<geometry::InputError>(m, "InputError", PyExc_ValueError).ptr();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const geometry::InputError& e) {
+      PyErr_SetString(input_error, app::with_flags(e).what());
+    }
+  });
 
   py::class_<Map, std::shared_ptr<Map>>(m, "Map", "A map (polygon, ROS map_server or MovingAI), from load_map.")
       .def_property_readonly("source", [](const Map& x) { return x.map.source(); }, "the file as named")

@@ -18,20 +18,6 @@ using mvn::Code;
 using mvn::Face;
 using mvn::Space;
 
-class Stopwatch {
- public:
-  explicit Stopwatch(BuildStats& stats) : stats_(stats), last_(std::chrono::steady_clock::now()) {}
-  void lap(const char* stage) {
-    const auto now = std::chrono::steady_clock::now();
-    stats_.stages.push_back({stage, std::chrono::duration<double, std::milli>(now - last_).count()});
-    last_ = now;
-  }
-
- private:
-  BuildStats& stats_;
-  std::chrono::steady_clock::time_point last_;
-};
-
 int log2_exact(size_t n) { return std::countr_zero(n); }
 
 double process_cpu_ms() {
@@ -41,11 +27,11 @@ double process_cpu_ms() {
 }
 
 void validate(const BlockedGrid& grid, const std::vector<SectorMask>& masks) {
-  if (grid.log2_side < 0 || grid.log2_side > mvn::kMaxWidth) {
-    throw std::invalid_argument("cspace: grid side 2^" + std::to_string(grid.log2_side) + " is outside [1, 2^16]");
+  if (grid.spec.log2_side < 0 || grid.spec.log2_side > mvn::kMaxWidth) {
+    throw std::invalid_argument("cspace: grid side 2^" + std::to_string(grid.spec.log2_side) + " is outside [1, 2^16]");
   }
-  if (grid.blocked.size() != static_cast<size_t>(grid.side()) * static_cast<size_t>(grid.side())) {
-    throw std::invalid_argument("cspace: the blocked grid holds " + std::to_string(grid.blocked.size()) +
+  if (grid.cells.size() != static_cast<size_t>(grid.side()) * static_cast<size_t>(grid.side())) {
+    throw std::invalid_argument("cspace: the blocked grid holds " + std::to_string(grid.cells.size()) +
                                 " cells, expected " + std::to_string(grid.side()) + "^2");
   }
   if (masks.empty() || !std::has_single_bit(masks.size()) || masks.size() > (size_t{1} << mvn::kMaxWidth)) {
@@ -93,7 +79,7 @@ class PaddedRow {
     std::fill(words_.begin(), words_.end(), ~uint64_t{0});
     if (j < 0 || j >= side_) return;  // a row outside the grid: all blocked
     for (int i = 0; i < side_; ++i) {
-      if (!grid.blocked[static_cast<size_t>(j) * side_ + i]) clear(i + pad_);
+      if (!grid.cells[static_cast<size_t>(j) * side_ + i]) clear(i + pad_);
     }
   }
   void clear(int x) { words_[x >> 6] &= ~(uint64_t{1} << (x & 63)); }
@@ -133,21 +119,9 @@ class PaddedRow {
 
 }  // namespace
 
-bool SectorMask::contains(int a, int b) const {
-  if (b < b_min || b > b_max()) return false;
-  const auto& [lo, hi] = rows[static_cast<size_t>(b - b_min)];
-  return a >= lo && a <= hi;
-}
-
-int SectorMask::reach() const {
-  int r = std::max(std::abs(b_min), std::abs(b_max()));
-  for (const auto& [lo, hi] : rows) r = std::max({r, std::abs(lo), std::abs(hi)});
-  return r;
-}
-
 Bitmap free_voxels_by_dilation(const BlockedGrid& grid, const std::vector<SectorMask>& masks) {
   validate(grid, masks);
-  const int n = grid.log2_side, side = grid.side();
+  const int n = grid.spec.log2_side, side = grid.side();
   const int k = log2_exact(masks.size());
   const Space space({n, n, k}, {false, false, true});
   Bitmap free(space);
@@ -338,11 +312,11 @@ void add_interval(std::vector<mvn::XInterval>& row, mvn::XInterval iv) {
 
 Model build(const BlockedGrid& grid, const std::vector<SectorMask>& masks, const BuildOptions& options) {
   validate(grid, masks);
-  const int n = grid.log2_side, side = grid.side();
+  const int n = grid.spec.log2_side, side = grid.side();
   const int k = log2_exact(masks.size());
   Model model;
   model.space = Space({n, n, k}, {false, false, true});
-  Stopwatch watch(model.stats);
+  Stopwatch watch(model.stats.stages);
   auto step_clock = std::chrono::steady_clock::now();
   double step_cpu = process_cpu_ms();
   const auto step = [&](const char* name, const char* method, size_t codes) {

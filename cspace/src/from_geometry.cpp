@@ -9,17 +9,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "mvnplan/core/stopwatch.hpp"
+
 namespace mvnplan::cspace {
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, const ModelOptions& options) {
-  geometry::check_sector_count(options.sectors, "--angles");
+  geometry::check_sector_count(options.sectors);
   geometry::check_robot_fits(robot, map);
   BuiltModel out;
   if (!options.window) {
@@ -45,13 +40,7 @@ BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, c
     const std::uint64_t need =
         estimate_model_bytes(out.grid.log2_side, options.sectors, options.construction, reach_cells);
     if (need > options.max_memory_bytes) {
-      const auto mib = [](std::uint64_t b) { return std::to_string((b + (1U << 20) - 1) >> 20); };
-      throw geometry::InputError(
-          map.source(), "model size",
-          "a " + std::to_string(out.grid.side()) + " x " + std::to_string(out.grid.side()) + " grid with " +
-              std::to_string(options.sectors) + " sectors needs an estimated " + mib(need) +
-              " MiB, more than the --max-memory limit of " + mib(options.max_memory_bytes) +
-              " MiB; choose a coarser --resolution, fewer --angles or a larger --max-memory");
+      throw ModelTooLarge(map.source(), out.grid.side(), options.sectors, need, options.max_memory_bytes);
     }
   }
   auto t0 = std::chrono::steady_clock::now();
@@ -59,28 +48,35 @@ BuiltModel build_model(const geometry::Map& map, const geometry::Robot& robot, c
   out.rasterize_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  std::vector<SectorMask> masks;
-  for (const auto& m : geometry::robot_sector_masks(robot, options.sectors, out.grid.resolution)) {
-    SectorMask mask;
-    mask.b_min = m.b_min;
-    for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
-    masks.push_back(std::move(mask));
-  }
+  const std::vector<SectorMask> masks = geometry::robot_sector_masks(robot, options.sectors, out.grid.resolution);
   out.masks_ms = ms_since(t0);
 
-  BlockedGrid grid;
-  grid.log2_side = out.grid.log2_side;
-  grid.blocked = out.blocked.cells;
   t0 = std::chrono::steady_clock::now();
-  out.model = build(grid, masks, {.construction = options.construction});
+  out.model = build(out.blocked, masks, {.construction = options.construction});
   out.build_ms = ms_since(t0);
 
-  out.frame = GridFrame{.x0 = out.grid.x0,
-                                .y0 = out.grid.y0,
-                                .resolution = out.grid.resolution,
-                                .log2_side = out.grid.log2_side,
-                                .sectors = options.sectors};
+  out.frame = out.grid;
+  out.frame.sectors = options.sectors;
   return out;
+}
+
+ModelTooLarge::ModelTooLarge(const std::string& map, int side_cells, int sector_count, std::uint64_t need,
+                             std::uint64_t limit)
+    : geometry::InputError(map, "model size", describe(side_cells, sector_count, need, limit, {})),
+      side(side_cells),
+      sectors(sector_count),
+      need_bytes(need),
+      limit_bytes(limit) {}
+
+std::string ModelTooLarge::describe(int side, int sectors, std::uint64_t need, std::uint64_t limit, const Words& words) {
+  const auto mib = [](std::uint64_t b) { return std::to_string((b + (1U << 20) - 1) >> 20); };
+  std::string text = "a ";
+  text.append(std::to_string(side)).append(" x ").append(std::to_string(side)).append(" grid with ");
+  text.append(std::to_string(sectors)).append(" sectors needs an estimated ").append(mib(need));
+  text.append(" MiB, more than the ").append(words.limit).append(" limit of ").append(mib(limit));
+  text.append(" MiB; choose a coarser ").append(words.resolution).append(", fewer ").append(words.sectors);
+  text.append(" or a larger ").append(words.larger);
+  return text;
 }
 
 std::uint64_t estimate_model_bytes(int log2_side, int sectors, Construction construction, int reach_cells) {

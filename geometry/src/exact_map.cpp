@@ -276,11 +276,6 @@ using detail::floor_clamped;
 using detail::FT;
 using detail::I64;
 
-std::size_t BlockedGrid::blocked_count() const {
-  return static_cast<std::size_t>(
-      std::count_if(cells.begin(), cells.end(), [](uint8_t c) { return c != 0; }));
-}
-
 GridSpec choose_grid(const Map& map, std::optional<double> resolution, int max_log2_side) {
   if (max_log2_side < 0 || max_log2_side > kMaxLog2Side) {
     throw std::invalid_argument("choose_grid: max_log2_side must be in [0, 16]");

@@ -128,28 +128,16 @@ std::vector<Vec2> swept_hull(const Robot& robot, int s, int n) {
   return out;
 }
 
-bool SectorMask::contains(int a, int b) const {
-  if (b < b_min || b > b_max()) return false;
-  const Row& row = rows[static_cast<std::size_t>(b - b_min)];
-  return a >= row.a_lo && a <= row.a_hi;
-}
-
-std::size_t SectorMask::cell_count() const {
-  std::size_t c = 0;
-  for (const Row& r : rows) c += static_cast<std::size_t>(r.a_hi - r.a_lo + 1);
-  return c;
-}
-
 SectorMask robot_sector_mask(const Robot& robot, int s, int n, double resolution) {
   if (!std::isfinite(resolution) || !(resolution > 0.0)) {
-    throw InputError("command line", "--resolution",
+    throw InputError("command line", "resolution",
                      "must be a positive finite number of metres per cell, got " + detail::fmt(resolution));
   }
   const std::vector<Vec2> hull = swept_hull(robot, s, n);
   double extent = 0.0;
   for (const Vec2& p : hull) extent = std::max({extent, std::abs(p.x), std::abs(p.y)});
   if (extent / resolution > 65536.0) {
-    throw InputError(robot.source(), "--resolution",
+    throw InputError(robot.source(), "resolution",
                      "resolution " + detail::fmt(resolution) + " m is too fine for robot " +
                          detail::quote(robot.name()) + " (its swept area spans more than 65536 cells)");
   }

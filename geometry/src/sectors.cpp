@@ -22,9 +22,9 @@ void check_sector(int s, int n) {
 
 }  // namespace
 
-void check_sector_count(int n, std::string_view option) {
+void check_sector_count(int n) {
   if (n < 1 || n > kMaxSectors || !std::has_single_bit(static_cast<unsigned>(n))) {
-    throw InputError("command line", std::string(option),
+    throw InputError("command line", "sectors",
                      "the number of orientation sectors must be a power of two from 1 to " +
                          std::to_string(kMaxSectors) + ", got " + std::to_string(n));
   }
@@ -60,15 +60,7 @@ double sector_hi(int s, int n) {
 
 double sector_center(int s, int n) {
   check_sector(s, n);
-  return s * kTwoPi / n;
-}
-
-double wrap_angle(double theta) {
-  if (!std::isfinite(theta)) return theta;
-  double t = std::fmod(theta, kTwoPi);  // (-2pi, 2pi)
-  if (t > std::numbers::pi) t -= kTwoPi;
-  if (t <= -std::numbers::pi) t += kTwoPi;
-  return t;
+  return mvnplan::sector_center(s, n);
 }
 
 }  // namespace mvnplan::geometry

@@ -6,16 +6,13 @@
 #include <random>
 #include <stdexcept>
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::harness {
 namespace {
 
 using geometry::Pose;
 using geometry::Vec2;
-
-double wrap(double a) {
-  a = std::remainder(a, 2 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2 * std::numbers::pi : a;
-}
 
 double point_segment(Vec2 p, Vec2 a, Vec2 b) {
   const double dx = b.x - a.x, dy = b.y - a.y, len2 = dx * dx + dy * dy;
@@ -142,7 +139,7 @@ PathMetrics measure(const std::vector<Pose>& poses, bool contract) {
     const Pose& a = poses[i];
     const Pose& b = poses[i + 1];
     const double dx = b.x - a.x, dy = b.y - a.y, d = std::hypot(dx, dy);
-    const double dth = wrap(b.theta - a.theta);
+    const double dth = wrap_angle(b.theta - a.theta);
     m.turned_rad += std::abs(dth);
     if (contract) {
       if (d <= 1e-6) {
@@ -181,7 +178,7 @@ void measure_clearance(const ClearanceIndex& index, const std::vector<Pose>& pos
       const Pose& b = poses[i + 1];
       const double d = std::hypot(b.x - a.x, b.y - a.y);
       if (d <= 1e-6) {
-        const double dth = wrap(b.theta - a.theta);
+        const double dth = wrap_angle(b.theta - a.theta);
         const int n = std::max(1, static_cast<int>(std::ceil(std::abs(dth) / step)));
         for (int k = 1; k <= n; ++k) (void)sample({a.x, a.y, a.theta + dth * k / n});
         continue;
@@ -212,16 +209,6 @@ void measure_clearance(const ClearanceIndex& index, const std::vector<Pose>& pos
   m.clearance_mean_m = driven > 0 ? weighted / driven : lo;
 }
 
-validation::NoiseModel noise_of(const geometry::Robot& robot) {
-  const auto& o = robot.odometry();
-  validation::NoiseModel n;
-  n.sigma_d = o.sigma_d;
-  n.sigma_drift = o.sigma_drift;
-  n.sigma_rot = o.sigma_rot;
-  n.initial_sigma = o.initial_sigma;
-  return n;
-}
-
 validation::MonteCarloReport simulate_curve(const validation::ExactWorld& world, const std::vector<Pose>& samples,
                                             const validation::NoiseModel& noise, uint64_t runs, uint64_t seed) {
   validation::MonteCarloReport report;
@@ -238,7 +225,7 @@ validation::MonteCarloReport simulate_curve(const validation::ExactWorld& world,
     for (; ok && k < steps; ++k) {
       const Pose& a = samples[k];
       const Pose& b = samples[k + 1];
-      const double dth = wrap(b.theta - a.theta);
+      const double dth = wrap_angle(b.theta - a.theta);
       const double mid = a.theta + dth / 2;
       const double dx = b.x - a.x, dy = b.y - a.y;
       const double d = dx * std::cos(mid) + dy * std::sin(mid);  // signed, along the mid-step heading

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "mvnplan/baselines/lower_bound.hpp"
+#include "mvnplan/core/angle.hpp"
 #include "mvnplan/geometry/error.hpp"
 #include "mvnplan/harness/metrics.hpp"
 #include "mvnplan/validation/exact.hpp"
@@ -32,11 +33,6 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using geometry::Pose;
-
-double wrap(double a) {
-  a = std::remainder(a, 2 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2 * std::numbers::pi : a;
-}
 
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 double read_number(const json& j, const char* key) {
@@ -155,7 +151,7 @@ std::optional<Pose> free_heading(const baselines::BaselineWorld& world, double x
   for (int k = 0; k <= kHeadings / 2; ++k) {
     for (int sign : {1, -1}) {
       if (k == 0 && sign < 0) continue;
-      const Pose p{x, y, wrap(direction + sign * k * 2 * std::numbers::pi / kHeadings)};
+      const Pose p{x, y, wrap_angle(direction + sign * k * 2 * std::numbers::pi / kHeadings)};
       if (comfortable(world, p, margin)) return p;
     }
   }
@@ -357,7 +353,7 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
     const Pose& p = outcome.poses[k];
     if (!outcome.contract_path && !rec.path.empty() && k + 1 < outcome.poses.size()) {
       const auto& last = rec.path.back();
-      if (std::hypot(p.x - last[0], p.y - last[1]) < 0.05 && std::abs(wrap(p.theta - last[2])) < 0.05) continue;
+      if (std::hypot(p.x - last[0], p.y - last[1]) < 0.05 && std::abs(wrap_angle(p.theta - last[2])) < 0.05) continue;
     }
     rec.path.push_back({p.x, p.y, p.theta});
   }
@@ -399,7 +395,7 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
     rec.valid_exact = outcome.valid_exact_claimed;
   }
   const auto close = [](const Pose& a, const Pose& b) {
-    return std::hypot(a.x - b.x, a.y - b.y) <= 1e-6 && std::abs(wrap(a.theta - b.theta)) <= 1e-6;
+    return std::hypot(a.x - b.x, a.y - b.y) <= 1e-6 && std::abs(wrap_angle(a.theta - b.theta)) <= 1e-6;
   };
   if (!close(outcome.poses.front(), query.start) || !close(outcome.poses.back(), query.goal)) {
     rec.valid_exact = false;
@@ -422,7 +418,7 @@ RunRecord run_task(Plan& plan, WorkerState& state, const Task& task) {
   rec.clearance_min_m = m.clearance_min_m;
   rec.clearance_mean_m = m.clearance_mean_m;
   if (rec.success && suite.mc_runs > 0) {
-    const auto noise = noise_of(context.robot());
+    const auto& noise = context.robot().odometry();
     // Relocalisations (CONTRACT.md `relocalize`) re-draw the pose error from initial_sigma there.
     const auto mc = path_monte_carlo(world.exact(), outcome.poses, outcome.relocalize, outcome.contract_path, noise,
                                      suite.mc_runs, suite.mc_seed);
@@ -526,7 +522,7 @@ std::vector<Query> make_queries(const MapContext& context) {
   std::vector<Query> out;
   for (size_t i = 0; i < spec.queries.explicit_queries.size(); ++i) {
     const auto& [s, g] = spec.queries.explicit_queries[i];
-    out.push_back({{s.x, s.y, wrap(s.theta)}, {g.x, g.y, wrap(g.theta)}, "explicit " + std::to_string(i)});
+    out.push_back({{s.x, s.y, wrap_angle(s.theta)}, {g.x, g.y, wrap_angle(g.theta)}, "explicit " + std::to_string(i)});
   }
   const int wanted = spec.queries.count;
   if (wanted <= 0) return out;
@@ -578,14 +574,14 @@ std::vector<Query> make_queries(const MapContext& context) {
 
 std::vector<RunRecord> run_suite(const Suite& suite, const BenchOptions& options) {
   if (options.shard_count < 1 || options.shard_index < 1 || options.shard_index > options.shard_count) {
-    throw geometry::InputError("command line", "--shard", "must be i/n with 1 <= i <= n");
+    throw geometry::InputError("command line", "shard", "must be i/n with 1 <= i <= n");
   }
   {
-    // The results folder first, so a bad --out fails before the runs rather than after them.
+    // The results folder first, so a bad one fails before the runs rather than after them.
     std::error_code ec;
     std::filesystem::create_directories(options.out, ec);
     if (ec || !std::filesystem::is_directory(options.out)) {
-      throw geometry::InputError(options.out.string(), "--out", "cannot create the results folder");
+      throw geometry::InputError(options.out.string(), "results folder", "cannot be created");
     }
   }
   const auto t_start = Clock::now();

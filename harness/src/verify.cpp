@@ -46,7 +46,7 @@ VerifySummary verify_results(const VerifyOptions& o) {
   std::vector<RunRecord> records;
   read_results(o.results, meta, records);
   if (!fs::exists(o.checker)) {
-    throw geometry::InputError(o.checker.string(), "file", "the independent checker is not there (--checker FILE)");
+    throw geometry::InputError(o.checker.string(), "checker", "the independent checker is not there");
   }
   std::map<std::string, const json*> maps;
   for (const auto& m : meta.maps) maps[m.at("name").get<std::string>()] = &m;

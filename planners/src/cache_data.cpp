@@ -7,13 +7,14 @@
 #include <cmath>
 #include <numeric>
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::planners::detail {
 namespace {
 
 constexpr double kCellTol = 1e-7;    // cells: "comes within" for the strict motions
 constexpr double kSectorTol = 1e-7;  // sector widths
 
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
 
 // Cells [i, i + 1] meeting [lo, hi].
 inline int64_t first_cell(double lo) { return static_cast<int64_t>(std::ceil(lo - 1.0)); }
@@ -445,7 +446,7 @@ void CacheData::turn_points_near(V2 p, double radius, std::vector<uint32_t>& out
 }
 
 bool CacheData::strict_pose(V2 p, double theta) const {
-  const double sg = idx_.sigma(wrap(theta));
+  const double sg = idx_.sigma(wrap_angle(theta));
   const int64_t k0 = first_cell(sg - kSectorTol), k1 = last_cell(sg + kSectorTol);
   for (int64_t i = first_cell(p.x - kCellTol); i <= last_cell(p.x + kCellTol); ++i) {
     for (int64_t j = first_cell(p.y - kCellTol); j <= last_cell(p.y + kCellTol); ++j) {
@@ -457,7 +458,7 @@ bool CacheData::strict_pose(V2 p, double theta) const {
 
 bool CacheData::strict_rotation(V2 p, double from, double delta) const {
   if (!(std::abs(delta) <= 2 * std::numbers::pi)) return false;
-  const double a = idx_.sigma(wrap(from));
+  const double a = idx_.sigma(wrap_angle(from));
   const double b = a + delta / idx_.sector_width();
   const int64_t k0 = first_cell(std::min(a, b) - kSectorTol), k1 = last_cell(std::max(a, b) + kSectorTol);
   for (int64_t i = first_cell(p.x); i <= last_cell(p.x); ++i) {
@@ -471,7 +472,7 @@ bool CacheData::strict_rotation(V2 p, double from, double delta) const {
 bool CacheData::strict_drive(V2 a, V2 b, double theta) const {
   int s = 0;
   if (sectors_ > 1) {
-    const double sg = idx_.sigma(wrap(theta));
+    const double sg = idx_.sigma(wrap_angle(theta));
     const double k = std::floor(sg);
     const double f = sg - k;
     if (f < kSectorTol || f > 1.0 - kSectorTol) return false;

@@ -10,13 +10,14 @@
 
 #include "model_index.hpp"
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::planners {
 namespace {
 
 using detail::ModelIndex;
 constexpr double kPi = std::numbers::pi;
 
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
 
 // Cells (i range x j range) whose tolerance-grown closed square contains (u, v).
 struct CellSpan {
@@ -48,7 +49,7 @@ bool in_ranges(const std::vector<std::pair<int, int>>& ranges, int s) {
 }
 
 bool point_in_model(const ModelIndex& idx, double u, double v, double theta, const CheckOptions& o) {
-  const double sg = idx.sigma(wrap(theta));
+  const double sg = idx.sigma(wrap_angle(theta));
   const auto ks = sectors_holding(sg, sg, o.sector_tolerance);
   const CellSpan c = cells_containing(u, v, o.cell_tolerance);
   for (int64_t i = c.i0; i <= c.i1; ++i) {
@@ -62,7 +63,7 @@ bool point_in_model(const ModelIndex& idx, double u, double v, double theta, con
 }
 
 bool rotation_ok(const ModelIndex& idx, double u, double v, double from, double delta, const CheckOptions& o) {
-  const double a = idx.sigma(wrap(from));
+  const double a = idx.sigma(wrap_angle(from));
   const double b = a + delta / idx.sector_width();
   const double lo = std::min(a, b), hi = std::max(a, b);
   const double e = o.sector_tolerance;
@@ -109,8 +110,8 @@ bool clip_axis(double p, double d, double lo, double hi, double& t0, double& t1)
 bool drive_ok(const ModelIndex& idx, double u0, double v0, double u1, double v1, double th0, double th1,
               const CheckOptions& o) {
   // The sectors that hold the whole heading interval (the short way from th0 to th1).
-  const double s0 = idx.sigma(wrap(th0));
-  const double s1 = s0 + wrap(th1 - th0) / idx.sector_width();
+  const double s0 = idx.sigma(wrap_angle(th0));
+  const double s1 = s0 + wrap_angle(th1 - th0) / idx.sector_width();
   std::vector<int> sectors;
   for (int64_t k : sectors_holding(std::min(s0, s1), std::max(s0, s1), o.sector_tolerance)) {
     sectors.push_back(idx.wrap_sector(k));
@@ -179,7 +180,7 @@ void require_consistent(const cspace::Model& model, const cspace::GridFrame& fra
 MotionKind classify_motion(const Pose& from, const Pose& to, const CheckOptions& o) {
   const double dx = to.x - from.x, dy = to.y - from.y;
   if (std::hypot(dx, dy) <= o.same_position) return MotionKind::Rotation;
-  if (std::abs(wrap(to.theta - from.theta)) > o.same_heading) return MotionKind::Invalid;
+  if (std::abs(wrap_angle(to.theta - from.theta)) > o.same_heading) return MotionKind::Invalid;
   const double c = std::cos(from.theta), s = std::sin(from.theta);
   const double along = dx * c + dy * s, side = -dx * s + dy * c;
   if (along <= o.same_position || std::abs(side) > o.lateral) return MotionKind::Invalid;
@@ -240,7 +241,7 @@ PathCheck check_path_on_model(const cspace::Model& model, const cspace::GridFram
         out.reason = "motion " + std::to_string(k) + " is neither a rotation in place nor a forward drive";
         return out;
       case MotionKind::Rotation:
-        if (!rotation_ok(idx, idx.u_of(a.x), idx.v_of(a.y), a.theta, wrap(b.theta - a.theta), o)) {
+        if (!rotation_ok(idx, idx.u_of(a.x), idx.v_of(a.y), a.theta, wrap_angle(b.theta - a.theta), o)) {
           out.reason = "rotation " + std::to_string(k) + " leaves CONFIG";
           return out;
         }

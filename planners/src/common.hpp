@@ -1,7 +1,6 @@
 // Internal: what both planners do before and after their search.
 #pragma once
 
-#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,20 +11,14 @@
 
 namespace mvnplan::planners::detail {
 
-class Stopwatch {
+/// mvnplan::Stopwatch on a query's stages; total() sets its time_ms.
+class Stopwatch : public mvnplan::Stopwatch {
  public:
-  explicit Stopwatch(PlanStats& stats) : stats_(stats), begin_(Clock::now()), last_(begin_) {}
-  void lap(const char* stage) {
-    const auto now = Clock::now();
-    stats_.stages.push_back({stage, std::chrono::duration<double, std::milli>(now - last_).count()});
-    last_ = now;
-  }
-  void total() { stats_.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - begin_).count(); }
+  explicit Stopwatch(PlanStats& stats) : mvnplan::Stopwatch(stats.stages), stats_(stats) {}
+  void total() { stats_.time_ms = total_ms(); }
 
  private:
-  using Clock = std::chrono::steady_clock;
   PlanStats& stats_;
-  Clock::time_point begin_, last_;
 };
 
 /// Throws std::invalid_argument on non-finite poses.

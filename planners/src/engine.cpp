@@ -5,11 +5,12 @@
 #include <limits>
 #include <numbers>
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::planners::detail {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
 
 Arc turned(const Arc& a) { return {a.lo + kPi, a.width}; }
 
@@ -27,7 +28,7 @@ void Engine::for_each_voxel_holding(const Pose& pose, F&& f) const {
   // check's tolerances: up to 2 x 2 cells and 2 sectors.
   const double u = idx_.u_of(pose.x), v = idx_.v_of(pose.y);
   const double e = check_.cell_tolerance;
-  const double sg = idx_.sigma(wrap(pose.theta));
+  const double sg = idx_.sigma(wrap_angle(pose.theta));
   const double es = check_.sector_tolerance;
   const auto base = static_cast<int64_t>(std::floor(sg));
   for (auto i = static_cast<int64_t>(std::ceil(u - 1 - e)); i <= static_cast<int64_t>(std::floor(u + e)); ++i) {
@@ -152,7 +153,7 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
   };
   std::vector<Act> acts;
   V2 q = ps;
-  double th = wrap(from.theta);
+  double th = wrap_angle(from.theta);
   auto arc_at = [&](size_t j) -> std::optional<Arc> {  // headings free where window j is
     if (j == 0) return info(code[0]).arc;
     return join_arcs(info(code[j - 1]).arc, info(code[j]).arc);
@@ -170,7 +171,7 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
       return false;
     }
     if (std::abs(*sw) > 0) acts.push_back({false, *sw, {}, false});
-    th = wrap(th + *sw);
+    th = wrap_angle(th + *sw);
     return true;
   };
   // Moves from q (in window j) to q2 (in window j + 1 or later) inside code[j]...
@@ -186,13 +187,13 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
       // direction by more than the arcs' tolerance. Such a direction is taken onto the nearest
       // end of the code's arc; the drive then leaves its line by at most about kEps.
       if (!in_arc(arc, phi, 1e-12)) {
-        const double a = std::abs(wrap(phi - arc.lo)), b = std::abs(wrap(phi - arc.hi()));
+        const double a = std::abs(wrap_angle(phi - arc.lo)), b = std::abs(wrap_angle(phi - arc.hi()));
         if (std::min(a, b) * norm(q2 - q) <= 1e-9) {
-          phi = wrap(a <= b ? arc.lo : arc.hi());
+          phi = wrap_angle(a <= b ? arc.lo : arc.hi());
         } else if (std::min(a, b) <= 1e-6 && !to_goal) {
           // A direction off the arc by rounding in a thin window: along the arc's end instead,
           // as far (the model check below has the last word).
-          phi = wrap(a <= b ? arc.lo : arc.hi());
+          phi = wrap_angle(a <= b ? arc.lo : arc.hi());
           q2 = q + norm(q2 - q) * dir(phi);
         }
       }
@@ -284,7 +285,7 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
       ++j;
     }
   }
-  if (!failed) rotate(info(code[k]).arc, wrap(to.theta));
+  if (!failed) rotate(info(code[k]).arc, wrap_angle(to.theta));
   if (failed) return std::nullopt;
 
   // Actions -> CONTRACT poses in world units; consecutive rotations merged, split below pi.
@@ -292,13 +293,13 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
   double heading = from.theta;
   double pending = 0;
   auto flush = [&](double end_heading, bool exact_end) {
-    const double total = pending + wrap(end_heading - (heading + pending));
+    const double total = pending + wrap_angle(end_heading - (heading + pending));
     pending = 0;
     if (std::abs(total) <= 1e-15 && !exact_end) return;
     const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(total) / (kPi - 0.05))));
     const Pose at = poses.back();
     for (int p = 1; p <= pieces; ++p) {
-      const double h = p == pieces ? (exact_end ? end_heading : wrap(end_heading)) : wrap(heading + total * p / pieces);
+      const double h = p == pieces ? (exact_end ? end_heading : wrap_angle(end_heading)) : wrap_angle(heading + total * p / pieces);
       if (std::abs(total) <= 1e-15 && poses.size() > 1 && poses[poses.size() - 2].theta == at.theta) {
         poses.back().theta = h;  // the last motion is a drive: its heading moves by rounding only
       } else {
@@ -320,12 +321,12 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
     // The planned heading: the world displacement's direction differs from it by rounding (or
     // the kEps of the regions) over the length, which for a short drive can exceed the free
     // arc's margin, while the sideways offset it leaves stays at that size.
-    const double phi = wrap(a.heading);
+    const double phi = wrap_angle(a.heading);
     flush(phi, false);
     poses.push_back({x, y, phi});
     heading = phi;
   }
-  if (std::abs(pending + wrap(to.theta - (heading + pending))) > 1e-15 || poses.back().theta != to.theta) {
+  if (std::abs(pending + wrap_angle(to.theta - (heading + pending))) > 1e-15 || poses.back().theta != to.theta) {
     flush(to.theta, true);
   }
   if (poses.size() >= 2 && poses.back() == poses[poses.size() - 2]) poses.pop_back();
@@ -363,7 +364,7 @@ std::optional<std::vector<Pose>> Engine::draw(const std::vector<const Node*>& ch
       const double delta = n.goal_turn;
       const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(delta) / (kPi - 0.05))));
       if (delta != 0.0) {
-        for (int k = 1; k < pieces; ++k) out.push_back({goal_.x, goal_.y, wrap(from.theta + delta * k / pieces)});
+        for (int k = 1; k < pieces; ++k) out.push_back({goal_.x, goal_.y, wrap_angle(from.theta + delta * k / pieces)});
         out.push_back(goal_);
       }
       out.back() = goal_;

@@ -12,6 +12,8 @@
 
 #include "cache_data.hpp"
 #include "engine.hpp"
+#include "mvnplan/core/angle.hpp"
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/mvn/create.hpp"
 #include "mvnplan/mvn/setops.hpp"
 
@@ -20,10 +22,6 @@ namespace {
 
 using detail::CacheData;
 using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 /// The footprint eroded by `delta`: the intersection of its edges' half-planes each moved
 /// inward by `delta` (short edges such as chamfers may vanish; the result stays convex), or
@@ -367,12 +365,12 @@ class Refiner {
       const Pose& a = poses[k - 1];
       const Pose& b = poses[k];
       const double dist = std::hypot(b.x - a.x, b.y - a.y);
-      const double turn = cspace::GridFrame::wrap(b.theta - a.theta);
+      const double turn = wrap_angle(b.theta - a.theta);
       const int steps = std::max(1, static_cast<int>(std::ceil(std::max(dist / (frame_.resolution / 4),
                                                                          std::abs(turn) / (frame_.sector_width() / 4)))));
       for (int q = 1; q <= steps; ++q) {
         const double t = static_cast<double>(q) / steps;
-        const Pose p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), cspace::GridFrame::wrap(a.theta + t * turn)};
+        const Pose p{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrap_angle(a.theta + t * turn)};
         out.push_back({p, along + t * dist, base_free(p)});
       }
       along += dist;

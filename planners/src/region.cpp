@@ -12,15 +12,6 @@
 namespace mvnplan::planners::detail {
 namespace {
 
-double wrap_pi(double a) {
-  // The usual case (a difference of two wrapped angles) without the library call: there
-  // a -/+ 2 pi is exact (Sterbenz), so the result equals remainder's.
-  if (a > -std::numbers::pi && a <= std::numbers::pi) return a;
-  if (a > std::numbers::pi && a < kTwoPi) return a - kTwoPi;
-  if (a > -kTwoPi && a <= -std::numbers::pi) return a + kTwoPi;
-  a = std::remainder(a, kTwoPi);
-  return a <= -std::numbers::pi ? a + kTwoPi : a;
-}
 double mod_2pi(double a) {
   if (a >= 0 && a < kTwoPi) return a;  // fmod's own result there
   if (a < 0 && a > -kTwoPi) return a + kTwoPi;
@@ -255,14 +246,12 @@ Region reach(const Region& e, const Rect& rect, const Arc& arc, int sectors, int
   return clip(hull(std::move(pts)), rect);
 }
 
-double wrap_angle(double a) { return wrap_pi(a); }
-
 Arc directions_to(const Region& r, V2 q) {
   if (contains(r, q, 1e-12)) return {0.0, kTwoPi};
   const double base = std::atan2(r[0].y - q.y, r[0].x - q.x);
   double lo = 0, hi = 0;
   for (V2 p : r) {
-    const double rel = wrap_pi(std::atan2(p.y - q.y, p.x - q.x) - base);
+    const double rel = wrap_angle(std::atan2(p.y - q.y, p.x - q.x) - base);
     lo = std::min(lo, rel);
     hi = std::max(hi, rel);
   }
@@ -314,7 +303,7 @@ std::optional<Arc> join_arcs(const Arc& a, const Arc& b) {
 }
 
 std::optional<double> sweep_within(const Arc& u, double a, double b) {
-  if (u.full()) return wrap_pi(b - a);
+  if (u.full()) return wrap_angle(b - a);
   constexpr double tol = 1e-9;
   auto rel = [&](double t) -> std::optional<double> {
     double r = mod_2pi(t - u.lo);

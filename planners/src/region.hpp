@@ -9,6 +9,8 @@
 #include <optional>
 #include <vector>
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::planners::detail {
 
 inline constexpr double kEps = 1e-10;
@@ -67,9 +69,8 @@ using Arcs = boost::container::small_vector<Arc, 4>;
 /// wide cases exactly (half-plane at sectors * 2 == total, everything beyond).
 [[nodiscard]] Region reach(const Region& e, const Rect& rect, const Arc& arc, int sectors, int total);
 
-/// An angle wrapped to (-pi, pi] (cspace::GridFrame::wrap's result, without the library call
-/// for angles within two turns).
-[[nodiscard]] double wrap_angle(double a);
+/// An angle wrapped to (-pi, pi].
+using mvnplan::wrap_angle;
 /// Angles: the directions from q to the points of r (an arc narrower than pi unless q is in r,
 /// then the full circle).
 [[nodiscard]] Arc directions_to(const Region& r, V2 q);

@@ -3,18 +3,18 @@
 #include <cmath>
 #include <numbers>
 
+#include "mvnplan/core/angle.hpp"
 #include "mvnplan/planners/check.hpp"
 
 namespace mvnplan::planners::detail {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
 
 }  // namespace
 
 std::optional<double> strict_turn(const CacheData& cache, V2 p, double from, double to) {
-  const double w = wrap(to - from);
+  const double w = wrap_angle(to - from);
   if (w == 0.0) return 0.0;
   if (cache.strict_rotation(p, from, w)) return w;
   const double other = w > 0 ? w - 2 * kPi : w + 2 * kPi;
@@ -26,7 +26,7 @@ void append_rotation(std::vector<Pose>& poses, double delta, double target) {
   if (delta == 0.0) return;
   const Pose at = poses.back();
   const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(delta) / (kPi - 0.05))));
-  for (int k = 1; k < pieces; ++k) poses.push_back({at.x, at.y, wrap(at.theta + delta * k / pieces)});
+  for (int k = 1; k < pieces; ++k) poses.push_back({at.x, at.y, wrap_angle(at.theta + delta * k / pieces)});
   poses.push_back({at.x, at.y, target});
 }
 
@@ -35,7 +35,7 @@ namespace {
 // The heading of the drive a -> b, taken equal to `before` within 1e-12 rad.
 double leg_heading(const Station& a, const Station& b, double before) {
   const double f = std::atan2(b.y - a.y, b.x - a.x);
-  return std::abs(wrap(f - before)) <= 1e-12 ? before : f;
+  return std::abs(wrap_angle(f - before)) <= 1e-12 ? before : f;
 }
 
 }  // namespace
@@ -62,7 +62,7 @@ std::optional<std::vector<Pose>> realise_polyline(const CacheData& cache, const 
   append_rotation(out, *t, goal.theta);
   if (!(out.back() == goal)) {
     if (out.back().x != goal.x || out.back().y != goal.y) return std::nullopt;
-    out.back().theta = goal.theta;  // the last drive ends at the goal heading (wrap(difference) = 0)
+    out.back().theta = goal.theta;  // the last drive ends at the goal heading (wrap_angle(difference) = 0)
   }
   return out;
 }
@@ -178,7 +178,7 @@ std::vector<Pose> smooth_path(const CacheData& cache, const std::vector<Pose>& p
       const double dx = b.x - a.x, dy = b.y - a.y;
       if (std::hypot(dx, dy) <= 1e-9) continue;
       double f = std::atan2(dy, dx);
-      if (std::abs(wrap(f - h)) <= 1e-12) f = h;
+      if (std::abs(wrap_angle(f - h)) <= 1e-12) f = h;
       const auto t = strict_turn(cache, st[cur].p, h, f);
       if (!t) continue;
       if (*t != 0.0 && orig_in && cur != 0 && !cache.strict_pose(st[cur].p, h)) continue;
@@ -222,7 +222,7 @@ std::vector<Pose> smooth_path(const CacheData& cache, const std::vector<Pose>& p
   }
   if (!(out.back() == goal)) {
     if (out.back().x == goal.x && out.back().y == goal.y &&
-        std::abs(wrap(out.back().theta - goal.theta)) <= 1e-12) {
+        std::abs(wrap_angle(out.back().theta - goal.theta)) <= 1e-12) {
       out.back().theta = goal.theta;
     } else {
       out.push_back(goal);  // (not reached: every branch ends at the goal pose)

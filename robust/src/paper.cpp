@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "mvnplan/core/angle.hpp"
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/mvn/code.hpp"
 #include "mvnplan/robust/track_check.hpp"
 
@@ -23,10 +25,6 @@ namespace {
 using geometry::Vec2;
 using planners::Pose;
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
 bool is_rotation(const Pose& a, const Pose& b) { return std::hypot(b.x - a.x, b.y - a.y) <= 1e-9; }
 double path_length(const std::vector<Pose>& p) {
   double s = 0;
@@ -44,7 +42,7 @@ struct MotionTrack {
 MotionTrack motion_track(const Pose& a, const Pose& b, const Covariance& c, const Noise& noise, double k) {
   MotionTrack t;
   if (is_rotation(a, b)) {
-    const double d = wrap(b.theta - a.theta);
+    const double d = wrap_angle(b.theta - a.theta);
     t.c1 = after_rotation(c, d, noise);
     t.e0 = t.e1 = position_ellipse(c, {a.x, a.y}, k);
     const double spread = k * std::sqrt(std::max(t.c1(2, 2), 0.0));
@@ -63,7 +61,7 @@ MotionTrack motion_track(const Pose& a, const Pose& b, const Covariance& c, cons
 }
 
 Covariance propagate(const Pose& a, const Pose& b, const Covariance& c, const Noise& noise) {
-  if (is_rotation(a, b)) return after_rotation(c, wrap(b.theta - a.theta), noise);
+  if (is_rotation(a, b)) return after_rotation(c, wrap_angle(b.theta - a.theta), noise);
   return after_drive(c, a.theta, std::hypot(b.x - a.x, b.y - a.y), noise);
 }
 
@@ -256,12 +254,12 @@ class Step2 {
                  a.y + along * std::sin(a.theta) - side * depth * std::cos(a.theta)};
     const double phi1 = std::atan2(p.y - a.y, p.x - a.x), phi2 = std::atan2(b.y - p.y, b.x - p.x);
     std::vector<Pose> sub{a};
-    if (std::abs(wrap(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
+    if (std::abs(wrap_angle(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
     const std::size_t marked = sub.size() - 1;  // index in `inner` of the pose at P
     sub.push_back({p.x, p.y, phi1});
-    if (std::abs(wrap(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
+    if (std::abs(wrap_angle(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
     sub.push_back({b.x, b.y, phi2});
-    if (std::abs(wrap(b.theta - phi2)) > 1e-12) {
+    if (std::abs(wrap_angle(b.theta - phi2)) > 1e-12) {
       sub.push_back(b);
     } else {
       sub.back() = b;
@@ -385,7 +383,7 @@ class Step2 {
         const Pose q{a.x + along * std::cos(a.theta), a.y + along * std::sin(a.theta), a.theta};
         const auto code = code_holding(q);
         if (code && !seeded.contains(*code)) {
-          const double cost = seeds.empty() ? 0.0 : path_to(seeds.back(), m, along) + o_.rotation_weight_m * std::abs(wrap(q.theta - heading));
+          const double cost = seeds.empty() ? 0.0 : path_to(seeds.back(), m, along) + o_.rotation_weight_m * std::abs(wrap_angle(q.theta - heading));
           g = (seeds.empty() ? 0.0 : seeds.back().g + cost) / risk_of(*code);
           seeded[*code] = seeds.size();
           seeds.push_back({*code, {q.x, q.y}, q.theta, g, m, along});
@@ -468,7 +466,7 @@ class Step2 {
         const int s0 = static_cast<int>(nc.min(2)), s1 = static_cast<int>(nc.max(2));
         if (s1 - s0 + 1 < frame_.sectors) {
           const double lo = frame_.sector_lo(s0), hi = frame_.sector_hi(s1);
-          const double off = wrap(th0 - lo);  // in (-pi, pi]
+          const double off = wrap_angle(th0 - lo);  // in (-pi, pi]
           const double width = hi - lo;
           const double pos = off < 0 ? off + 2 * std::numbers::pi : off;
           if (pos > width) {
@@ -479,7 +477,7 @@ class Step2 {
         }
         const double g1 = (g0 + std::hypot(q.x - p.x, q.y - p.y) + o_.rotation_weight_m * turn) / risk_of(nb.value);
         if (g1 < nn.g) {
-          nn.g = g1, nn.p = q, nn.theta = wrap(th), nn.parent = code;
+          nn.g = g1, nn.p = q, nn.theta = wrap_angle(th), nn.parent = code;
           open.push({g1 + hcost(q), nb.value});
         }
       }
@@ -582,7 +580,7 @@ class Step2 {
       const Pose a = w_.poses[i];
       const Vec2 end = i < m ? Vec2{w_.poses[i + 1].x, w_.poses[i + 1].y}
                              : Vec2{a.x + along * std::cos(a.theta), a.y + along * std::sin(a.theta)};
-      cost += std::hypot(end.x - at.x, end.y - at.y) + o_.rotation_weight_m * std::abs(wrap(a.theta - th));
+      cost += std::hypot(end.x - at.x, end.y - at.y) + o_.rotation_weight_m * std::abs(wrap_angle(a.theta - th));
       th = a.theta;
       at = end;
     }
@@ -702,7 +700,7 @@ PaperRobustResult plan_robust_paper(const planners::ModelCache& cache, const Pos
   Work w;
   for (const auto& p : out.plain.poses) {
     if (!w.poses.empty() && std::hypot(p.x - w.poses.back().x, p.y - w.poses.back().y) <= 1e-9 &&
-        std::abs(wrap(p.theta - w.poses.back().theta)) <= 1e-12) {
+        std::abs(wrap_angle(p.theta - w.poses.back().theta)) <= 1e-12) {
       continue;
     }
     w.poses.push_back(p);

@@ -11,6 +11,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "mvnplan/core/angle.hpp"
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/mvn/code.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
@@ -19,12 +21,6 @@ namespace {
 
 using geometry::Vec2;
 using planners::Pose;
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
 
 bool is_rotation(const Pose& a, const Pose& b) { return std::hypot(b.x - a.x, b.y - a.y) <= 1e-9; }
 
@@ -72,7 +68,7 @@ std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridF
                                  Covariance* c_end) {
   std::vector<Piece> out;
   if (is_rotation(a, b)) {
-    const double d = wrap(b.theta - a.theta);
+    const double d = wrap_angle(b.theta - a.theta);
     Piece p;
     p.c0 = c;
     p.c1 = after_rotation(c, d, noise);
@@ -113,7 +109,7 @@ std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridF
 
 // The covariance after poses a -> b (as motion_pieces computes it, without the checks).
 Covariance propagate(const Pose& a, const Pose& b, const Covariance& c, const Noise& noise, double max_piece) {
-  if (is_rotation(a, b)) return after_rotation(c, wrap(b.theta - a.theta), noise);
+  if (is_rotation(a, b)) return after_rotation(c, wrap_angle(b.theta - a.theta), noise);
   const double dist = std::hypot(b.x - a.x, b.y - a.y);
   const int n = std::max(1, static_cast<int>(std::ceil(dist / max_piece - 1e-9)));
   Covariance cur = c;
@@ -273,11 +269,11 @@ class Step2 {
                    a.y + along * std::sin(a.theta) - side * slide * normal.y()};
       const double phi1 = std::atan2(p.y - a.y, p.x - a.x), phi2 = std::atan2(b.y - p.y, b.x - p.x);
       std::vector<Pose> sub{a};
-      if (std::abs(wrap(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
+      if (std::abs(wrap_angle(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
       sub.push_back({p.x, p.y, phi1});
-      if (std::abs(wrap(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
+      if (std::abs(wrap_angle(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
       sub.push_back({b.x, b.y, phi2});
-      if (std::abs(wrap(b.theta - phi2)) > 1e-12) {
+      if (std::abs(wrap_angle(b.theta - phi2)) > 1e-12) {
         sub.push_back(b);
       } else {
         sub.back() = b;
@@ -446,13 +442,6 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
                          const std::vector<int>& relocalize, const Noise& model_noise, double probability,
                          uint64_t runs, uint64_t seed, const planners::StopCondition& stop,
                          std::vector<uint64_t>* first_collisions) {
-  std::vector<geometry::Pose> poses;
-  for (const auto& p : path) poses.push_back({p.x, p.y, p.theta});
-  const validation::NoiseModel noise{.sigma_d = model_noise.sigma_d,
-                                     .sigma_drift = model_noise.sigma_drift,
-                                     .sigma_rot = model_noise.sigma_rot,
-                                     .initial_sigma = model_noise.initial_sigma,
-                                     .step = model_noise.step};
   // Enough runs that a path never failing can be certified: n >= 2 z^2 / (1 - p).
   const auto needed = static_cast<uint64_t>(std::ceil(2 * kLookZ * kLookZ / (1 - probability)));
   const uint64_t total = std::min<uint64_t>(std::max(runs, needed), 200'000);
@@ -467,7 +456,7 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
   for (int look = 0; look < kLooks; ++look) {
     if (look > 0 && stop.reached()) break;  // the claim then rests on the runs made
     const uint64_t until = std::max<uint64_t>(c.runs + 1, static_cast<uint64_t>(std::ceil(kShare[look] * static_cast<double>(total))));
-    const auto r = validation::simulate(world, poses, relocalize, noise, until - c.runs,
+    const auto r = validation::simulate(world, path, relocalize, model_noise, until - c.runs,
                                         seed + 7919ULL * static_cast<uint64_t>(look));
     c.runs += r.runs;
     c.successes += r.successes;
@@ -549,7 +538,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   Work w;
   for (const auto& p : out.plain.poses) {
     if (!w.poses.empty() && std::hypot(p.x - w.poses.back().x, p.y - w.poses.back().y) <= 1e-9 &&
-        std::abs(wrap(p.theta - w.poses.back().theta)) <= 1e-12) {
+        std::abs(wrap_angle(p.theta - w.poses.back().theta)) <= 1e-12) {
       continue;
     }
     w.poses.push_back(p);

@@ -26,14 +26,7 @@ Vec2 meet(Vec2 a, Vec2 u, Vec2 b, Vec2 v) {
 
 }  // namespace
 
-Noise noise_of(const geometry::Odometry& odometry) {
-  Noise n;
-  n.sigma_d = odometry.sigma_d;
-  n.sigma_drift = odometry.sigma_drift;
-  n.sigma_rot = odometry.sigma_rot;
-  n.initial_sigma = odometry.initial_sigma;
-  return n;
-}
+Noise noise_of(const geometry::Odometry& odometry) { return odometry; }
 
 Covariance initial_covariance(const Noise& noise) {
   Covariance c = Covariance::Zero();

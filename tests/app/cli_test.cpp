@@ -194,6 +194,8 @@ TEST(Cli, BadInputGivesOneLineAndExitTwoAndNoOutput) {
       {"negative resolution", "cspace --map " + map + " --robot " + robot + " --resolution -0.1", "resolution"},
       {"grid over the cap", "cspace --map " + map + " --robot " + robot + " --resolution 0.0001", "resolution"},
       {"not a number", "cspace --map " + map + " --robot " + robot + " --angles many", "--angles"},
+      {"resolution flag", "cspace --map " + map + " --robot " + robot + " --resolution 0", "--resolution"},
+      {"memory limit", "cspace --map " + map + " --robot " + robot + " --max-memory 1MiB", "the --max-memory limit"},
       {"unknown option", "cspace --map " + map + " --robot " + robot + " --frobnicate", "frobnicate"},
       {"unknown construction", "cspace --map " + map + " --robot " + robot + " --construction magic", "construction"},
       {"missing robot option", "cspace --map " + map, "robot"},

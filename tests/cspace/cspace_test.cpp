@@ -20,17 +20,17 @@ std::vector<SectorMask> rotating_masks(std::mt19937& rng, int sectors, double sc
 
 BlockedGrid random_grid(std::mt19937& rng, int log2_side) {
   BlockedGrid g;
-  g.log2_side = log2_side;
+  g.spec.log2_side = log2_side;
   const int side = g.side();
-  g.blocked.assign(static_cast<size_t>(side * side), 0);
+  g.cells.assign(static_cast<size_t>(side * side), 0);
   std::uniform_int_distribution<int> cell(0, side - 1);
   for (int r = 0; r < 4; ++r) {
     const int x = cell(rng), y = cell(rng), w = cell(rng) / 3 + 1, h = cell(rng) / 3 + 1;
     for (int j = y; j < std::min(side, y + h); ++j) {
-      for (int i = x; i < std::min(side, x + w); ++i) g.blocked[static_cast<size_t>(j * side + i)] = 1;
+      for (int i = x; i < std::min(side, x + w); ++i) g.cells[static_cast<size_t>(j * side + i)] = 1;
     }
   }
-  for (int r = 0; r < side / 2; ++r) g.blocked[static_cast<size_t>(cell(rng) * side + cell(rng))] = 1;
+  for (int r = 0; r < side / 2; ++r) g.cells[static_cast<size_t>(cell(rng) * side + cell(rng))] = 1;
   return g;
 }
 
@@ -119,8 +119,8 @@ TEST(Cspace, RobotModelPartsSplitAtTheCentre) {
 
 TEST(Cspace, RefusesMalformedInput) {
   BlockedGrid g;
-  g.log2_side = 3;
-  g.blocked.assign(64, 0);
+  g.spec.log2_side = 3;
+  g.cells.assign(64, 0);
   SectorMask m;
   m.b_min = 0;
   m.rows = {{0, 0}};
@@ -129,7 +129,7 @@ TEST(Cspace, RefusesMalformedInput) {
   off.b_min = 1;
   off.rows = {{0, 0}};
   EXPECT_THROW((void)build(g, {off}), std::invalid_argument);  // no (0, 0)
-  g.blocked.resize(10);
+  g.cells.resize(10);
   EXPECT_THROW((void)build(g, {m}), std::invalid_argument);
 }
 

@@ -75,18 +75,18 @@ std::string method_of(const Model& m, const std::string& step) {
 
 BlockedGrid random_map(std::mt19937& rng, int log2_side) {
   BlockedGrid g;
-  g.log2_side = log2_side;
+  g.spec.log2_side = log2_side;
   const int side = g.side();
-  g.blocked.assign(static_cast<size_t>(side) * static_cast<size_t>(side), 0);
+  g.cells.assign(static_cast<size_t>(side) * static_cast<size_t>(side), 0);
   std::uniform_int_distribution<int> cell(0, side - 1);
   const int rects = 4 + side / 16;
   for (int r = 0; r < rects; ++r) {
     const int x = cell(rng), y = cell(rng), w = cell(rng) / 6 + 1, h = cell(rng) / 6 + 1;
     for (int j = y; j < std::min(side, y + h); ++j) {
-      for (int i = x; i < std::min(side, x + w); ++i) g.blocked[static_cast<size_t>(j) * side + i] = 1;
+      for (int i = x; i < std::min(side, x + w); ++i) g.cells[static_cast<size_t>(j) * side + i] = 1;
     }
   }
-  for (int r = 0; r < side; ++r) g.blocked[static_cast<size_t>(cell(rng)) * side + cell(rng)] = 1;
+  for (int r = 0; r < side; ++r) g.cells[static_cast<size_t>(cell(rng)) * side + cell(rng)] = 1;
   return g;
 }
 
@@ -128,12 +128,12 @@ TEST(PaperOnCodes, EmptyAndFullMaps) {
   std::mt19937 rng(5);
   const auto masks = testing::random_masks(rng, 8, 3.0);
   BlockedGrid g;
-  g.log2_side = 5;
-  g.blocked.assign(32 * 32, 0);
+  g.spec.log2_side = 5;
+  g.cells.assign(32 * 32, 0);
   expect_same(g, masks, "empty map");  // only the grid's border blocks
-  g.blocked.assign(32 * 32, 1);
+  g.cells.assign(32 * 32, 1);
   expect_same(g, masks, "full map");
-  g.blocked[5 * 32 + 7] = 0;
+  g.cells[5 * 32 + 7] = 0;
   expect_same(g, masks, "one free cell");
 }
 
@@ -175,16 +175,8 @@ TEST_P(RepositoryMaps, PaperMatchesDilationAndBruteForce) {
   options.sectors = sectors;
   options.resolution = c.resolution;
   const BuiltModel built = build_model(map, robot, options);
-  BlockedGrid grid;
-  grid.log2_side = built.grid.log2_side;
-  grid.blocked = built.blocked.cells;
-  std::vector<SectorMask> masks;
-  for (const auto& m : geometry::robot_sector_masks(robot, sectors, built.grid.resolution)) {
-    SectorMask mask;
-    mask.b_min = m.b_min;
-    for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
-    masks.push_back(std::move(mask));
-  }
+  const BlockedGrid& grid = built.blocked;
+  const std::vector<SectorMask> masks = geometry::robot_sector_masks(robot, sectors, built.grid.resolution);
   expect_same(grid, masks, c.name);
   // The command line's path (build_model) gives the same model.
   options.construction = Construction::Paper;

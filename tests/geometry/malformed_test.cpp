@@ -323,11 +323,11 @@ TEST(geometry_malformed, OptionsAndSizes) {
   expect_input_error([&] { (void)choose_grid(map, 1e-300); }, "room.json", {"more than"});
   for (const int n : {0, 3, 6, 512, -4}) {
     expect_input_error([&] { (void)sector_of(0.0, n); }, "command line",
-                       {"--angles", "power of two", std::to_string(n)});
+                       {"sectors", "power of two", std::to_string(n)});
   }
   expect_input_error([&] { (void)sector_lo(8, 8); }, "command line", {"sector 8 is outside [0, 8)"});
   const Robot robot = Robot::from_footprint("bot", {{-0.2, -0.2}, {0.5, -0.2}, {0.5, 0.2}, {-0.2, 0.2}});
-  expect_input_error([&] { (void)robot_sector_mask(robot, 0, 8, -1.0); }, "command line", {"--resolution"});
+  expect_input_error([&] { (void)robot_sector_mask(robot, 0, 8, -1.0); }, "command line", {"resolution"});
   expect_input_error([&] { (void)robot_sector_mask(robot, 0, 8, 1e-9); }, "bot", {"too fine"});
   expect_input_error([&] { (void)rasterize(map, GridSpec{0, 0, 0.0, 4}); }, "room.json", {"resolution"});
   expect_input_error([&] { (void)rasterize(map, GridSpec{0, 0, 1.0, 20}); }, "room.json", {"log2_side"});

@@ -125,11 +125,11 @@ TEST(MonteCarlo, CurveSimulationWithoutNoiseFollowsTheSamples) {
     const double a = -kPi / 2 + i * (kPi / 2) / 50;
     arc.push_back({2 + std::cos(a), 4 + std::sin(a), a + kPi / 2});
   }
-  validation::NoiseModel none;
+  validation::NoiseModel none{.sigma_d = 0, .sigma_drift = 0, .sigma_rot = 0, .initial_sigma = {}};
   const auto clean = harness::simulate_curve(world, arc, none, 10, 1);
   EXPECT_EQ(clean.successes, 10U);
   // Heavy drift makes some runs leave the corridor... here into the box or the map's side.
-  validation::NoiseModel heavy;
+  validation::NoiseModel heavy{.sigma_rot = 0};
   heavy.sigma_drift = 3.0;
   heavy.sigma_d = 0.5;
   heavy.initial_sigma = {0.3, 0.3, 0.5};

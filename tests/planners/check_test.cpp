@@ -202,9 +202,9 @@ TEST(planners_check, RotationsAgreeWithTheSectorByAngleReference) {
 // A 4 x 4 grid with one sector and a point robot: only the cells listed are free.
 World diagonal_world() {
   World w;
-  w.grid.log2_side = 2;
-  w.grid.blocked.assign(16, 1);
-  for (int c : {0, 1, 5, 10, 11, 15}) w.grid.blocked[static_cast<size_t>(c)] = 0;  // (0,0) (1,0) (1,1) (2,2) (3,2) (3,3)
+  w.grid.spec.log2_side = 2;
+  w.grid.cells.assign(16, 1);
+  for (int c : {0, 1, 5, 10, 11, 15}) w.grid.cells[static_cast<size_t>(c)] = 0;  // (0,0) (1,0) (1,1) (2,2) (3,2) (3,3)
   cspace::SectorMask point;
   point.b_min = 0;
   point.rows = {{0, 0}};

@@ -121,8 +121,8 @@ TEST(planners_fast, CacheAnswersLikeTheOneShotCalls) {
 TEST(planners_fast, OpenRoomTakesAtMostThreeTurns) {
   std::mt19937 rng(7);
   cspace::BlockedGrid grid;
-  grid.log2_side = 6;
-  grid.blocked.assign(64 * 64, 0);
+  grid.spec.log2_side = 6;
+  grid.cells.assign(64 * 64, 0);
   block_rect(grid, 0, 0, 63, 1);
   block_rect(grid, 0, 62, 63, 63);
   block_rect(grid, 0, 0, 1, 63);
@@ -191,8 +191,8 @@ TEST(planners_fast, RoomsFewerTurnsThanThePaperAlone) {
 // model's components answer before any search, as Incomplete (resolution): they prove nothing.
 TEST(planners_fast, SeparateComponentsNeedNoSearch) {
   cspace::BlockedGrid grid;
-  grid.log2_side = 5;
-  grid.blocked.assign(32 * 32, 0);
+  grid.spec.log2_side = 5;
+  grid.cells.assign(32 * 32, 0);
   block_rect(grid, 15, 0, 16, 31);
   const auto masks = rectangle_masks(8, 0.3, 1.0, 0.4);
   const auto frame = frame_for(5, 8, 0.0, 0.0, 0.1);

@@ -71,22 +71,22 @@ inline std::vector<cspace::SectorMask> rectangle_masks(int sectors, double back,
 
 inline void block_rect(cspace::BlockedGrid& g, int x0, int y0, int x1, int y1) {
   for (int j = std::max(0, y0); j <= std::min(g.side() - 1, y1); ++j) {
-    for (int i = std::max(0, x0); i <= std::min(g.side() - 1, x1); ++i) g.blocked[static_cast<size_t>(j * g.side() + i)] = 1;
+    for (int i = std::max(0, x0); i <= std::min(g.side() - 1, x1); ++i) g.cells[static_cast<size_t>(j * g.side() + i)] = 1;
   }
 }
 
 // Random rectangles and single blocked cells.
 inline cspace::BlockedGrid random_grid(std::mt19937& rng, int log2_side, int rects, int cells) {
   cspace::BlockedGrid g;
-  g.log2_side = log2_side;
+  g.spec.log2_side = log2_side;
   const int side = g.side();
-  g.blocked.assign(static_cast<size_t>(side * side), 0);
+  g.cells.assign(static_cast<size_t>(side * side), 0);
   std::uniform_int_distribution<int> cell(0, side - 1);
   for (int r = 0; r < rects; ++r) {
     const int x = cell(rng), y = cell(rng);
     block_rect(g, x, y, x + cell(rng) / 4, y + cell(rng) / 4);
   }
-  for (int r = 0; r < cells; ++r) g.blocked[static_cast<size_t>(cell(rng) * side + cell(rng))] = 1;
+  for (int r = 0; r < cells; ++r) g.cells[static_cast<size_t>(cell(rng) * side + cell(rng))] = 1;
   return g;
 }
 
@@ -94,9 +94,9 @@ inline cspace::BlockedGrid random_grid(std::mt19937& rng, int log2_side, int rec
 // furniture boxes.
 inline cspace::BlockedGrid rooms_grid(std::mt19937& rng, int log2_side, int rooms, int wall, int door, int furniture) {
   cspace::BlockedGrid g;
-  g.log2_side = log2_side;
+  g.spec.log2_side = log2_side;
   const int side = g.side();
-  g.blocked.assign(static_cast<size_t>(side * side), 0);
+  g.cells.assign(static_cast<size_t>(side * side), 0);
   block_rect(g, 0, 0, side - 1, wall - 1);
   block_rect(g, 0, side - wall, side - 1, side - 1);
   block_rect(g, 0, 0, wall - 1, side - 1);
@@ -114,10 +114,10 @@ inline cspace::BlockedGrid rooms_grid(std::mt19937& rng, int log2_side, int room
       const int d1 = r * room + offset(rng), d2 = r * room + offset(rng);
       // A door may reach past the last room when rooms are small: keep it inside the grid.
       for (int j = d1; j < std::min(d1 + door, side); ++j) {
-        for (int i = at; i < std::min(at + wall, side); ++i) g.blocked[static_cast<size_t>(j * side + i)] = 0;
+        for (int i = at; i < std::min(at + wall, side); ++i) g.cells[static_cast<size_t>(j * side + i)] = 0;
       }
       for (int i = d2; i < std::min(d2 + door, side); ++i) {
-        for (int j = at; j < std::min(at + wall, side); ++j) g.blocked[static_cast<size_t>(j * side + i)] = 0;
+        for (int j = at; j < std::min(at + wall, side); ++j) g.cells[static_cast<size_t>(j * side + i)] = 0;
       }
     }
   }

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "helpers.hpp"
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/geometry.hpp"
 
@@ -61,10 +62,6 @@ using namespace mvnplan;
 using namespace mvnplan::planners;
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 struct Query {
   Pose start, goal;

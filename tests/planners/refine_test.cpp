@@ -114,8 +114,7 @@ Outcome plan_and_check(const geometry::Map& map, const planners::Pose& start, co
   Outcome out;
   out.plan = planners::plan_refined(map, robot, base, options, cache, start, goal);
   if (!out.plan.result.solved()) return out;
-  std::vector<geometry::Pose> poses;
-  for (const auto& p : out.plan.result.poses) poses.push_back({p.x, p.y, p.theta});
+  const std::vector<geometry::Pose>& poses = out.plan.result.poses;
   const validation::ExactWorld world(map, robot);
   out.exact = validation::check_path(world, poses);
   if (run_independent) out.independent = independent_check(map, out.plan.result.poses, tag, out.independent_output);

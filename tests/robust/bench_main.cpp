@@ -47,12 +47,6 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
-std::vector<geometry::Pose> to_geometry(const std::vector<planners::Pose>& poses) {
-  std::vector<geometry::Pose> out;
-  for (const auto& p : poses) out.push_back({p.x, p.y, p.theta});
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,9 +111,8 @@ int main(int argc, char** argv) {
     };
     robust::RobustOptions options;
     const auto& odo = robot.odometry();
-    options.noise = robust::Noise{odo.sigma_d, odo.sigma_drift, odo.sigma_rot, odo.initial_sigma, 0.05};
-    const validation::NoiseModel noise{.sigma_d = odo.sigma_d, .sigma_drift = odo.sigma_drift, .sigma_rot = odo.sigma_rot,
-                                       .initial_sigma = odo.initial_sigma, .step = 0.05};
+    options.noise = odo;
+    const validation::NoiseModel& noise = odo;
     std::vector<double> plain_ms, robust_ms, ratio, step2_ms, cert_ms, plain_mc, robust_mc, added, relocs, inter, risk,
         overhead;
     int solved = 0, certified = 0, holds = 0, confirmed = 0, made = 0;
@@ -141,8 +134,8 @@ int main(int argc, char** argv) {
         ++paper_status[static_cast<int>(pr.status)];
         paper_ms.push_back(pr.stats.time_ms);
         if (pr.has_path()) {
-          const auto mc = validation::simulate(world, to_geometry(pr.poses), pr.relocalize, noise, runs, seed + 1000);
-          const auto mcp = validation::simulate(world, to_geometry(pr.plain.poses), {}, noise, runs, seed + 1000);
+          const auto mc = validation::simulate(world, pr.poses, pr.relocalize, noise, runs, seed + 1000);
+          const auto mcp = validation::simulate(world, pr.plain.poses, {}, noise, runs, seed + 1000);
           paper_mc.push_back(mc.success_rate);
           paper_plain_mc.push_back(mcp.success_rate);
           paper_blocked.push_back(pr.tracks.empty() ? 0.0 : static_cast<double>(pr.stats.final_blocked_tracks) / static_cast<double>(pr.tracks.size()));
@@ -163,8 +156,8 @@ int main(int argc, char** argv) {
       ratio.push_back(r.stats.time_ms / std::max(p_ms, 1e-3));
       step2_ms.push_back(r.stats.robust_ms);
       cert_ms.push_back(r.stats.certificate_ms);
-      const auto mc_plain = validation::simulate(world, to_geometry(r.plain.poses), {}, noise, runs, seed + 1000);
-      const auto mc_robust = validation::simulate(world, to_geometry(r.poses), r.relocalize, noise, runs, seed + 1000);
+      const auto mc_plain = validation::simulate(world, r.plain.poses, {}, noise, runs, seed + 1000);
+      const auto mc_robust = validation::simulate(world, r.poses, r.relocalize, noise, runs, seed + 1000);
       plain_mc.push_back(mc_plain.success_rate);
       robust_mc.push_back(mc_robust.success_rate);
       holds += mc_robust.wilson95[1] >= r.claimed_probability;  // one-sided: a path below the claim can pass

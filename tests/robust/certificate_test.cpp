@@ -26,8 +26,7 @@ TEST(Certificate, WrongCertificationsAtMostTheStatedError) {
   for (int i = 0; i < 12; ++i) disc.push_back({0.1 * std::cos(2 * std::numbers::pi * i / 12), 0.1 * std::sin(2 * std::numbers::pi * i / 12)});
   const validation::ExactWorld world(map, geometry::Robot::from_footprint("disc", disc));
   const Noise noise;
-  const validation::NoiseModel model{.sigma_d = noise.sigma_d, .sigma_drift = noise.sigma_drift, .sigma_rot = noise.sigma_rot,
-                                     .initial_sigma = noise.initial_sigma, .step = noise.step};
+  const validation::NoiseModel& model = noise;
   const std::vector<planners::Pose> path{{0.4, 0.66, 0.0}, {1.9, 0.66, 0.0}};
   const std::vector<int> relocalize{0, 1};
   // The true rate from 10^5 runs; the request sits 3.3 standard errors above it, so that the

@@ -19,22 +19,11 @@
 namespace mvnplan::robust {
 namespace {
 
-std::vector<geometry::Pose> to_geometry(const std::vector<planners::Pose>& poses) {
-  std::vector<geometry::Pose> out;
-  for (const auto& p : poses) out.push_back({p.x, p.y, p.theta});
-  return out;
-}
-
 // A claim is confirmed when the independent Monte Carlo's 95 % lower bound reaches claim - 0.01.
 // At 2000 runs, under a 0.9 claim, a path whose true rate is 0.887 passes with probability 0.8 %
 // (its lower bound is near 0.873), one at 0.92 with 99.6 % (exact binomial). Checking the upper
 // bound against the claim instead would let the 0.887 path pass.
 constexpr double kClaimTolerance = 0.01;
-
-validation::NoiseModel noise_model(const Noise& n) {
-  return {.sigma_d = n.sigma_d, .sigma_drift = n.sigma_drift, .sigma_rot = n.sigma_rot,
-          .initial_sigma = n.initial_sigma, .step = n.step};
-}
 
 TEST(RobustPlanner, KRules) {
   EXPECT_NEAR(k_for(KRule::Paper, 0.9, 40), std::sqrt(-2 * std::log(0.1)), 1e-9);
@@ -88,7 +77,7 @@ TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
     EXPECT_EQ(r.poses.front(), qs[q].first);
     EXPECT_EQ(r.poses.back(), qs[q].second);
     EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses)) << "query " << q;
-    const auto exact = validation::check_path(a.world, to_geometry(r.poses));
+    const auto exact = validation::check_path(a.world, r.poses);
     EXPECT_TRUE(exact.valid) << "query " << q << ": " << exact.problem;
     ASSERT_GE(r.relocalize.size(), 2U);
     EXPECT_EQ(r.relocalize.front(), 0);
@@ -99,9 +88,9 @@ TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
       EXPECT_EQ(r.claimed_probability, options.probability);
     }
     // The claim against an independent Monte Carlo.
-    const auto mc = validation::simulate(a.world, to_geometry(r.poses), r.relocalize, noise_model(options.noise), 2000, 777);
+    const auto mc = validation::simulate(a.world, r.poses, r.relocalize, options.noise, 2000, 777);
     EXPECT_GE(mc.wilson95[0], r.claimed_probability - kClaimTolerance) << "query " << q << ": " << mc.successes << "/2000";
-    const auto plain = validation::simulate(a.world, to_geometry(r.plain.poses), {}, noise_model(options.noise), 500, 777);
+    const auto plain = validation::simulate(a.world, r.plain.poses, {}, options.noise, 500, 777);
     plain_below += plain.wilson95[1] < options.probability;
     std::printf("query %zu: plain %zu poses, MC %.3f; robust %zu poses, %zu relocalisations, %d intermediate, "
                 "%zu risk, claim %.3f, MC %.3f; cases %d/%d/%d; %.0f ms\n",
@@ -123,8 +112,8 @@ TEST(RobustPlanner, PruningKeepsTheClaim) {
   ASSERT_TRUE(plain.solved() && pruned.solved());
   EXPECT_LE(pruned.relocalize.size(), plain.relocalize.size());
   EXPECT_EQ(pruned.stats.confirmed, pruned.stats.pruned_relocalisations > 0 || pruned.stats.rounds > 0);
-  EXPECT_TRUE(validation::check_path(a.world, to_geometry(pruned.poses)).valid);
-  const auto mc = validation::simulate(a.world, to_geometry(pruned.poses), pruned.relocalize, noise_model(options.noise), 2000, 4242);
+  EXPECT_TRUE(validation::check_path(a.world, pruned.poses).valid);
+  const auto mc = validation::simulate(a.world, pruned.poses, pruned.relocalize, options.noise, 2000, 4242);
   EXPECT_GE(mc.wilson95[0], pruned.claimed_probability - kClaimTolerance) << mc.successes << "/2000";
   std::printf("relocalisations %zu -> %zu (pruned %d), MC %.3f, claim %.3f\n", plain.relocalize.size(),
               pruned.relocalize.size(), pruned.stats.pruned_relocalisations, mc.success_rate, pruned.claimed_probability);
@@ -146,7 +135,7 @@ TEST(RobustPlanner, UncertifiedClaimsNothing) {
   EXPECT_DOUBLE_EQ(r.stats.k_used, k_for(KRule::Paper, 0.9, 1));
   EXPECT_FALSE(r.tracks.empty());
   EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses));
-  EXPECT_TRUE(validation::check_path(a.world, to_geometry(r.poses)).valid);
+  EXPECT_TRUE(validation::check_path(a.world, r.poses).valid);
 }
 
 // Case 1 along a block: the intermediate point slides the path away from it (Fig. 14).
@@ -168,9 +157,9 @@ TEST(RobustPlanner, WallFollowingGetsAnIntermediatePoint) {
   EXPECT_GE(r.stats.cases[1], 1);
   EXPECT_GE(r.stats.intermediate_points, 1);
   EXPECT_FALSE(r.intermediate_points.empty());
-  EXPECT_TRUE(validation::check_path(world, to_geometry(r.poses)).valid);
-  const auto plain = validation::simulate(world, to_geometry(r.plain.poses), {}, noise_model(options.noise), 1000, 5);
-  const auto robust = validation::simulate(world, to_geometry(r.poses), r.relocalize, noise_model(options.noise), 2000, 5);
+  EXPECT_TRUE(validation::check_path(world, r.poses).valid);
+  const auto plain = validation::simulate(world, r.plain.poses, {}, options.noise, 1000, 5);
+  const auto robust = validation::simulate(world, r.poses, r.relocalize, options.noise, 2000, 5);
   EXPECT_LT(plain.wilson95[1], 0.9);
   EXPECT_GE(robust.wilson95[0], r.claimed_probability - kClaimTolerance) << robust.successes << "/2000";
   EXPECT_TRUE(r.certified);

@@ -34,18 +34,9 @@ cspace::Model build(const geometry::Map& map, const geometry::Robot& robot, int 
                     cspace::GridFrame& frame) {
   const auto spec = geometry::choose_grid(map, resolution);
   const auto blocked = geometry::rasterize(map, spec);
-  std::vector<cspace::SectorMask> masks;
-  for (const auto& m : geometry::robot_sector_masks(robot, sectors, spec.resolution)) {
-    cspace::SectorMask mask;
-    mask.b_min = m.b_min;
-    for (const auto& row : m.rows) mask.rows.emplace_back(row.a_lo, row.a_hi);
-    masks.push_back(mask);
-  }
-  cspace::BlockedGrid grid;
-  grid.log2_side = spec.log2_side;
-  grid.blocked = blocked.cells;
-  frame = {.x0 = spec.x0, .y0 = spec.y0, .resolution = spec.resolution, .log2_side = spec.log2_side, .sectors = sectors};
-  return cspace::build(grid, masks);
+  frame = spec;
+  frame.sectors = sectors;
+  return cspace::build(blocked, geometry::robot_sector_masks(robot, sectors, spec.resolution));
 }
 
 TEST(Oracle, FindsNoViolationInTheModel) {

@@ -1,6 +1,7 @@
 // The exact oracles (CGAL). See exact.hpp for what is decided and how.
 #include "mvnplan/validation/exact.hpp"
 
+#include "mvnplan/core/angle.hpp"
 #include "mvnplan/geometry/convex.hpp"
 
 #include <CGAL/Partition_traits_2.h>
@@ -327,7 +328,7 @@ bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
 }
 
 bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
-  const double turn = cspace::GridFrame::wrap(b.theta - a.theta);
+  const double turn = wrap_angle(b.theta - a.theta);
   if (impl_->options.clearance_fast_path) {
     // Every point of the enclosed sweep lies within R |turn| (R: the footprint's largest
     // radius), plus the enclosure's push, of the footprint at a.theta placed at a or at b: the
@@ -392,7 +393,7 @@ PathReport check_path(const ExactWorld& world, const std::vector<Pose>& poses) {
     const Pose& b = poses[i + 1];
     const double dx = b.x - a.x, dy = b.y - a.y;
     const double d = std::hypot(dx, dy);
-    const double dth = cspace::GridFrame::wrap(b.theta - a.theta);
+    const double dth = wrap_angle(b.theta - a.theta);
     auto fail = [&](std::string why) {
       r.first_bad_step = static_cast<int>(i);
       r.problem = "step " + std::to_string(i) + ": " + std::move(why);

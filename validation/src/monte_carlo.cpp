@@ -7,6 +7,8 @@
 #include <random>
 #include <thread>
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::validation {
 namespace {
 
@@ -23,7 +25,7 @@ std::vector<Primitive> primitives(const std::vector<Pose>& poses) {
   for (size_t i = 0; i + 1 < poses.size(); ++i) {
     const double dx = poses[i + 1].x - poses[i].x, dy = poses[i + 1].y - poses[i].y;
     const double d = std::hypot(dx, dy);
-    const double dth = cspace::GridFrame::wrap(poses[i + 1].theta - poses[i].theta);
+    const double dth = wrap_angle(poses[i + 1].theta - poses[i].theta);
     if (d <= 1e-6 && std::abs(dth) <= 1e-6) continue;
     if (d <= 1e-6) {
       out.push_back({true, i, dth});

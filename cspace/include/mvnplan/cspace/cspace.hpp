@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "mvnplan/core/grid.hpp"
+#include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/mvn/bitmap.hpp"
 #include "mvnplan/mvn/code.hpp"
 #include "mvnplan/mvn/setops.hpp"
@@ -28,25 +30,10 @@
 
 namespace mvnplan::cspace {
 
-/// The blocked cells of the map grid, cell (i, j) at j * side + i (j grows with y).
-struct BlockedGrid {
-  int log2_side = 0;
-  std::vector<uint8_t> blocked;
-  [[nodiscard]] int side() const { return 1 << log2_side; }
-  [[nodiscard]] bool at(int i, int j) const {
-    return i < 0 || j < 0 || i >= side() || j >= side() || blocked[static_cast<size_t>(j) * side() + i] != 0;
-  }
-};
-
-/// One sector's robot mask: row b = b_min + k holds the offsets a in [rows[k].first, rows[k].second].
-struct SectorMask {
-  int b_min = 0;
-  std::vector<std::pair<int, int>> rows;
-  [[nodiscard]] bool contains(int a, int b) const;
-  [[nodiscard]] int b_max() const { return b_min + static_cast<int>(rows.size()) - 1; }
-  /// Largest |a| or |b| of the mask.
-  [[nodiscard]] int reach() const;
-};
+/// The blocked cells of the map grid (cells outside it count as blocked: BlockedGrid::at) and
+/// the robot's mask per sector.
+using mvnplan::BlockedGrid;
+using mvnplan::SectorMask;
 
 enum class Construction { Paper, Dilation };
 
@@ -58,10 +45,7 @@ struct BuildOptions {
   unsigned threads = 0;
 };
 
-struct StageTime {
-  std::string stage;
-  double ms = 0;
-};
+using mvnplan::StageTime;
 
 /// How one step of a construction ran: on what representation ("codes", "bitmap", "grid"),
 /// its time and how many codes (or boxes, for TRACK) it produced.

@@ -28,6 +28,28 @@ struct ModelOptions {
   std::uint64_t max_memory_bytes = 0;
 };
 
+/// build_model's refusal (InputError, place "model size") of a model whose estimated memory
+/// exceeds ModelOptions::max_memory_bytes.
+class ModelTooLarge : public geometry::InputError {
+ public:
+  /// The names in the message: of the limit, the resolution, the sectors.
+  struct Words {
+    std::string limit = "memory";
+    std::string resolution = "resolution";
+    std::string sectors = "sectors";
+    std::string larger = "limit";
+  };
+  ModelTooLarge(const std::string& map, int side, int sectors, std::uint64_t need_bytes, std::uint64_t limit_bytes);
+  /// "a SIDE x SIDE grid with N sectors needs an estimated X MiB, more than the LIMIT limit of
+  /// Y MiB; choose a coarser RESOLUTION, fewer SECTORS or a larger LARGER".
+  [[nodiscard]] static std::string describe(int side, int sectors, std::uint64_t need_bytes, std::uint64_t limit_bytes,
+                                            const Words& words);
+  int side = 0;
+  int sectors = 0;
+  std::uint64_t need_bytes = 0;
+  std::uint64_t limit_bytes = 0;
+};
+
 /// An estimate, in bytes, of the peak memory build_model needs for a 2^log2_side grid with
 /// `sectors` orientation sectors and a robot reaching `reach_cells` cells from P: 16 MiB for
 /// the program itself, the blocked grid (one byte per cell, three copies), the voxel bitmap (one bit per voxel;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mvnplan/core/noise.hpp"
 #include "mvnplan/geometry/types.hpp"
 
 namespace mvnplan::geometry {
@@ -26,13 +27,7 @@ struct Kinematics {
 
 /// The noise model of CONTRACT.md; these defaults are the contract's example values and
 /// apply to every key the robot file leaves out.
-struct Odometry {
-  double sigma_d = 0.02;                                    ///< m per sqrt(m)
-  double sigma_drift = 0.0349;                              ///< rad per sqrt(m)
-  double sigma_rot = 0.0349;                                ///< rad per sqrt(rad)
-  std::array<double, 3> initial_sigma{0.01, 0.01, 0.0175};  ///< x (m), y (m), theta (rad)
-  friend bool operator==(const Odometry&, const Odometry&) = default;
-};
+using Odometry = mvnplan::OdometryNoise;
 
 /// A robot. Invariants (checked at construction, InputError otherwise): the footprint is a
 /// convex polygon with at least 3 distinct vertices, positive area, finite coordinates, no

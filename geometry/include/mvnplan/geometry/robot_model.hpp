@@ -26,21 +26,7 @@ namespace mvnplan::geometry {
 /// heading anywhere in the sector, the robot can overlap (with positive area) only blocked
 /// cells (i+a, j+b) with (a, b) in D_s. D_s is the lattice points of an open convex set, so
 /// each row b is one interval [a_lo, a_hi].
-struct SectorMask {
-  struct Row {
-    int a_lo = 0;
-    int a_hi = 0;
-    friend bool operator==(const Row&, const Row&) = default;
-  };
-  int b_min = 0;
-  /// rows[k] holds the a-interval of row b = b_min + k; no row is empty.
-  std::vector<Row> rows;
-
-  [[nodiscard]] int b_max() const { return b_min + static_cast<int>(rows.size()) - 1; }
-  [[nodiscard]] bool contains(int a, int b) const;
-  [[nodiscard]] std::size_t cell_count() const;
-  friend bool operator==(const SectorMask&, const SectorMask&) = default;
-};
+using mvnplan::SectorMask;
 
 /// D_s, decided exactly (CGAL exact kernel). Throws InputError for a bad sector count, a
 /// sector outside [0, n), a resolution that is not a positive finite number, or one so fine

@@ -8,13 +8,15 @@
 
 #include <string_view>
 
+#include "mvnplan/core/angle.hpp"
+
 namespace mvnplan::geometry {
 
 inline constexpr int kMaxSectors = 256;
 
-/// Throws InputError("command line", option, ...) unless 1 <= n <= 256 and n is a power of
-/// two.
-void check_sector_count(int n, std::string_view option = "--angles");
+/// Throws InputError("command line", "sectors", ...) unless 1 <= n <= 256 and n is a power
+/// of two.
+void check_sector_count(int n);
 /// log2(n) for a valid sector count.
 [[nodiscard]] int sector_bits(int n);
 /// The sector whose centre is nearest to theta (any finite angle, taken modulo 2*pi); a
@@ -25,9 +27,9 @@ void check_sector_count(int n, std::string_view option = "--angles");
 [[nodiscard]] double sector_lo(int s, int n);
 /// (s + 1/2)*2*pi/n, not wrapped.
 [[nodiscard]] double sector_hi(int s, int n);
-/// s*2*pi/n.
+/// s*2*pi/n (mvnplan::sector_center, checked).
 [[nodiscard]] double sector_center(int s, int n);
 /// theta wrapped to (-pi, pi].
-[[nodiscard]] double wrap_angle(double theta);
+using mvnplan::wrap_angle;
 
 }  // namespace mvnplan::geometry

@@ -77,7 +77,5 @@ void measure_clearance(const ClearanceIndex& index, const std::vector<geometry::
                                                             const validation::NoiseModel& noise, uint64_t runs,
                                                             uint64_t seed);
 
-/// The noise model of a robot (its odometry).
-[[nodiscard]] validation::NoiseModel noise_of(const geometry::Robot& robot);
 
 }  // namespace mvnplan::harness

@@ -14,15 +14,12 @@
 #include <string_view>
 #include <vector>
 
+#include "mvnplan/core/pose.hpp"
+#include "mvnplan/core/stopwatch.hpp"
+
 namespace mvnplan::planners {
 
-/// A robot pose: the reference point P at (x, y) in metres, heading theta in radians.
-struct Pose {
-  double x = 0.0;
-  double y = 0.0;
-  double theta = 0.0;
-  friend bool operator==(const Pose&, const Pose&) = default;
-};
+using mvnplan::Pose;
 
 /// The outcome of a planning query (a planning outcome, not an error: see STYLE.md habit 6).
 enum class PlanStatus {
@@ -53,10 +50,7 @@ struct StopCondition {
   }
 };
 
-struct StageTime {
-  std::string stage;
-  double ms = 0.0;
-};
+using mvnplan::StageTime;
 
 /// What a query did and what the path it returned looks like.
 struct PlanStats {

@@ -15,17 +15,11 @@ namespace mvnplan::robust {
 
 using Covariance = Eigen::Matrix3d;  // of (x, y, theta)
 
-struct Noise {
-  double sigma_d = 0.02;       ///< m per sqrt(m)
-  double sigma_drift = 0.0349; ///< rad per sqrt(m)
-  double sigma_rot = 0.0349;   ///< rad per sqrt(rad)
-  std::array<double, 3> initial_sigma{0.01, 0.01, 0.0175};
-  double step = 0.05;  ///< m per odometry step of a drive
-};
+using Noise = mvnplan::OdometryNoise;
 
 /// diag(initial_sigma^2).
 [[nodiscard]] Covariance initial_covariance(const Noise& noise);
-/// The noise model of a robot's odometry (CONTRACT.md), at the default step.
+/// The noise model of a robot's odometry (the same type: a copy).
 [[nodiscard]] Noise noise_of(const geometry::Odometry& odometry);
 /// A rotation in place by dtheta adds sigma_rot^2 |dtheta| to the heading variance.
 [[nodiscard]] Covariance after_rotation(const Covariance& c, double dtheta, const Noise& noise);

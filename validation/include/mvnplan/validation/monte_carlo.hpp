@@ -7,18 +7,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "mvnplan/core/noise.hpp"
 #include "mvnplan/geometry/types.hpp"
 #include "mvnplan/validation/exact.hpp"
 
 namespace mvnplan::validation {
 
-struct NoiseModel {
-  double sigma_d = 0;      ///< m per sqrt(m): distance noise of a drive
-  double sigma_drift = 0;  ///< rad per sqrt(m): heading drift of a drive
-  double sigma_rot = 0;    ///< rad per sqrt(rad): heading noise of a rotation
-  std::array<double, 3> initial_sigma{};  ///< x, y (m), theta (rad) at the start and at relocalisations
-  double step = 0.05;  ///< m, the length of one odometry step of a drive (at most 5 cm)
-};
+/// The odometry noise model (its step: at most 5 cm).
+using NoiseModel = mvnplan::OdometryNoise;
 
 struct MonteCarloReport {
   uint64_t runs = 0;
