@@ -114,9 +114,13 @@ std::optional<int> run_bench_if_selected() {
     return 0;
   }
   if (v.report && v.report->parsed()) {
-    harness::write_report({.results = v.results, .out_dir = v.report_out, .performance_md = v.performance,
-                           .command = v.command, .verify = v.verify,
-                           .checker = v.checker.empty() ? harness::default_checker() : std::filesystem::path(v.checker)});
+    const auto verified = harness::write_report(
+        {.results = v.results, .out_dir = v.report_out, .performance_md = v.performance, .command = v.command,
+         .verify = v.verify, .checker = v.checker.empty() ? harness::default_checker() : std::filesystem::path(v.checker)});
+    if (verified) {
+      std::printf("bench-report --verify: %zu paths checked, %zu agree, %zu disagree\n", verified->checked,
+                  verified->agreed, verified->disagreements.size());
+    }
     std::printf("mvnplan bench-report: %s\n", v.report_out.c_str());
     return 0;
   }

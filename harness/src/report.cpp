@@ -536,7 +536,7 @@ void write_text(const fs::path& p, const std::string& text) { write_atomically(p
 
 }  // namespace
 
-void write_report(const ReportOptions& o) {
+std::optional<VerifySummary> write_report(const ReportOptions& o) {
   const Data d = load(o.results);
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
@@ -603,15 +603,14 @@ void write_report(const ReportOptions& o) {
         "(mvnplan-path/1, the file `mvnplan plan` writes; curve planners' paths as mvnplan-curve/1, densely "
         "sampled); the planners in the table above link their first successful run. Any checker can read them, "
         "for example `tools/check_path.py --map MAP --robot ROBOT --path FILE` (docs/checker.md).\n\n";
+  std::optional<VerifySummary> verified;
   if (o.verify) {
-    const VerifySummary s = verify_results({.results = o.results, .checker = o.checker, .mc_runs = 0});
-    md << "### The independent check\n\n" << verify_markdown(s, o.checker.filename().string()) << "\n";
-    std::printf("bench-report --verify: %zu paths checked, %zu agree, %zu disagree\n", s.checked, s.agreed,
-                s.disagreements.size());
+    verified = verify_results({.results = o.results, .checker = o.checker, .mc_runs = 0});
+    md << "### The independent check\n\n" << verify_markdown(*verified, o.checker.filename().string()) << "\n";
   }
   write_text(o.out_dir / "README.md", md.str());
 
-  if (o.performance_md.empty()) return;
+  if (o.performance_md.empty()) return verified;
   const std::string begin = "<!-- mvnplan bench-report: begin -->", end = "<!-- mvnplan bench-report: end -->";
   std::string text;
   {
@@ -634,6 +633,7 @@ void write_report(const ReportOptions& o) {
     text += "\n## Planner comparison (`mvnplan bench`)\n\n" + section.str() + "\n";
   }
   write_text(o.performance_md, text);
+  return verified;
 }
 
 }  // namespace mvnplan::harness

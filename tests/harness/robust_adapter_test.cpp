@@ -120,7 +120,7 @@ TEST_F(RobustAdapter, MonteCarloHonoursRelocalisations) {
   const harness::RunOutcome& o = *outcome_;
   ASSERT_EQ(o.status, "solved") << o.detail;
   const auto& world = context_->world().exact();
-  const auto noise = harness::noise_of(context_->robot());
+  const auto& noise = context_->robot().odometry();
   constexpr uint64_t kRuns = 200, kSeed = 3;
   const auto measured = harness::path_monte_carlo(world, o.poses, o.relocalize, true, noise, kRuns, kSeed);
   const auto with = validation::simulate(world, o.poses, o.relocalize, noise, kRuns, kSeed, 1);

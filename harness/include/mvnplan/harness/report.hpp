@@ -4,7 +4,10 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+
+#include "mvnplan/harness/verify.hpp"
 
 namespace mvnplan::harness {
 
@@ -18,6 +21,7 @@ struct ReportOptions {
   std::filesystem::path checker;           ///< tools/check_path.py
 };
 
-void write_report(const ReportOptions& options);
+/// Writes the report; with `verify`, returns what the independent check found.
+std::optional<VerifySummary> write_report(const ReportOptions& options);
 
 }  // namespace mvnplan::harness
