@@ -212,6 +212,16 @@ TEST(Cli, BadInputGivesOneLineAndExitTwoAndNoOutput) {
   }
 }
 
+// The libraries name values; the command line's message names the flag that gave one.
+TEST(Cli, LibraryErrorsNameTheFlag) {
+  const fs::path dir = temp_dir();
+  const Outcome r = run("bench-report --results " MVNPLAN_SOURCE_DIR "/docs/results/data --out " +
+                        (dir / "report").string() + " --verify --checker " + (dir / "none.py").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("file: the independent checker is not there (--checker FILE)"), std::string::npos) << r.err;
+}
+
 }  // namespace
 
 namespace {
