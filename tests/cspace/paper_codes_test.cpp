@@ -197,5 +197,24 @@ INSTANTIATE_TEST_SUITE_P(
                       MapCase{"Berlin_0_256", "data/maps/bench-mr/moving_ai_scenarios/Berlin_0_256.map", 0.5, 0.25}),
     [](const ::testing::TestParamInfo<MapCase>& p) { return std::string(p.param.name); });
 
+// The library names the limit by its own name (the command line adds --max-memory).
+TEST(BuildModel, TooLargeForTheMemoryLimit) {
+  const std::string root = MVNPLAN_SOURCE_DIR;
+  const auto map = geometry::Map::load(root + "/data/apartment.json");
+  const auto robot = geometry::Robot::load(root + "/data/wheelchair.json");
+  try {
+    (void)build_model(map, robot, {.sectors = 64, .resolution = 0.05, .max_memory_bytes = std::uint64_t{1} << 20});
+    FAIL() << "no ModelTooLarge";
+  } catch (const ModelTooLarge& e) {
+    EXPECT_EQ(e.place(), "model size");
+    EXPECT_EQ(e.side, 256);
+    EXPECT_EQ(e.limit_bytes, std::uint64_t{1} << 20);
+    EXPECT_NE(e.problem().find("more than the memory limit of 1 MiB; choose a coarser resolution, fewer sectors"),
+              std::string::npos)
+        << e.problem();
+    EXPECT_EQ(e.problem().find("--"), std::string::npos) << e.problem();
+  }
+}
+
 }  // namespace
 }  // namespace mvnplan::cspace

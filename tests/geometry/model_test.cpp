@@ -2,9 +2,12 @@
 // (CGAL-free checks; the exact differential tests are in exact_test.cpp).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "mvnplan/geometry/grid.hpp"
 #include "mvnplan/geometry/map.hpp"
@@ -103,6 +106,30 @@ TEST(geometry_sectors, CentredClosedSectors) {
   EXPECT_DOUBLE_EQ(wrap_angle(-kPi), kPi);
   EXPECT_DOUBLE_EQ(wrap_angle(0.5), 0.5);
   EXPECT_THROW((void)sector_of(NAN, 8), InputError);
+}
+
+// The one wrap_angle gives what both former ways gave (fmod, then +-2pi; remainder), bit for bit.
+TEST(geometry_sectors, WrapAngleMatchesFmodAndRemainder) {
+  const double two_pi = 2 * kPi;
+  const auto by_fmod = [&](double t) {
+    t = std::fmod(t, two_pi);
+    if (t > kPi) t -= two_pi;
+    if (t <= -kPi) t += two_pi;
+    return t;
+  };
+  const auto by_remainder = [&](double a) {
+    a = std::remainder(a, two_pi);
+    return a <= -kPi ? a + two_pi : a;
+  };
+  std::vector<double> angles{0.0, -0.0, kPi, -kPi, two_pi, -two_pi, 3 * kPi, -3 * kPi, 1e9, -1e9, 1e300};
+  for (int k = -4000; k <= 4000; ++k) angles.push_back(k * 0.0123456789 + k * k * 1e-7);
+  for (int s = -64; s <= 128; ++s) angles.push_back(s * two_pi / 64);
+  for (const double a : angles) {
+    EXPECT_EQ(std::bit_cast<uint64_t>(wrap_angle(a)), std::bit_cast<uint64_t>(by_fmod(a))) << a;
+    EXPECT_EQ(std::bit_cast<uint64_t>(wrap_angle(a)), std::bit_cast<uint64_t>(by_remainder(a))) << a;
+  }
+  EXPECT_EQ(wrap_angle(INFINITY), INFINITY);  // non-finite: returned as it is
+  EXPECT_TRUE(std::isnan(wrap_angle(NAN)));
 }
 
 // ---- Grid choice --------------------------------------------------------------------------
