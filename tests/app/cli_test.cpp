@@ -194,6 +194,8 @@ TEST(Cli, BadInputGivesOneLineAndExitTwoAndNoOutput) {
       {"negative resolution", "cspace --map " + map + " --robot " + robot + " --resolution -0.1", "resolution"},
       {"grid over the cap", "cspace --map " + map + " --robot " + robot + " --resolution 0.0001", "resolution"},
       {"not a number", "cspace --map " + map + " --robot " + robot + " --angles many", "--angles"},
+      {"resolution flag", "cspace --map " + map + " --robot " + robot + " --resolution 0", "--resolution"},
+      {"memory limit", "cspace --map " + map + " --robot " + robot + " --max-memory 1MiB", "the --max-memory limit"},
       {"unknown option", "cspace --map " + map + " --robot " + robot + " --frobnicate", "frobnicate"},
       {"unknown construction", "cspace --map " + map + " --robot " + robot + " --construction magic", "construction"},
       {"missing robot option", "cspace --map " + map, "robot"},
@@ -208,6 +210,16 @@ TEST(Cli, BadInputGivesOneLineAndExitTwoAndNoOutput) {
     EXPECT_TRUE(r.out.empty()) << c.name;
     EXPECT_FALSE(fs::exists(dump)) << c.name;
   }
+}
+
+// The libraries name values; the command line's message names the flag that gave one.
+TEST(Cli, LibraryErrorsNameTheFlag) {
+  const fs::path dir = temp_dir();
+  const Outcome r = run("bench-report --results " MVNPLAN_SOURCE_DIR "/docs/results/data --out " +
+                        (dir / "report").string() + " --verify --checker " + (dir / "none.py").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("file: the independent checker is not there (--checker FILE)"), std::string::npos) << r.err;
 }
 
 }  // namespace
