@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "mvnplan/core/angle.hpp"
 #include "mvnplan/geometry/error.hpp"
 
 namespace mvnplan::app {
@@ -20,7 +21,6 @@ constexpr std::uintmax_t kMaxPathFileBytes = std::uintmax_t{512} << 20;
 // positions within kSamePosition metres and headings within kSameHeading radians are equal.
 constexpr double kSamePosition = 1e-6;
 constexpr double kSameHeading = 1e-6;
-constexpr double kPi = 3.14159265358979323846;
 
 std::atomic<bool> g_reproducible{false};
 
@@ -63,13 +63,6 @@ double non_negative(const Json& obj, const char* key, double fallback, const std
   return v;
 }
 
-double wrapped(double a) {
-  double t = std::fmod(a, 2 * kPi);
-  if (t > kPi) t -= 2 * kPi;
-  if (t <= -kPi) t += 2 * kPi;
-  return t;
-}
-
 // CONTRACT.md "Paths": between two consecutive poses, a rotation in place or a straight
 // forward drive along the heading; nothing else in version 1.
 void check_motion(const std::vector<geometry::Pose>& poses, const std::string& file) {
@@ -78,7 +71,7 @@ void check_motion(const std::vector<geometry::Pose>& poses, const std::string& f
     const geometry::Pose& b = poses[i + 1];
     const double dx = b.x - a.x, dy = b.y - a.y;
     const double d = std::hypot(dx, dy);
-    const double turn = wrapped(b.theta - a.theta);
+    const double turn = mvnplan::wrap_angle(b.theta - a.theta);
     if (d <= kSamePosition) continue;  // a rotation in place (or no motion)
     const std::string place = "poses[" + std::to_string(i + 1) + "]";
     const std::string rule = " (version 1 allows only a rotation in place or a straight forward drive)";

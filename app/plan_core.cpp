@@ -13,9 +13,6 @@
 namespace mvnplan::app {
 namespace {
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 geometry::InputError not_free(const char* flag, const geometry::Pose& p) {
   return geometry::InputError("command line", flag,
@@ -112,8 +109,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   planners::Workspace workspace(map, robot, options_built);
   workspace.use_model(run.built, given ? given->cache : nullptr, run.model_ms);
   const planners::StopCondition stop = planners::StopCondition::after_seconds(o.time_limit_s);  // the query's
-  planners::Result r = planner->solve(workspace, {.start = {start.x, start.y, start.theta}, .goal = {goal.x, goal.y, goal.theta}},
-                                      stop);
+  planners::Result r = planner->solve(workspace, {.start = start, .goal = goal}, stop);
   if (r.status == planners::PlanStatus::InvalidStart) throw not_free("--start", start);
   if (r.status == planners::PlanStatus::InvalidGoal) throw not_free("--goal", goal);
   if (!r.contract_path) {
@@ -124,7 +120,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   PathDoc& doc = run.doc;
   doc.status = solved ? "solved" : "no_path";
   if (solved) {
-    for (const auto& p : r.poses) doc.poses.push_back({p.x, p.y, p.theta});
+    doc.poses = r.poses;
     doc.relocalize = r.relocalize;
     if (r.claimed_probability && r.robust) doc.uncertainty = Uncertainty{*r.claimed_probability, r.robust->odometry};
   }
@@ -144,8 +140,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
     if (!solved) run.spots = refined->spots;
   }
   if (auto* robust = std::any_cast<robust::RobustResult>(&r.extra)) {
-    run.poses.clear();
-    for (const auto& p : robust->poses) run.poses.push_back({p.x, p.y, p.theta});
+    run.poses = robust->poses;
     run.robust = std::move(*robust);
   }
   return run;

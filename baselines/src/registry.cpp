@@ -15,8 +15,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-geometry::Pose world_pose(const planners::Pose& p) { return {p.x, p.y, p.theta}; }
-
 class OmplPlanner final : public planners::Planner {
  public:
   OmplPlanner() : Planner("ompl") {
@@ -52,7 +50,7 @@ class OmplPlanner final : public planners::Planner {
     BaselineOptions o = options_;
     o.time_limit_s = stop.seconds_left();
     o.seed = q.seed;
-    const BaselineResult r = plan_ompl(world_of(ws), world_pose(q.start), world_pose(q.goal), o);
+    const BaselineResult r = plan_ompl(world_of(ws), q.start, q.goal, o);
     planners::Result out;
     out.detail = r.detail.empty() ? r.check_problem : r.detail;
     if (r.status == "solved" || r.status == "approximate") {
@@ -66,7 +64,7 @@ class OmplPlanner final : public planners::Planner {
     out.ompl_status = static_cast<int>(r.ompl_status);
     out.contract_path = r.space == "turn_in_place";
     out.valid_exact_claimed = r.valid_exact;
-    for (const auto& p : r.poses) out.poses.push_back({p.x, p.y, p.theta});
+    out.poses = r.poses;
     out.time_first_s = r.time_to_first_s;
     out.time_total_s = r.time_setup_s + r.time_total_s + r.time_simplify_s;
     out.progress = r.progress;

@@ -110,13 +110,12 @@ class RegistryPlanner final : public BenchPlanner {
     if (planner_->traits().uses_model) (void)ws.model();
     const auto stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
     planners::Result r = planner_->solve(
-        ws, {.start = {query.start.x, query.start.y, query.start.theta}, .goal = {query.goal.x, query.goal.y, query.goal.theta},
-             .seed = run.seed},
+        ws, {.start = query.start, .goal = query.goal, .seed = run.seed},
         stop);
     RunOutcome out;
     out.status = planners::to_string(r.status);
     out.detail = r.detail;
-    for (const auto& p : r.poses) out.poses.push_back({p.x, p.y, p.theta});
+    out.poses = r.poses;
     out.relocalize = r.relocalize;
     out.robust = r.robust;
     out.contract_path = r.contract_path;

@@ -133,10 +133,6 @@ RefinedPlan run_planner(PlannerKind kind, const PlannerSettings& settings, const
 
 namespace {
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // The path file's `stats` of a catalog planner's run (CONTRACT "stats"; docs/formats.md).
 nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& result, const cspace::BuiltModel& built,
                                   double model_ms, bool shortcut, double shortcut_ms) {

@@ -224,7 +224,7 @@ class WindowSearch {
       s.g = 0;
       s.f = options_.limits.heuristic_weight * h(c, s.crossing);
       s.anchor = s.crossing;
-      s.cone = intersect_arcs({engine_.info(c).arc}, {Arc{cspace::GridFrame::wrap(start_theta), 0.0}});
+      s.cone = intersect_arcs({engine_.info(c).arc}, {Arc{wrap_angle(start_theta), 0.0}});
       s.entry = Entry::Start;
       store(std::move(s), search);
     }

@@ -13,8 +13,7 @@
 namespace mvnplan::planners::detail {
 namespace {
 
-double wrap(double a) { return cspace::GridFrame::wrap(a); }
-// |wrap(a)| for the difference of two headings in (-pi, pi] or near it (|a| < 3 pi), cheaply.
+// |wrap_angle(a)| for the difference of two headings in (-pi, pi] or near it (|a| < 3 pi), cheaply.
 double abs_turn(double a) {
   constexpr double pi = std::numbers::pi;
   if (a > pi) a -= 2 * pi;
@@ -73,8 +72,8 @@ std::vector<double> ray_headings(const CacheData& cache, V2 p, double theta, boo
   const int n = cache.sectors();
   const double w = cache.index().sector_width();
   for (int s = 0; s < n; ++s) {
-    const double c = cspace::GridFrame::wrap(s * w);
-    if (std::abs(cspace::GridFrame::wrap(c - theta)) < 1e-9) continue;
+    const double c = wrap_angle(s * w);
+    if (std::abs(wrap_angle(c - theta)) < 1e-9) continue;
     if (into ? strict_turn(cache, p, c, theta) : strict_turn(cache, p, theta, c)) out.push_back(c);
   }
   return out;
@@ -113,7 +112,7 @@ class TurnSearch {
 
   // The start (point 0) closed with its heading, its edges pushed.
   void seed(double start_theta, Search& search) {
-    heading_[0] = wrap(start_theta);
+    heading_[0] = wrap_angle(start_theta);
     search.close(0);
     push_edges(0, search);
   }
@@ -137,7 +136,7 @@ class TurnSearch {
   search::Visit visit(const Item& it, Search& search) {
     const Point pu = point(it.from), pv = point(it.v);
     double phi = it.phi;
-    if (std::abs(wrap(phi - heading_[it.from])) <= 1e-12) phi = heading_[it.from];
+    if (std::abs(wrap_angle(phi - heading_[it.from])) <= 1e-12) phi = heading_[it.from];
     const auto t = strict_turn(cache_, pu.p, heading_[it.from], phi);
     bool ok = t.has_value() && cache_.strict_drive(pu.p, pv.p, phi);
     if (ok && pv.kind == Kind::Goal) ok = strict_turn(cache_, pv.p, phi, tg_).has_value();

@@ -69,7 +69,7 @@ void measure_path(const std::vector<Pose>& poses, PlanStats& stats) {
     const Pose& a = poses[k];
     const Pose& b = poses[k + 1];
     if (classify_motion(a, b) == MotionKind::Rotation) {
-      const double d = std::abs(cspace::GridFrame::wrap(b.theta - a.theta));
+      const double d = std::abs(wrap_angle(b.theta - a.theta));
       stats.rotation_rad += d;
       if (d > 0 && !turning) ++stats.rotations;
       turning = turning || d > 0;

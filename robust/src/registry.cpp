@@ -79,10 +79,6 @@ nlohmann::ordered_json grid_json(const cspace::BuiltModel& built) {
   return {{"side", built.grid.side()}, {"resolution", built.grid.resolution}};
 }
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // ---- mvn-robust ----
 
 class RobustPlanner final : public planners::Planner {
@@ -122,7 +118,7 @@ class RobustPlanner final : public planners::Planner {
                                        const planners::StopCondition& stop) const override {
     RobustOptions options = options_;
     const geometry::Odometry odo = noise_.apply(ws.robot().odometry());
-    options.noise = noise_of(odo);
+    options.noise = odo;
     const cspace::BuiltModel& built = ws.model();
     const planners::ModelCache& cache = ws.cache();
     const validation::ExactWorld& world = ws.attached<validation::ExactWorld>(
@@ -222,7 +218,7 @@ class PaperRobustPlanner final : public planners::Planner {
                                        const planners::StopCondition& stop) const override {
     PaperRobustOptions options = options_;
     const geometry::Odometry odo = noise_.apply(ws.robot().odometry());
-    options.noise = noise_of(odo);
+    options.noise = odo;
     options.stop = stop;
     const cspace::BuiltModel& built = ws.model();
     const planners::ModelCache& cache = ws.cache();

@@ -26,7 +26,6 @@ Vec2 meet(Vec2 a, Vec2 u, Vec2 b, Vec2 v) {
 
 }  // namespace
 
-Noise noise_of(const geometry::Odometry& odometry) { return odometry; }
 
 Covariance initial_covariance(const Noise& noise) {
   Covariance c = Covariance::Zero();

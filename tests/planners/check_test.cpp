@@ -32,7 +32,7 @@ World make_world(std::mt19937& rng, int log2_side, int sectors, double x0, doubl
 }
 
 std::vector<int> sectors_of(const World& w, double theta, double e) {
-  const double sg = cspace::GridFrame::wrap(theta) / w.frame.sector_width() + 0.5;
+  const double sg = mvnplan::wrap_angle(theta) / w.frame.sector_width() + 0.5;
   std::vector<int> out;
   for (int k = static_cast<int>(std::floor(sg)) - 1; k <= static_cast<int>(std::floor(sg)) + 1; ++k) {
     if (k - e <= sg && sg <= k + 1 + e) out.push_back(((k % w.vox.sectors) + w.vox.sectors) % w.vox.sectors);
@@ -92,7 +92,7 @@ bool reference_drive(const World& w, double u0, double v0, double u1, double v1,
 // their sector, the end points one of theirs, free in some cell holding the point.
 bool reference_rotation(const World& w, double u, double v, double from, double delta, double e) {
   const double ws = w.frame.sector_width();
-  const double a = cspace::GridFrame::wrap(from) / ws + 0.5, b = a + delta / ws;
+  const double a = mvnplan::wrap_angle(from) / ws + 0.5, b = a + delta / ws;
   const double lo = std::min(a, b), hi = std::max(a, b);
   std::vector<double> cuts{lo};
   for (double k = std::ceil(lo); k < hi; k += 1) cuts.push_back(k);

@@ -59,7 +59,7 @@ TEST(planners_fast, EveryStageKeepsCompletenessAndSoundness) {
       for (int q = 0; q < 10; ++q) {
         const Pose start = random_free_pose(rng, vox, frame);
         Pose goal = random_free_pose(rng, vox, frame);
-        if (q % 5 == 2) goal = {start.x, start.y, cspace::GridFrame::wrap(start.theta - 2.5)};
+        if (q % 5 == 2) goal = {start.x, start.y, mvnplan::wrap_angle(start.theta - 2.5)};
         if (voxels_holding(vox, frame, start).empty() || voxels_holding(vox, frame, goal).empty()) continue;
         const bool in_r = reachable_R(vox, frame, start, goal);
         const bool in_s = reachable_S(vox, frame, start, goal);

@@ -166,7 +166,7 @@ struct CellPose {
   double u, v, sigma;  ///< sigma in sector units: sector s is [s, s+1]
 };
 inline CellPose cell_pose(const cspace::GridFrame& f, const Pose& p) {
-  const double t = cspace::GridFrame::wrap(p.theta);
+  const double t = mvnplan::wrap_angle(p.theta);
   return {(p.x - f.x0) / f.resolution, (p.y - f.y0) / f.resolution, t / f.sector_width() + 0.5};
 }
 
@@ -288,7 +288,7 @@ inline Pose random_free_pose(std::mt19937& rng, const Voxels& vox, const cspace:
   const auto j = static_cast<double>((k / static_cast<size_t>(vox.side)) % static_cast<size_t>(vox.side));
   const auto s = static_cast<double>(k / (static_cast<size_t>(vox.side) * vox.side));
   const double w = f.sector_width();
-  return {f.x_of(i + u01(rng)), f.y_of(j + u01(rng)), cspace::GridFrame::wrap((s - 0.5 + u01(rng)) * w)};
+  return {f.x_of(i + u01(rng)), f.y_of(j + u01(rng)), mvnplan::wrap_angle((s - 0.5 + u01(rng)) * w)};
 }
 
 /// CONTRACT motion rules, checked independently of the library: every step is a rotation in
@@ -298,17 +298,17 @@ inline void expect_contract_path(const std::vector<Pose>& poses, const Pose& sta
   ASSERT_FALSE(poses.empty()) << what;
   EXPECT_NEAR(poses.front().x, start.x, 1e-9) << what;
   EXPECT_NEAR(poses.front().y, start.y, 1e-9) << what;
-  EXPECT_NEAR(cspace::GridFrame::wrap(poses.front().theta - start.theta), 0.0, 1e-9) << what;
+  EXPECT_NEAR(mvnplan::wrap_angle(poses.front().theta - start.theta), 0.0, 1e-9) << what;
   EXPECT_NEAR(poses.back().x, goal.x, 1e-9) << what;
   EXPECT_NEAR(poses.back().y, goal.y, 1e-9) << what;
-  EXPECT_NEAR(cspace::GridFrame::wrap(poses.back().theta - goal.theta), 0.0, 1e-9) << what;
+  EXPECT_NEAR(mvnplan::wrap_angle(poses.back().theta - goal.theta), 0.0, 1e-9) << what;
   for (size_t k = 0; k + 1 < poses.size(); ++k) {
     const Pose& a = poses[k];
     const Pose& b = poses[k + 1];
     const double dx = b.x - a.x, dy = b.y - a.y;
     const double dist = std::hypot(dx, dy);
     if (dist <= 1e-9) continue;  // rotation in place
-    EXPECT_LE(std::abs(cspace::GridFrame::wrap(b.theta - a.theta)), 1e-9) << what << ": turning while driving at " << k;
+    EXPECT_LE(std::abs(mvnplan::wrap_angle(b.theta - a.theta)), 1e-9) << what << ": turning while driving at " << k;
     const double along = dx * std::cos(a.theta) + dy * std::sin(a.theta);
     const double side = -dx * std::sin(a.theta) + dy * std::cos(a.theta);
     EXPECT_GT(along, 0.0) << what << ": backward at " << k;

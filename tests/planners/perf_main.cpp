@@ -103,7 +103,7 @@ std::optional<double> facing(const cspace::Model& model, const cspace::GridFrame
   const int s0 = f.sector_of(toward);
   for (int k = 0; k <= f.sectors / 2; ++k) {
     for (int sign : {1, -1}) {
-      const double t = cspace::GridFrame::wrap((s0 + sign * k) * w);
+      const double t = mvnplan::wrap_angle((s0 + sign * k) * w);
       if (pose_in_model(model, f, {x, y, t})) return t;
     }
   }

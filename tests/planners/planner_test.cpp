@@ -35,7 +35,7 @@ void run_queries(const Scene& scene, const cspace::GridFrame& frame, std::mt1993
   for (int q = 0; q < queries; ++q) {
     Pose start = random_free_pose(rng, vox, frame);
     Pose goal = random_free_pose(rng, vox, frame);
-    if (q % 7 == 3) goal = {start.x, start.y, cspace::GridFrame::wrap(start.theta + 2.0)};  // turn on the spot
+    if (q % 7 == 3) goal = {start.x, start.y, mvnplan::wrap_angle(start.theta + 2.0)};  // turn on the spot
     const bool start_ok = !voxels_holding(vox, frame, start).empty();
     const bool goal_ok = !voxels_holding(vox, frame, goal).empty();
     const bool in_r = start_ok && goal_ok && reachable_R(vox, frame, start, goal);

@@ -43,8 +43,6 @@ struct GridFrame {
   [[nodiscard]] double sector_hi(int s) const { return (s + 0.5) * sector_width(); }
   /// The centre of sector s, wrapped to (-pi, pi].
   [[nodiscard]] double sector_centre(int s) const { return wrap_angle(sector_center(s, sectors)); }
-  /// Wraps to (-pi, pi] (mvnplan::wrap_angle).
-  static double wrap(double a) { return wrap_angle(a); }
   friend bool operator==(const GridFrame&, const GridFrame&) = default;
 };
 

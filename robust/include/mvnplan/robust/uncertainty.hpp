@@ -19,8 +19,6 @@ using Noise = mvnplan::OdometryNoise;
 
 /// diag(initial_sigma^2).
 [[nodiscard]] Covariance initial_covariance(const Noise& noise);
-/// The noise model of a robot's odometry (the same type: a copy).
-[[nodiscard]] Noise noise_of(const geometry::Odometry& odometry);
 /// A rotation in place by dtheta adds sigma_rot^2 |dtheta| to the heading variance.
 [[nodiscard]] Covariance after_rotation(const Covariance& c, double dtheta, const Noise& noise);
 /// A straight drive of `distance` at heading theta, in steps of at most noise.step: each step
