@@ -11,7 +11,8 @@ add_library(mvnplan_app_core
   reports.cpp
 )
 add_library(mvnplan::app_core ALIAS mvnplan_app_core)
-target_include_directories(mvnplan_app_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(mvnplan_app_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mvnplan_app_core
   PUBLIC mvnplan::planners mvnplan::planners_refine mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation
          mvnplan::robust nlohmann_json::nlohmann_json

@@ -6,6 +6,8 @@ add_subdirectory(app)
 add_subdirectory(planners)
 add_subdirectory(robust)
 add_subdirectory(baselines)
+add_subdirectory(ompl_adapter)
+add_subdirectory(examples)
 add_subdirectory(harness)
 add_subdirectory(python)
 # The independent checker's own tests (tools/test_check_path.py, unittest, Debian's python3).

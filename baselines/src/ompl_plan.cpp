@@ -22,8 +22,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -145,6 +147,28 @@ class TurnInPlaceMotions final : public ob::MotionValidator {
   double weight_;
   bool both_ways_;
 };
+
+}  // namespace
+
+std::shared_ptr<ob::SpaceInformation> tip::space_information(const BaselineWorld& world, double rotation_weight,
+                                                             bool both_ways) {
+  if (!(rotation_weight > 0)) throw std::invalid_argument("turn_in_place: rotation_weight must be positive");
+  auto space = std::make_shared<TurnInPlaceSpace>(rotation_weight);
+  const geometry::Bounds& b = world.map().bounds();
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, b.xmin);
+  bounds.setLow(1, b.ymin);
+  bounds.setHigh(0, b.xmax);
+  bounds.setHigh(1, b.ymax);
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<FootprintValidity>(si, world.checker()));
+  si->setMotionValidator(std::make_shared<TurnInPlaceMotions>(si, world.checker(), rotation_weight, both_ways));
+  si->setup();
+  return si;
+}
+
+namespace {
 
 // ---- Progress ---------------------------------------------------------------------------------
 

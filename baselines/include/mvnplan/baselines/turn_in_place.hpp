@@ -4,10 +4,19 @@
 // CONTRACT.md paths once each motion is written as its (at most three) primitives.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "mvnplan/baselines/validity.hpp"
 #include "mvnplan/geometry/types.hpp"
+
+namespace ompl::base {
+class SpaceInformation;
+}
+
+namespace mvnplan::baselines {
+class BaselineWorld;
+}
 
 namespace mvnplan::baselines::tip {
 
@@ -43,5 +52,14 @@ struct Motion {
 /// [-pi, pi] (then the merged turn sweeps only headings the two swept). Headings are wrapped to
 /// (-pi, pi]; positions and final headings are the states' own.
 [[nodiscard]] std::vector<geometry::Pose> to_contract(const std::vector<geometry::Pose>& states);
+
+/// The OMPL space of the "turn_in_place" baseline, for code that plans with OMPL itself
+/// (ompl_adapter/, examples/ompl_benchmark/): SE(2) bounded by the map, distance and
+/// interpolation of this motion model (cost, interpolate), a state valid when its footprint is
+/// free, a motion when motion_free holds (both ways with `both_ways`). Set up. `world` must
+/// outlive it. Declared without OMPL's headers; include <ompl/base/SpaceInformation.h> to use it.
+[[nodiscard]] std::shared_ptr<ompl::base::SpaceInformation> space_information(const BaselineWorld& world,
+                                                                             double rotation_weight = 0.1,
+                                                                             bool both_ways = false);
 
 }  // namespace mvnplan::baselines::tip
