@@ -10,7 +10,9 @@
 #include <ompl/util/Exception.h>
 #include <ompl/util/String.h>
 
+#include <array>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -19,6 +21,7 @@
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <system_error>
 #include <string>
 #include <thread>
 #include <utility>
@@ -73,6 +76,26 @@ struct Backend {
       run;
 };
 
+/// The shortest text that reads back as the same double.
+std::string text_of(double value) {
+  std::array<char, 32> buffer{};
+  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return error == std::errc() ? std::string(buffer.data(), end) : ompl::toString(value);
+}
+
+/// A number; std::invalid_argument (OMPL's "invalid value") for anything else.
+double number_of(const std::string& name, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw std::invalid_argument(name + " must be a number, got '" + text + "'");
+  return value;
+}
+
 ob::PlannerStatus::StatusType ompl_status(planners::PlanStatus status) {
   switch (status) {
     case planners::PlanStatus::Solved: return ob::PlannerStatus::EXACT_SOLUTION;
@@ -118,12 +141,9 @@ Backend open_planner(const std::string& name) {
     Param p;
     p.name = info.name;
     p.range = info.range;
-    p.get = [kind, settings, n = info.name] { return ompl::toString(catalog_value(kind, *settings, n)); };
+    p.get = [kind, settings, n = info.name] { return text_of(catalog_value(kind, *settings, n)); };
     p.set = [kind, settings, n = info.name](const std::string& text) {
-      std::size_t used = 0;
-      const double value = std::stod(text, &used);
-      if (used != text.size()) throw std::invalid_argument(n + " must be a number, got '" + text + "'");
-      planners::set_parameter(kind, *settings, n, value);
+      planners::set_parameter(kind, *settings, n, number_of(n, text));
     };
     b.params.push_back(std::move(p));
   }
@@ -209,6 +229,8 @@ class Watcher {
 }  // namespace
 
 struct MvnPlanner::Impl {
+  Impl(std::string planner, geometry::Map map, geometry::Robot robot)
+      : name(std::move(planner)), model{std::move(map), std::move(robot), {}, nullptr, nullptr} {}
   std::string name;
   Model model;
   Backend backend;
@@ -220,7 +242,7 @@ struct MvnPlanner::Impl {
 
 MvnPlanner::MvnPlanner(const ob::SpaceInformationPtr& si, geometry::Map map, geometry::Robot robot,
                        const std::string& planner, const ModelSettings& model)
-    : ob::Planner(si, planner), impl_(std::make_unique<Impl>()) {
+    : ob::Planner(si, planner), impl_(std::make_unique<Impl>(planner, std::move(map), std::move(robot))) {
   if (si == nullptr || dynamic_cast<const ob::SE2StateSpace*>(si->getStateSpace().get()) == nullptr) {
     throw ompl::Exception(planner, "the state space must be ompl::base::SE2StateSpace");
   }
@@ -228,9 +250,6 @@ MvnPlanner::MvnPlanner(const ob::SpaceInformationPtr& si, geometry::Map map, geo
   if (model.resolution && !(*model.resolution > 0)) {
     throw ompl::Exception(planner, "ModelSettings::resolution must be positive");
   }
-  impl_->name = planner;
-  impl_->model.map = std::move(map);
-  impl_->model.robot = std::move(robot);
   impl_->model.options.sectors = model.sectors;
   impl_->model.options.resolution = model.resolution;
   try {
@@ -242,13 +261,9 @@ MvnPlanner::MvnPlanner(const ob::SpaceInformationPtr& si, geometry::Map map, geo
   specs_.optimizingPaths = false;
   specs_.directed = true;
   for (const Param& p : impl_->backend.params) {
-    const auto set = [this, p](const std::string& text) {
-      try {
-        p.set(text);
-      } catch (const std::invalid_argument& e) {  // out of range or not a number
-        throw ompl::Exception(impl_->name, e.what());
-      }
-    };
+    // A value out of range or not a number throws std::invalid_argument, which OMPL's
+    // SpecificParam::setValue turns into setParam returning false (with a warning).
+    const auto set = p.set;
     switch (p.type) {
       case Param::Type::Bool:
         params_.declareParam<bool>(p.name, [set](bool v) { set(v ? "1" : "0"); },
@@ -259,7 +274,7 @@ MvnPlanner::MvnPlanner(const ob::SpaceInformationPtr& si, geometry::Map map, geo
                                         [p] { return std::stoll(p.get()); });
         break;
       case Param::Type::Double:
-        params_.declareParam<double>(p.name, [set](double v) { set(ompl::toString(v)); },
+        params_.declareParam<double>(p.name, [set](double v) { set(text_of(v)); },
                                      [p] { return std::stod(p.get()); });
         break;
       case Param::Type::Enum:

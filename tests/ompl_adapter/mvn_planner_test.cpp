@@ -108,7 +108,8 @@ TEST_F(OmplAdapter, SolvesTheApartmentWithTheMvnPath) {
   ASSERT_EQ(status, ob::PlannerStatus::EXACT_SOLUTION) << mvn_->lastSolve().message;
   ASSERT_TRUE(ss.haveExactSolutionPath());
   EXPECT_EQ(mvn_->lastSolve().status, "solved");
-  const og::PathGeometric& path = ss.getSolutionPath();
+  og::PathGeometric path = ss.getSolutionPath();
+  const std::vector<ob::State*>& states = path.getStates();
 
   // The same query straight on the planners library: the same poses, state by state.
   const mvnplan::cspace::BuiltModel built = mvnplan::cspace::build_model(*map_, *robot_, {});
@@ -116,29 +117,29 @@ TEST_F(OmplAdapter, SolvesTheApartmentWithTheMvnPath) {
   const mvnplan::planners::PlanResult direct =
       mvnplan::planners::plan_mvn(cache, {kStart.x, kStart.y, kStart.theta}, {kGoal.x, kGoal.y, kGoal.theta});
   ASSERT_TRUE(direct.solved()) << direct.message;
-  ASSERT_EQ(path.getStateCount(), direct.poses.size());
+  ASSERT_EQ(states.size(), direct.poses.size());
   ASSERT_EQ(mvn_->lastSolve().poses.size(), direct.poses.size());
   for (std::size_t i = 0; i < direct.poses.size(); ++i) {
     SCOPED_TRACE(i);
     const Pose expected{direct.poses[i].x, direct.poses[i].y, direct.poses[i].theta};
-    expect_same(pose_of(path.getState(i)), expected);
+    expect_same(pose_of(states[i]), expected);
     expect_same(mvn_->lastSolve().poses[i], expected);
   }
-  expect_same(pose_of(path.getState(0)), kStart);
-  expect_same(pose_of(path.getState(path.getStateCount() - 1)), kGoal);
+  expect_same(pose_of(states.front()), kStart);
+  expect_same(pose_of(states.back()), kGoal);
 
   // Each step is a rotation in place or a straight forward drive, and the turn-in-place motion
   // between the two states (OMPL's motion validator, and the model's own check) is free.
   ASSERT_GE(path.getStateCount(), 2U);
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
     SCOPED_TRACE(i);
-    const Pose a = pose_of(path.getState(i)), b = pose_of(path.getState(i + 1));
+    const Pose a = pose_of(states[i]), b = pose_of(states[i + 1]);
     const mvnplan::baselines::tip::Motion m = mvnplan::baselines::tip::decompose(a, b);
     if (!m.rotation_only) {
       EXPECT_NEAR(m.first_turn, 0.0, 1e-6);
       EXPECT_NEAR(m.second_turn, 0.0, 1e-6);
     }
-    EXPECT_TRUE(si_->checkMotion(path.getState(i), path.getState(i + 1)));
+    EXPECT_TRUE(si_->checkMotion(states[i], states[i + 1]));
     EXPECT_TRUE(mvnplan::baselines::tip::motion_free(world_->checker(), a, b));
   }
   EXPECT_TRUE(path.check());
@@ -172,7 +173,8 @@ TEST_F(OmplAdapter, ParametersAreOmplParameters) {
   ASSERT_TRUE(params.getParam("smooth", value));
   EXPECT_DOUBLE_EQ(std::stod(value), 0.0);
   EXPECT_FALSE(params.setParam("no_such_parameter", "1"));
-  EXPECT_THROW((void)params.setParam("heuristic_weight", "0.5"), ompl::Exception);  // range 1:100
+  EXPECT_FALSE(params.setParam("heuristic_weight", "0.5"));  // range 1:100: refused, unchanged
+  EXPECT_THROW((void)params.setParam("turn_cost", "many"), std::runtime_error);  // OMPL's own conversion
   ASSERT_TRUE(params.getParam("heuristic_weight", value));
   EXPECT_DOUBLE_EQ(std::stod(value), mvnplan::planners::MvnOptions{}.limits.heuristic_weight);
 
@@ -204,7 +206,7 @@ TEST_F(OmplAdapter, BenchmarkRecordsRunsAndParameters) {
   ASSERT_EQ(exp.planners.size(), 2U);
   EXPECT_EQ(exp.planners[0].name, "geometric_mvn");
   EXPECT_EQ(exp.planners[1].name, "geometric_turn-points+mvn");
-  EXPECT_EQ(exp.planners[1].common.at("turn_cost"), "12");
+  EXPECT_DOUBLE_EQ(std::stod(exp.planners[1].common.at("turn_cost")), 12.0);
   EXPECT_TRUE(exp.planners[0].common.count("rotation_weight"));
   const std::string exact = std::to_string(static_cast<int>(ob::PlannerStatus::EXACT_SOLUTION));
   for (const auto& planner : exp.planners) {

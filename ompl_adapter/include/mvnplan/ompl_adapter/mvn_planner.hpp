@@ -14,7 +14,8 @@
 // a straight forward drive, which the turn-in-place motion between them reproduces exactly.
 // The termination condition stops the MVN planner (its StopCondition's cancel flag, set by a
 // watcher thread). The planner's parameters are OMPL parameters (params(), declareParam), with
-// the ranges the planner declares, so ompl::tools::Benchmark records them.
+// the ranges the planner declares, so ompl::tools::Benchmark records them; params().setParam
+// returns false for a value out of range.
 //
 // OMPL's headers are used here and in ompl_adapter/ only.
 #pragma once
@@ -58,7 +59,7 @@ class MvnPlanner : public ompl::base::Planner {
   /// `si`'s state space must be ompl::base::SE2StateSpace (or derived from it); `planner` a name
   /// of the MVN planners ("mvn", "mvn+refine", "turn-points", "turn-points+mvn",
   /// "turn-points+mvn+refine", "mvn-holonomic"). Throws ompl::Exception otherwise, and for
-  /// settings out of range.
+  /// model settings out of range.
   MvnPlanner(const ompl::base::SpaceInformationPtr& si, geometry::Map map, geometry::Robot robot,
              const std::string& planner = "mvn", const ModelSettings& model = {});
   ~MvnPlanner() override;
