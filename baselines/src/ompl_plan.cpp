@@ -65,6 +65,17 @@ void set_pose(ob::State* s, const Pose& p) {
   se2->setYaw(theta >= std::numbers::pi ? -std::numbers::pi : theta);
 }
 
+// The (x, y) bounds of an SE(2) space on the map.
+ob::RealVectorBounds map_bounds(const geometry::Map& map) {
+  const geometry::Bounds& b = map.bounds();
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, b.xmin);
+  bounds.setLow(1, b.ymin);
+  bounds.setHigh(0, b.xmax);
+  bounds.setHigh(1, b.ymax);
+  return bounds;
+}
+
 // ---- Spaces and checkers ---------------------------------------------------------------------
 
 /// SE(2) with the turn-in-place motions of turn_in_place.hpp: distance is the motion's cost,
@@ -154,13 +165,7 @@ std::shared_ptr<ob::SpaceInformation> tip::space_information(const BaselineWorld
                                                              bool both_ways) {
   if (!(rotation_weight > 0)) throw std::invalid_argument("turn_in_place: rotation_weight must be positive");
   auto space = std::make_shared<TurnInPlaceSpace>(rotation_weight);
-  const geometry::Bounds& b = world.map().bounds();
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, b.xmin);
-  bounds.setLow(1, b.ymin);
-  bounds.setHigh(0, b.xmax);
-  bounds.setHigh(1, b.ymax);
-  space->setBounds(bounds);
+  space->setBounds(map_bounds(world.map()));
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<FootprintValidity>(si, world.checker()));
   si->setMotionValidator(std::make_shared<TurnInPlaceMotions>(si, world.checker(), rotation_weight, both_ways));
@@ -609,13 +614,7 @@ BaselineResult plan_ompl(const BaselineWorld& world, const Pose& start, const Po
   } else {
     space = std::make_shared<TurnInPlaceSpace>(options.rotation_weight);
   }
-  const geometry::Bounds& b = world.map().bounds();
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, b.xmin);
-  bounds.setLow(1, b.ymin);
-  bounds.setHigh(0, b.xmax);
-  bounds.setHigh(1, b.ymax);
-  space->as<ob::SE2StateSpace>()->setBounds(bounds);
+  space->as<ob::SE2StateSpace>()->setBounds(map_bounds(world.map()));
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<FootprintValidity>(si, checker));
