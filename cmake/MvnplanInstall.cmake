@@ -41,8 +41,7 @@ endforeach()
 
 install(TARGETS ${_mvnplan_targets} EXPORT mvnplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(_dir core mvn geometry cspace planners validation robust baselines ompl_adapter harness)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
@@ -50,7 +49,8 @@ endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/app/core.hpp ${PROJECT_SOURCE_DIR}/app/path_io.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mvnplan/app)
 
-install(TARGETS mvnplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The program, also as the imported executable mvnplan::mvnplan.
+install(TARGETS mvnplan EXPORT mvnplanTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/data/apartment.json ${PROJECT_SOURCE_DIR}/data/wheelchair.json
         DESTINATION ${MVNPLAN_INSTALL_DATADIR})
 
