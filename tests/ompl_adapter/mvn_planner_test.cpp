@@ -259,6 +259,15 @@ TEST_F(OmplAdapter, StatusesAreOmplStatuses) {
   EXPECT_EQ(mvn_->lastSolve().status, "start_invalid");
   mvn_->setProblemDefinition(problem(kStart, {0.02, 0.02, 0.0}));
   EXPECT_EQ(mvn_->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::INVALID_GOAL);
+  // A search cut by its expansion limit: no path, proving nothing.
+  auto cut = std::make_shared<MvnPlanner>(si_, *map_, *robot_, "mvn");
+  ASSERT_TRUE(cut->params().setParam("max_expansions", "1"));
+  cut->setup();
+  cut->setProblemDefinition(problem(kStart, kGoal));
+  EXPECT_EQ(cut->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::ABORT);
+  EXPECT_EQ(cut->lastSolve().status, "incomplete");
+  EXPECT_NE(cut->lastSolve().limit.find("max_expansions"), std::string::npos) << cut->lastSolve().limit;
+  EXPECT_FALSE(cut->getProblemDefinition()->hasSolution());
   // A goal that is not one state.
   auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
   pdef->addStartState(state(kStart));
