@@ -7,6 +7,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/config.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
 #include <ompl/util/Exception.h>
 #include <ompl/util/String.h>
 
@@ -317,9 +318,15 @@ ob::PlannerStatus MvnPlanner::solve(const ob::PlannerTerminationCondition& ptc) 
   planners::StopCondition stop;
   stop.cancel = &cancel;
   Outcome out;
-  {
+  try {
     const Watcher watcher(ptc, cancel);
     out = impl_->backend.run(impl_->model, pose_of(pdef->getStartState(0)), pose_of(goal->getState()), stop);
+  } catch (const std::exception& e) {  // e.g. a state that is no finite pose
+    OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+    out = {};
+    out.status = ob::PlannerStatus::ABORT;
+    out.text = "error";
+    out.message = e.what();
   }
   SolveRecord& rec = impl_->record;
   rec.status = out.text;

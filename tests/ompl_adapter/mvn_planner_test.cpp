@@ -268,6 +268,10 @@ TEST_F(OmplAdapter, StatusesAreOmplStatuses) {
   EXPECT_EQ(cut->lastSolve().status, "incomplete");
   EXPECT_NE(cut->lastSolve().limit.find("max_expansions"), std::string::npos) << cut->lastSolve().limit;
   EXPECT_FALSE(cut->getProblemDefinition()->hasSolution());
+  // A start that is no pose: the planner throws, the adapter reports an abort.
+  mvn_->setProblemDefinition(problem({std::nan(""), 3.5, 0.0}, kGoal));
+  EXPECT_EQ(mvn_->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::ABORT);
+  EXPECT_EQ(mvn_->lastSolve().status, "error");
   // A goal that is not one state.
   auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
   pdef->addStartState(state(kStart));

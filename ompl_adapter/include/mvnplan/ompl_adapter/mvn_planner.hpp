@@ -46,7 +46,8 @@ struct ModelSettings {
 /// What the last solve() did (for tests and post-run events).
 struct SolveRecord {
   /// The MVN planner's status ("solved", "no_path", "incomplete", "start_invalid",
-  /// "goal_invalid", "timeout") and message; empty before the first solve.
+  /// "goal_invalid", "timeout"; "error" when it threw, e.g. for a non-finite state) and message;
+  /// empty before the first solve.
   std::string status;
   std::string message;
   std::vector<geometry::Pose> poses;  ///< the CONTRACT path (empty unless solved)
@@ -72,8 +73,9 @@ class MvnPlanner : public ompl::base::Planner {
   /// Plans from the first start state to the goal. EXACT_SOLUTION (the path was added to the
   /// problem definition), TIMEOUT (the termination condition or the planner's own time limit
   /// ended it), INVALID_START / INVALID_GOAL (outside the free model), UNRECOGNIZED_GOAL_TYPE
-  /// (not a GoalState), ABORT (no path found: proven none, or the search was cut by a limit or
-  /// the model's resolution; the record's status says which).
+  /// (not a GoalState), ABORT (no path found: the search was cut by a limit or the model's
+  /// resolution, or the planner threw; the record says which), and for a proven "no path"
+  /// INFEASIBLE (OMPL 1.6 and later; ABORT before).
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   /// Forgets the last query (the model stays).
   void clear() override;
