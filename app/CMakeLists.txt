@@ -15,7 +15,7 @@ target_include_directories(mvnplan_app_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include>)
 target_link_libraries(mvnplan_app_core
   PUBLIC mvnplan::planners mvnplan::planners_refine mvnplan::cspace_geometry mvnplan::geometry mvnplan::validation
-         mvnplan::robust nlohmann_json::nlohmann_json
+         mvnplan::robust mvnplan::registry nlohmann_json::nlohmann_json
   PRIVATE mvnplan_warnings)
 
 add_executable(mvnplan

@@ -23,6 +23,7 @@ set(_mvnplan_exported
   mvnplan_validation:validation
   mvnplan_robust:robust
   mvnplan_baselines:baselines
+  mvnplan_registry:registry
   mvnplan_ompl_adapter:ompl_adapter
   mvnplan_harness:harness
   mvnplan_app_core:app_core
@@ -42,7 +43,7 @@ endforeach()
 install(TARGETS ${_mvnplan_targets} EXPORT mvnplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(_dir core mvn geometry cspace planners validation robust baselines ompl_adapter harness)
+foreach(_dir core mvn geometry cspace planners validation robust baselines registry ompl_adapter harness)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 # mvnplan::app_core: the plan verb without its outputs and the path files (CONTRACT format).

@@ -11,18 +11,15 @@
 #include <ompl/util/Exception.h>
 #include <ompl/util/String.h>
 
-#include <array>
+#include <algorithm>
 #include <atomic>
-#include <charconv>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
-#include <functional>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
-#include <system_error>
 #include <string>
 #include <thread>
 #include <utility>
@@ -30,8 +27,8 @@
 
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/sectors.hpp"
-#include "mvnplan/planners/cache.hpp"
-#include "mvnplan/planners/catalog.hpp"
+#include "mvnplan/planners/params.hpp"
+#include "mvnplan/planners/planner.hpp"
 #include "mvnplan/planners/types.hpp"
 
 namespace mvnplan::ompl_adapter {
@@ -41,136 +38,45 @@ namespace og = ompl::geometric;
 
 namespace {
 
-// ---- The planners library, behind one function (open_planner) -------------------------------
+// ---- The planners library: the MVN planners of the registry (planners/planner.hpp) ----------
 
-/// The model a planner runs on, built once by setup().
-struct Model {
-  geometry::Map map;
-  geometry::Robot robot;
-  cspace::ModelOptions options;
-  std::unique_ptr<const cspace::BuiltModel> built;
-  std::unique_ptr<const planners::ModelCache> cache;
-};
-
-/// A declared parameter of the planner: OMPL type, range ("lo:hi"), getter and setter on text.
-struct Param {
-  enum class Type { Bool, Int, Double, Enum };
-  std::string name;
-  Type type = Type::Double;
-  std::string range;
-  std::function<std::string()> get;
-  std::function<void(const std::string&)> set;  ///< throws std::invalid_argument out of range
-};
-
-/// One query's outcome in OMPL's terms.
-struct Outcome {
-  ob::PlannerStatus::StatusType status = ob::PlannerStatus::UNKNOWN;
-  std::string text;  ///< the planner's own status name
-  std::string message, limit;
-  std::vector<geometry::Pose> poses;
-  double time_ms = 0;
-};
-
-struct Backend {
-  std::vector<Param> params;
-  std::function<Outcome(const Model&, const geometry::Pose&, const geometry::Pose&, const planners::StopCondition&)>
-      run;
-};
-
-/// The shortest text that reads back as the same double.
-std::string text_of(double value) {
-  std::array<char, 32> buffer{};
-  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return error == std::errc() ? std::string(buffer.data(), end) : ompl::toString(value);
+/// The MVN planners (catalog.hpp) by name.
+const planners::Registry& mvn_planners() {
+  static const planners::Registry registry = [] {
+    planners::Registry r;
+    planners::add_catalog_planners(r);
+    return r;
+  }();
+  return registry;
 }
 
-/// A number; std::invalid_argument (OMPL's "invalid value") for anything else.
-double number_of(const std::string& name, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+/// The planner of that name with its defaults; ompl::Exception for an unknown name.
+std::unique_ptr<planners::Planner> open_planner(const std::string& name) {
+  std::unique_ptr<planners::Planner> planner = mvn_planners().make(name);
+  if (planner == nullptr) {
+    throw ompl::Exception(name, "not an MVN planner (known: " + mvn_planners().names() + ")");
   }
-  if (used == 0 || used != text.size()) throw std::invalid_argument(name + " must be a number, got '" + text + "'");
-  return value;
+  return planner;
 }
 
 ob::PlannerStatus::StatusType ompl_status(planners::PlanStatus status) {
   switch (status) {
     case planners::PlanStatus::Solved: return ob::PlannerStatus::EXACT_SOLUTION;
+    case planners::PlanStatus::Approximate: return ob::PlannerStatus::APPROXIMATE_SOLUTION;
     case planners::PlanStatus::Timeout: return ob::PlannerStatus::TIMEOUT;
-    case planners::PlanStatus::StartInvalid: return ob::PlannerStatus::INVALID_START;
-    case planners::PlanStatus::GoalInvalid: return ob::PlannerStatus::INVALID_GOAL;
+    case planners::PlanStatus::InvalidStart: return ob::PlannerStatus::INVALID_START;
+    case planners::PlanStatus::InvalidGoal: return ob::PlannerStatus::INVALID_GOAL;
 #if OMPL_VERSION_VALUE >= 1006000
     case planners::PlanStatus::NoPath: return ob::PlannerStatus::INFEASIBLE;
 #else
     case planners::PlanStatus::NoPath: return ob::PlannerStatus::ABORT;
 #endif
-    case planners::PlanStatus::Incomplete: return ob::PlannerStatus::ABORT;
+    case planners::PlanStatus::Incomplete:
+    case planners::PlanStatus::InvalidPath:
+    case planners::PlanStatus::Error: return ob::PlannerStatus::ABORT;
+    case planners::PlanStatus::Crashed: return ob::PlannerStatus::CRASH;
   }
   return ob::PlannerStatus::UNKNOWN;
-}
-
-// The current value of a catalog parameter (the catalog declares setters only).
-double catalog_value(planners::PlannerKind kind, const planners::PlannerSettings& s, const std::string& name) {
-  const bool holonomic = kind == planners::PlannerKind::MvnHolonomic;
-  const planners::SearchLimits& limits = holonomic ? s.holonomic.limits : s.mvn.limits;
-  if (name == "rotation_weight") return s.mvn.rotation_weight;
-  if (name == "turn_cost") return s.mvn.turn_cost;
-  if (name == "turn_radius") return s.mvn.turn_radius;
-  if (name == "jumps") return s.mvn.jumps ? 1 : 0;
-  if (name == "smooth") return (holonomic ? s.holonomic.smooth : s.mvn.smooth) ? 1 : 0;
-  if (name == "max_expansions") return static_cast<double>(limits.max_expansions);
-  if (name == "max_windows_per_code") return static_cast<double>(limits.max_windows_per_code);
-  if (name == "max_theta_returns") return static_cast<double>(limits.max_theta_returns);
-  if (name == "heuristic_weight") return limits.heuristic_weight;
-  if (name == "refine_levels") return s.refine.levels;
-  throw std::logic_error("ompl_adapter: no value for parameter " + name);
-}
-
-/// The planner of that name with its parameters (planners/catalog.hpp); throws
-/// std::invalid_argument for an unknown name.
-Backend open_planner(const std::string& name) {
-  const std::optional<planners::PlannerKind> found = planners::planner_from_name(name);
-  if (!found) throw std::invalid_argument("unknown MVN planner '" + name + "'");
-  const planners::PlannerKind kind = *found;
-  auto settings = std::make_shared<planners::PlannerSettings>(planners::default_settings(kind));
-  Backend b;
-  for (const planners::ParamInfo& info : planners::parameters(kind)) {
-    Param p;
-    p.name = info.name;
-    p.range = info.range;
-    p.get = [kind, settings, n = info.name] { return text_of(catalog_value(kind, *settings, n)); };
-    p.set = [kind, settings, n = info.name](const std::string& text) {
-      planners::set_parameter(kind, *settings, n, number_of(n, text));
-    };
-    b.params.push_back(std::move(p));
-  }
-  b.run = [kind, settings](const Model& m, const geometry::Pose& start, const geometry::Pose& goal,
-                           const planners::StopCondition& stop) {
-    planners::PlannerInputs inputs;
-    inputs.cache = m.cache.get();
-    inputs.map = &m.map;
-    inputs.robot = &m.robot;
-    inputs.built = m.built.get();
-    inputs.model_options = m.options;
-    const planners::RefinedPlan plan = planners::run_planner(kind, *settings, inputs, {start.x, start.y, start.theta},
-                                                             {goal.x, goal.y, goal.theta}, stop);
-    const planners::PlanResult& r = plan.result;
-    Outcome out;
-    out.status = ompl_status(r.status);
-    out.text = planners::to_string(r.status);
-    out.message = r.message;
-    out.limit = r.stats.limit;
-    out.time_ms = r.stats.time_ms;
-    if (r.solved()) {
-      for (const planners::Pose& p : r.poses) out.poses.push_back({p.x, p.y, p.theta});
-    }
-    return out;
-  };
-  return b;
 }
 
 // ---- OMPL side ------------------------------------------------------------------------------
@@ -227,62 +133,66 @@ class Watcher {
   std::thread thread_;
 };
 
+cspace::ModelOptions model_options(const std::string& planner, const ModelSettings& model) {
+  if (!(model.sectors >= 1)) throw ompl::Exception(planner, "ModelSettings::sectors must be at least 1");
+  if (model.resolution && !(*model.resolution > 0)) {
+    throw ompl::Exception(planner, "ModelSettings::resolution must be positive");
+  }
+  cspace::ModelOptions options;
+  options.sectors = model.sectors;
+  options.resolution = model.resolution;
+  return options;
+}
+
 }  // namespace
 
 struct MvnPlanner::Impl {
-  Impl(std::string planner, geometry::Map map, geometry::Robot robot)
-      : name(std::move(planner)), model{std::move(map), std::move(robot), {}, nullptr, nullptr} {}
-  std::string name;
-  Model model;
-  Backend backend;
-  bool built = false;
-  double build_ms = 0;
+  Impl(const std::string& name, geometry::Map map, geometry::Robot robot, const ModelSettings& model)
+      : workspace(std::move(map), std::move(robot), model_options(name, model)), planner(open_planner(name)) {}
+  planners::Workspace workspace;  ///< the map, the robot and the model, built once by setup()
+  std::unique_ptr<planners::Planner> planner;
   SolveRecord record;
   std::shared_ptr<og::PathGeometric> path;  ///< the last solution (its states back getPlannerData)
 };
 
 MvnPlanner::MvnPlanner(const ob::SpaceInformationPtr& si, geometry::Map map, geometry::Robot robot,
                        const std::string& planner, const ModelSettings& model)
-    : ob::Planner(si, planner), impl_(std::make_unique<Impl>(planner, std::move(map), std::move(robot))) {
+    : ob::Planner(si, planner), impl_(std::make_unique<Impl>(planner, std::move(map), std::move(robot), model)) {
   if (si == nullptr || dynamic_cast<const ob::SE2StateSpace*>(si->getStateSpace().get()) == nullptr) {
     throw ompl::Exception(planner, "the state space must be ompl::base::SE2StateSpace");
-  }
-  if (!(model.sectors >= 1)) throw ompl::Exception(planner, "ModelSettings::sectors must be at least 1");
-  if (model.resolution && !(*model.resolution > 0)) {
-    throw ompl::Exception(planner, "ModelSettings::resolution must be positive");
-  }
-  impl_->model.options.sectors = model.sectors;
-  impl_->model.options.resolution = model.resolution;
-  try {
-    impl_->backend = open_planner(planner);
-  } catch (const std::invalid_argument& e) {
-    throw ompl::Exception(planner, e.what());
   }
   specs_.approximateSolutions = false;
   specs_.optimizingPaths = false;
   specs_.directed = true;
-  for (const Param& p : impl_->backend.params) {
-    // A value out of range or not a number throws std::invalid_argument, which OMPL's
-    // SpecificParam::setValue turns into setParam returning false (with a warning).
-    const auto set = p.set;
+  // The planner's declared parameters as OMPL parameters. A value the planner refuses (out of
+  // range) throws std::invalid_argument, which OMPL's SpecificParam::setValue turns into
+  // setParam returning false (with a warning).
+  planners::ParamSet& declared = impl_->planner->params();
+  for (const planners::ParamSet::Param& p : declared.params()) {
+    const std::string n = p.name;
+    const auto set = [&declared, n](const std::string& v) { declared.set(n, v); };
+    const auto get = [&declared, n] { return declared.get(n); };
+    std::string range = p.range();
     switch (p.type) {
-      case Param::Type::Bool:
-        params_.declareParam<bool>(p.name, [set](bool v) { set(v ? "1" : "0"); },
-                                   [p] { return p.get() == "1" || p.get() == "true"; });
+      case planners::ParamSet::Type::Bool:
+        params_.declareParam<bool>(n, [set](bool v) { set(v ? "1" : "0"); }, [get] { return get() == "1"; });
         break;
-      case Param::Type::Int:
-        params_.declareParam<long long>(p.name, [set](long long v) { set(std::to_string(v)); },
-                                        [p] { return std::stoll(p.get()); });
+      case planners::ParamSet::Type::Int:
+        params_.declareParam<long long>(n, [set](long long v) { set(std::to_string(v)); },
+                                        [get] { return std::llround(std::stod(get())); });
         break;
-      case Param::Type::Double:
-        params_.declareParam<double>(p.name, [set](double v) { set(text_of(v)); },
-                                     [p] { return std::stod(p.get()); });
+      case planners::ParamSet::Type::Double:
+        params_.declareParam<double>(n, [set](double v) { set(planners::ParamSet::number_text(v)); },
+                                     [get] { return std::stod(get()); });
         break;
-      case Param::Type::Enum:
-        params_.declareParam<std::string>(p.name, [set](const std::string& v) { set(v); }, [p] { return p.get(); });
+      case planners::ParamSet::Type::Enum:  // OMPL writes choices as "a,b,c"
+        std::replace(range.begin(), range.end(), '|', ',');
+        [[fallthrough]];
+      case planners::ParamSet::Type::Text:
+        params_.declareParam<std::string>(n, [set](const std::string& v) { set(v); }, get);
         break;
     }
-    if (!p.range.empty()) params_[p.name].setRangeSuggestion(p.range);
+    if (p.type != planners::ParamSet::Type::Text) params_[n].setRangeSuggestion(range);
   }
 }
 
@@ -290,18 +200,13 @@ MvnPlanner::~MvnPlanner() = default;
 
 void MvnPlanner::setup() {
   ob::Planner::setup();
-  if (impl_->built) return;
-  const auto t0 = std::chrono::steady_clock::now();
+  if (impl_->workspace.model_built()) return;
   try {
-    Model& m = impl_->model;
-    m.built = std::make_unique<const cspace::BuiltModel>(cspace::build_model(m.map, m.robot, m.options));
-    m.cache = std::make_unique<const planners::ModelCache>(m.built->model, m.built->frame);
+    (void)impl_->workspace.cache();  // the model and its cache
   } catch (const std::exception& e) {
     setup_ = false;
-    throw ompl::Exception(impl_->name, std::string("the model cannot be built: ") + e.what());
+    throw ompl::Exception(getName(), std::string("the model cannot be built: ") + e.what());
   }
-  impl_->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  impl_->built = true;
 }
 
 ob::PlannerStatus MvnPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -317,24 +222,28 @@ ob::PlannerStatus MvnPlanner::solve(const ob::PlannerTerminationCondition& ptc) 
   std::atomic<bool> cancel{false};
   planners::StopCondition stop;
   stop.cancel = &cancel;
-  Outcome out;
+  planners::Query query;
+  const geometry::Pose start = pose_of(pdef->getStartState(0)), target = pose_of(goal->getState());
+  query.start = {start.x, start.y, start.theta};
+  query.goal = {target.x, target.y, target.theta};
+  planners::Result result;
   try {
     const Watcher watcher(ptc, cancel);
-    out = impl_->backend.run(impl_->model, pose_of(pdef->getStartState(0)), pose_of(goal->getState()), stop);
-  } catch (const std::exception& e) {  // e.g. a state that is no finite pose
+    result = impl_->planner->solve(impl_->workspace, query, stop);
+  } catch (const std::exception& e) {  // misuse, e.g. a state that is no finite pose
     OMPL_ERROR("%s: %s", getName().c_str(), e.what());
-    out = {};
-    out.status = ob::PlannerStatus::ABORT;
-    out.text = "error";
-    out.message = e.what();
+    result = {};
+    result.status = planners::PlanStatus::Error;
+    result.detail = e.what();
   }
   SolveRecord& rec = impl_->record;
-  rec.status = out.text;
-  rec.message = out.message;
-  rec.limit = out.limit;
-  rec.time_ms = out.time_ms;
-  rec.poses = std::move(out.poses);
-  if (out.status != ob::PlannerStatus::EXACT_SOLUTION) return {out.status};
+  rec.status = planners::to_string(result.status);
+  rec.message = result.detail;
+  rec.limit = result.plan_stats.limit;
+  rec.time_ms = result.time_total_s * 1000;
+  const ob::PlannerStatus::StatusType status = ompl_status(result.status);
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !result.contract_path) return {status};
+  for (const planners::Pose& p : result.poses) rec.poses.push_back({p.x, p.y, p.theta});
 
   auto path = std::make_shared<og::PathGeometric>(si_);
   ob::State* state = si_->allocState();
@@ -368,12 +277,11 @@ void MvnPlanner::getPlannerData(ob::PlannerData& data) const {
       previous = index;
     }
   }
-  data.properties["mvn model build time REAL"] = ompl::toString(impl_->build_ms / 1000.0);
+  data.properties["mvn model build time REAL"] = ompl::toString(impl_->workspace.model_ms() / 1000.0);
   data.properties["mvn query time REAL"] = ompl::toString(impl_->record.time_ms / 1000.0);
 }
 
-const std::string& MvnPlanner::mvnPlannerName() const { return impl_->name; }
 const SolveRecord& MvnPlanner::lastSolve() const { return impl_->record; }
-double MvnPlanner::modelBuildMs() const { return impl_->build_ms; }
+double MvnPlanner::modelBuildMs() const { return impl_->workspace.model_ms(); }
 
 }  // namespace mvnplan::ompl_adapter

@@ -31,7 +31,7 @@
 #include "mvnplan/geometry/sectors.hpp"
 #include "mvnplan/ompl_adapter/mvn_planner.hpp"
 #include "mvnplan/planners/cache.hpp"
-#include "mvnplan/planners/catalog.hpp"
+#include "mvnplan/planners/planner.hpp"
 #include "mvnplan/planners/planners.hpp"
 
 namespace {
@@ -153,15 +153,20 @@ TEST_F(OmplAdapter, SolvesTheApartmentWithTheMvnPath) {
 }
 
 TEST_F(OmplAdapter, ParametersAreOmplParameters) {
-  const auto kind = mvnplan::planners::PlannerKind::Mvn;
-  const std::vector<mvnplan::planners::ParamInfo> declared = mvnplan::planners::parameters(kind);
+  mvnplan::planners::Registry registry;
+  mvnplan::planners::add_catalog_planners(registry);
+  const std::unique_ptr<mvnplan::planners::Planner> reference = registry.make("mvn");
+  const auto& declared = reference->params().params();
   auto planner = std::make_shared<MvnPlanner>(si_, *map_, *robot_, "mvn");
   ob::ParamSet& params = planner->params();
   ASSERT_EQ(params.size(), declared.size());
-  for (const auto& info : declared) {
-    SCOPED_TRACE(info.name);
-    ASSERT_TRUE(params.hasParam(info.name));
-    EXPECT_EQ(params[info.name].getRangeSuggestion(), info.range);
+  for (const auto& p : declared) {
+    SCOPED_TRACE(p.name);
+    ASSERT_TRUE(params.hasParam(p.name));
+    EXPECT_EQ(params[p.name].getRangeSuggestion(), p.range());
+    std::string value;
+    ASSERT_TRUE(params.getParam(p.name, value));
+    EXPECT_DOUBLE_EQ(std::stod(value), std::stod(p.default_value));
   }
   std::string value;
   ASSERT_TRUE(params.getParam("turn_cost", value));
@@ -178,13 +183,12 @@ TEST_F(OmplAdapter, ParametersAreOmplParameters) {
   ASSERT_TRUE(params.getParam("heuristic_weight", value));
   EXPECT_DOUBLE_EQ(std::stod(value), mvnplan::planners::MvnOptions{}.limits.heuristic_weight);
 
-  // Every planner of the catalog, by its name, with its own parameters.
-  for (const auto k : mvnplan::planners::all_planners()) {
-    const std::string name = mvnplan::planners::planner_name(k);
-    SCOPED_TRACE(name);
-    const MvnPlanner p(si_, *map_, *robot_, name);
-    EXPECT_EQ(p.getName(), name);
-    EXPECT_EQ(const_cast<MvnPlanner&>(p).params().size(), mvnplan::planners::parameters(k).size());
+  // Every MVN planner of the registry, by its name, with its own parameters.
+  for (const auto& entry : registry.entries()) {
+    SCOPED_TRACE(entry.name);
+    MvnPlanner p(si_, *map_, *robot_, entry.name);
+    EXPECT_EQ(p.getName(), entry.name);
+    EXPECT_EQ(p.params().size(), entry.make()->params().params().size());
   }
   EXPECT_THROW(MvnPlanner(si_, *map_, *robot_, "no-such-planner"), ompl::Exception);
 }
@@ -256,7 +260,7 @@ TEST_F(OmplAdapter, StatusesAreOmplStatuses) {
   // The start inside the wall of the map's border.
   mvn_->setProblemDefinition(problem({0.02, 0.02, 0.0}, kGoal));
   EXPECT_EQ(mvn_->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::INVALID_START);
-  EXPECT_EQ(mvn_->lastSolve().status, "start_invalid");
+  EXPECT_EQ(mvn_->lastSolve().status, "invalid_start");
   mvn_->setProblemDefinition(problem(kStart, {0.02, 0.02, 0.0}));
   EXPECT_EQ(mvn_->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::INVALID_GOAL);
   // A search cut by its expansion limit: no path, proving nothing.
@@ -272,6 +276,7 @@ TEST_F(OmplAdapter, StatusesAreOmplStatuses) {
   mvn_->setProblemDefinition(problem({std::nan(""), 3.5, 0.0}, kGoal));
   EXPECT_EQ(mvn_->solve(ob::timedPlannerTerminationCondition(60.0)), ob::PlannerStatus::ABORT);
   EXPECT_EQ(mvn_->lastSolve().status, "error");
+  EXPECT_FALSE(mvn_->lastSolve().message.empty());
   // A goal that is not one state.
   auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
   pdef->addStartState(state(kStart));

@@ -7,15 +7,16 @@
 //   auto planner = std::make_shared<ompl_adapter::MvnPlanner>(si, map, robot, "mvn");
 //   benchmark.addPlanner(planner);
 //
-// setup() builds the configuration-space model of the map and the robot once (sectors and
-// resolution from ModelSettings); every solve() then plans on it from the problem definition's
-// first start state to its goal state (an ompl::base::GoalState). The path it adds is the planner's
-// CONTRACT path as an ompl::geometric::PathGeometric: consecutive states are a rotation in place or
-// a straight forward drive, which the turn-in-place motion between them reproduces exactly.
-// The termination condition stops the MVN planner (its StopCondition's cancel flag, set by a
-// watcher thread). The planner's parameters are OMPL parameters (params(), declareParam), with
-// the ranges the planner declares, so ompl::tools::Benchmark records them; params().setParam
-// returns false for a value out of range.
+// The planner is made by name from the planner registry (planners/planner.hpp) and runs on a
+// planners::Workspace of the map and the robot. setup() builds the configuration-space model
+// once (sectors and resolution from ModelSettings); every solve() then plans on it from the
+// problem definition's first start state to its goal state (an ompl::base::GoalState). The path
+// it adds is the planner's CONTRACT path as an ompl::geometric::PathGeometric: consecutive
+// states are a rotation in place or a straight forward drive, which the turn-in-place motion
+// between them reproduces exactly. The termination condition stops the MVN planner (its
+// StopCondition's cancel flag, set by a watcher thread). The planner's declared parameters are
+// OMPL parameters (params(), declareParam) with their declared ranges, so ompl::tools::Benchmark
+// records them; params().setParam returns false for a value out of range.
 //
 // OMPL's headers are used here and in ompl_adapter/ only.
 #pragma once
@@ -45,9 +46,9 @@ struct ModelSettings {
 
 /// What the last solve() did (for tests and post-run events).
 struct SolveRecord {
-  /// The MVN planner's status ("solved", "no_path", "incomplete", "start_invalid",
-  /// "goal_invalid", "timeout"; "error" when it threw, e.g. for a non-finite state) and message;
-  /// empty before the first solve.
+  /// The MVN planner's status (planners::to_string: "solved", "no_path", "incomplete",
+  /// "invalid_start", "invalid_goal", "timeout"; "error" when it threw, e.g. for a state that is
+  /// no finite pose) and its words (planners::Result::detail); empty before the first solve.
   std::string status;
   std::string message;
   std::vector<geometry::Pose> poses;  ///< the CONTRACT path (empty unless solved)
@@ -57,10 +58,11 @@ struct SolveRecord {
 
 class MvnPlanner : public ompl::base::Planner {
  public:
-  /// `si`'s state space must be ompl::base::SE2StateSpace (or derived from it); `planner` a name
-  /// of the MVN planners ("mvn", "mvn+refine", "turn-points", "turn-points+mvn",
-  /// "turn-points+mvn+refine", "mvn-holonomic"). Throws ompl::Exception otherwise, and for
-  /// model settings out of range.
+  /// `si`'s state space must be ompl::base::SE2StateSpace (or derived from it); `planner` the
+  /// name of an MVN planner (planners::add_catalog_planners: "mvn", "mvn+refine",
+  /// "turn-points", "turn-points+mvn", "turn-points+mvn+refine", "mvn-holonomic"), which is also
+  /// this planner's OMPL name. Throws ompl::Exception otherwise, and for model settings out of
+  /// range.
   MvnPlanner(const ompl::base::SpaceInformationPtr& si, geometry::Map map, geometry::Robot robot,
              const std::string& planner = "mvn", const ModelSettings& model = {});
   ~MvnPlanner() override;
@@ -82,8 +84,6 @@ class MvnPlanner : public ompl::base::Planner {
   /// The last path's states as vertices, its motions as edges.
   void getPlannerData(ompl::base::PlannerData& data) const override;
 
-  /// The MVN planner's name (also the OMPL name of this planner).
-  [[nodiscard]] const std::string& mvnPlannerName() const;
   [[nodiscard]] const SolveRecord& lastSolve() const;
   /// Milliseconds setup() took to build the model and its cache (0 before).
   [[nodiscard]] double modelBuildMs() const;
