@@ -1,7 +1,6 @@
 // Internal: what both planners do before and after their search.
 #pragma once
 
-#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,20 +11,14 @@
 
 namespace mvnplan::planners::detail {
 
-class Stopwatch {
+/// mvnplan::Stopwatch on a query's stages; total() sets its time_ms.
+class Stopwatch : public mvnplan::Stopwatch {
  public:
-  explicit Stopwatch(PlanStats& stats) : stats_(stats), begin_(Clock::now()), last_(begin_) {}
-  void lap(const char* stage) {
-    const auto now = Clock::now();
-    stats_.stages.push_back({stage, std::chrono::duration<double, std::milli>(now - last_).count()});
-    last_ = now;
-  }
-  void total() { stats_.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - begin_).count(); }
+  explicit Stopwatch(PlanStats& stats) : mvnplan::Stopwatch(stats.stages), stats_(stats) {}
+  void total() { stats_.time_ms = total_ms(); }
 
  private:
-  using Clock = std::chrono::steady_clock;
   PlanStats& stats_;
-  Clock::time_point begin_, last_;
 };
 
 /// Throws std::invalid_argument on non-finite poses.
@@ -41,6 +34,25 @@ std::optional<PlanResult> locate(Engine& engine, const Pose& start, const Pose& 
 /// the turn-point layer) move between 6-neighbour voxels only, so none can connect them in this
 /// model; a finer model may. The components are computed once per ModelCache, on first use.
 std::optional<PlanResult> split_components(const Engine& engine, PlanResult& result);
+
+/// locate(), then the lap "locate"; true when locate finished the result (then timed in total).
+inline bool finished_by_locate(Engine& engine, const Pose& start, const Pose& goal, PlanResult& result,
+                               std::vector<uint32_t>& start_codes, Stopwatch& clock) {
+  const bool finished = locate(engine, start, goal, result, start_codes).has_value();
+  clock.lap("locate");
+  if (finished) clock.total();
+  return finished;
+}
+
+/// split_components() when `enabled`, then the lap "components"; true when it finished the
+/// result (then timed in total).
+inline bool finished_by_components(bool enabled, const Engine& engine, PlanResult& result, Stopwatch& clock) {
+  if (!enabled) return false;
+  const bool finished = split_components(engine, result).has_value();
+  clock.lap("components");
+  if (finished) clock.total();
+  return finished;
+}
 
 /// A search that ended without a path: Timeout when `timed_out`, else Incomplete; the message
 /// and PlanStats::limit name every limit that cut it (the counters in the stats), or
