@@ -41,6 +41,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(MvnplanTest)
+include(MvnplanLibrary)
 
 # The pipeline: core/ (shared value types) -> geometry/ -> mvn/ -> planners/ -> validation/, bench/ and app/ on top.
 add_subdirectory(core)

@@ -1,5 +1,6 @@
 // The option checks of the command line and their messages (core.hpp).
 #include <array>
+#include "mvnplan/core/number_text.hpp"
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,21 @@
 
 namespace mvnplan::app {
 
+namespace {
+
+// The number text begins with (std::stod), and how many characters it took (0: none).
+double leading_number(const std::string& text, size_t& used) {
+  used = 0;
+  try {
+    return std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+    return 0;
+  }
+}
+
+}  // namespace
+
 std::string fixed_decimals(double v, int digits) {
   if (!std::isfinite(v)) return shortest(v);
   char buf[64];
@@ -16,13 +32,7 @@ std::string fixed_decimals(double v, int digits) {
   return buf;
 }
 
-std::string shortest(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::array<char, 64> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
-  return std::string(buf.data(), res.ptr);
-}
+std::string shortest(double v) { return shortest_text(v); }
 
 std::vector<double> split_numbers(const std::string& text, const std::string& option, size_t count) {
   std::vector<double> out;
@@ -31,12 +41,7 @@ std::vector<double> split_numbers(const std::string& text, const std::string& op
     const size_t comma = text.find(',', start);
     const std::string part = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
+    double v = leading_number(part, used);
     std::string rest = part.substr(used);
     if (out.size() == 2 && count == 3 && rest == "deg") {
       v = v * std::numbers::pi / 180.0;
@@ -75,12 +80,7 @@ std::vector<std::pair<std::string, std::string>> parse_params(const std::vector<
 
 std::uint64_t parse_memory_size(const std::string& text, const std::string& option) {
   size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  const double v = leading_number(text, used);
   const std::string unit = used == 0 ? std::string() : text.substr(used);
   double scale = 0;
   if (unit.empty() || unit == "M" || unit == "MiB" || unit == "MB") scale = 1024.0 * 1024.0;

@@ -24,25 +24,14 @@ add_library(mvnplan_ompl_thirdparty INTERFACE)
 target_include_directories(mvnplan_ompl_thirdparty SYSTEM INTERFACE ${_mvnplan_ompl_includes})
 target_link_libraries(mvnplan_ompl_thirdparty INTERFACE ${_mvnplan_ompl_libs})
 
-add_library(mvnplan_baselines
-  # OMPL translation units: keep their number small.
-  src/ompl_plan.cpp
-  src/ompl_planners.cpp
-  # OMPL-free.
-  src/validity.cpp
-  src/turn_in_place.cpp
-  src/lower_bound.cpp
-  src/isolate.cpp
-  src/result_io.cpp
-  src/registry.cpp
-)
-add_library(mvnplan::baselines ALIAS mvnplan_baselines)
-target_include_directories(mvnplan_baselines PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_compile_features(mvnplan_baselines PUBLIC cxx_std_20)
-target_link_libraries(mvnplan_baselines
+mvnplan_add_library(baselines
+  SOURCES
+    # OMPL translation units: keep their number small.
+    src/ompl_plan.cpp src/ompl_planners.cpp
+    # OMPL-free.
+    src/validity.cpp src/turn_in_place.cpp src/lower_bound.cpp src/isolate.cpp src/result_io.cpp src/registry.cpp
   PUBLIC mvnplan::geometry mvnplan::validation mvnplan::planners_refine
-  PRIVATE mvnplan_ompl_thirdparty nlohmann_json::nlohmann_json mvnplan_warnings)
+  PRIVATE mvnplan_ompl_thirdparty nlohmann_json::nlohmann_json)
 
 # The numbers of docs/baselines.md: a few apartment queries, every space and planner (isolated),
 # and the cost of one validity check. Built on demand:

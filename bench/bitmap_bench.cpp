@@ -14,24 +14,19 @@ void report(benchmark::State& state, const mvn::Bitmap& bitmap) {
   state.counters["set_cells"] = static_cast<double>(bitmap.count());
 }
 
-void BM_CodeBitmap_FloorPlan1024(benchmark::State& state) {
-  const mvn::Bitmap& bitmap = free_space_2d(10);
+// Coding a bitmap into few codes (paper section 5).
+void code_bitmap_loop(benchmark::State& state, const mvn::Bitmap& bitmap) {
   for (auto _ : state) {
     auto codes = mvn::code_bitmap(bitmap);
     benchmark::DoNotOptimize(codes.data());
   }
   report(state, bitmap);
 }
+
+void BM_CodeBitmap_FloorPlan1024(benchmark::State& state) { code_bitmap_loop(state, free_space_2d(10)); }
 BENCHMARK(BM_CodeBitmap_FloorPlan1024)->Unit(benchmark::kMillisecond);
 
-void BM_CodeBitmap_CSpace256x256x64(benchmark::State& state) {
-  const mvn::Bitmap& bitmap = cspace(8, 6);
-  for (auto _ : state) {
-    auto codes = mvn::code_bitmap(bitmap);
-    benchmark::DoNotOptimize(codes.data());
-  }
-  report(state, bitmap);
-}
+void BM_CodeBitmap_CSpace256x256x64(benchmark::State& state) { code_bitmap_loop(state, cspace(8, 6)); }
 BENCHMARK(BM_CodeBitmap_CSpace256x256x64)->Unit(benchmark::kMillisecond);
 
 void BM_NtreeLeaves_CSpace256x256x64(benchmark::State& state) {

@@ -4,6 +4,9 @@
 // escaping (another exception, a crash, a sanitizer report) is a finding.
 #pragma once
 
+#include "mvnplan/geometry/error.hpp"
+#include "mvnplan/geometry/map.hpp"
+
 #include <unistd.h>
 
 #include <cstddef>
@@ -37,6 +40,16 @@ inline std::filesystem::path write_scratch(const std::string& name, const uint8_
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return p;
+}
+
+/// Loads a ROS map.yaml (and the image it names) and rasterises it; bad input may only be refused
+/// with InputError.
+inline void load_ros_map(const std::filesystem::path& yaml) {
+  try {
+    const auto map = mvnplan::geometry::Map::load(yaml);
+    (void)map.raster()->blocked_count();
+  } catch (const mvnplan::geometry::InputError&) {
+  }
 }
 
 }  // namespace mvnplan::fuzz

@@ -11,10 +11,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   static const auto yaml = mvnplan::fuzz::write_scratch(
       "map.yaml", reinterpret_cast<const uint8_t*>(kYaml.data()), kYaml.size());
   mvnplan::fuzz::write_scratch("image.bin", data, size);
-  try {
-    const auto map = mvnplan::geometry::Map::load(yaml);
-    (void)map.raster()->blocked_count();
-  } catch (const mvnplan::geometry::InputError&) {
-  }
+  mvnplan::fuzz::load_ros_map(yaml);
   return 0;
 }

@@ -16,10 +16,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   const auto yaml = mvnplan::fuzz::write_scratch("map.yaml", data, yaml_size);
   mvnplan::fuzz::write_scratch("image.pgm", image, image_size);
   mvnplan::fuzz::write_scratch("image.png", image, image_size);
-  try {
-    const auto map = mvnplan::geometry::Map::load(yaml);
-    (void)map.raster()->blocked_count();
-  } catch (const mvnplan::geometry::InputError&) {
-  }
+  mvnplan::fuzz::load_ros_map(yaml);
   return 0;
 }

@@ -11,30 +11,16 @@ find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
 
-add_library(mvnplan_geometry
-  # CGAL-free: parsing, sectors, robot checks on doubles.
-  src/convex.cpp
-  src/io.cpp
-  src/json_util.cpp
-  src/map.cpp
-  src/map_json.cpp
-  src/map_ros.cpp
-  src/map_movingai.cpp
-  src/robot.cpp
-  src/sectors.cpp
-  # CGAL translation units (~50 s each to compile): keep their number small.
-  src/exact_map.cpp
-  src/exact_robot.cpp
-)
-add_library(mvnplan::geometry ALIAS mvnplan_geometry)
-target_include_directories(mvnplan_geometry PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_compile_features(mvnplan_geometry PUBLIC cxx_std_20)
-# Third-party headers come in as SYSTEM (imported targets), so -Werror only sees our code.
-target_link_libraries(mvnplan_geometry
+mvnplan_add_library(geometry PIC
+  SOURCES
+    # CGAL-free: parsing, sectors, robot checks on doubles.
+    src/convex.cpp src/io.cpp src/json_util.cpp src/map.cpp src/map_json.cpp src/map_ros.cpp
+    src/map_movingai.cpp src/robot.cpp src/sectors.cpp
+    # CGAL translation units (~50 s each to compile): keep their number small.
+    src/exact_map.cpp src/exact_robot.cpp
   PUBLIC mvnplan::core
-  PRIVATE mvnplan_warnings CGAL::CGAL nlohmann_json::nlohmann_json yaml-cpp PNG::PNG)
-set_target_properties(mvnplan_geometry PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Third-party headers come in as SYSTEM (imported targets), so -Werror only sees our code.
+  PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json yaml-cpp PNG::PNG)
 
 # The exact (CGAL) view of maps and robots, for libraries that check geometry exactly.
 # Usage: target_link_libraries(mvnplan_validation PRIVATE mvnplan::geometry_exact), then

@@ -1,4 +1,5 @@
 #include <array>
+#include "mvnplan/core/number_text.hpp"
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -45,13 +46,7 @@ std::string read_file(const std::filesystem::path& path) {
   return data;
 }
 
-std::string fmt(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  std::array<char, 64> buf{};
-  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), x);
-  return std::string(buf.data(), res.ptr);
-}
+std::string fmt(double x) { return shortest_text(x); }
 
 std::string quote(std::string_view text) {
   std::string out = "'";

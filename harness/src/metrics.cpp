@@ -1,3 +1,4 @@
+#include "mvnplan/core/random.hpp"
 #include "mvnplan/harness/metrics.hpp"
 
 #include <algorithm>
@@ -41,12 +42,7 @@ bool inside_convex(const std::vector<Vec2>& poly, Vec2 p) {
   return true;
 }
 
-uint64_t mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
+uint64_t mix(uint64_t x) { return splitmix64(x); }
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "mvnplan/core/lookup.hpp"
 #include "mvnplan/planners/planner.hpp"
 
 namespace mvnplan::planners {
@@ -17,21 +18,15 @@ const std::vector<PlannerKind>& all_planners() {
 }
 
 const char* planner_summary(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::Mvn:
-      return "paper 7.2-7.4 only: the window search over CONFIG codes, image codes in the multivalue tree";
-    case PlannerKind::MvnRefine:
-      return "mvn, then finer window models near tight spots when it finds nothing (proves no path)";
-    case PlannerKind::TurnPoints:
-      return "the turn-point layer alone: straight drives between full-rotation points (not complete)";
-    case PlannerKind::TurnPointsMvn:
-      return "the turn-point layer, then the window search with jumps (an acceleration of mvn)";
-    case PlannerKind::TurnPointsMvnRefine:
-      return "turn-points+mvn, then the refinement near tight spots (the command line's default)";
-    case PlannerKind::MvnHolonomic:
-      return "paper 7.1: A* over CONFIG codes, a turn at every crossing";
-  }
-  return "?";
+  static constexpr std::pair<PlannerKind, const char*> kSummaries[] = {
+      {PlannerKind::Mvn, "paper 7.2-7.4 only: the window search over CONFIG codes, image codes in the multivalue tree"},
+      {PlannerKind::MvnRefine, "mvn, then finer window models near tight spots when it finds nothing (proves no path)"},
+      {PlannerKind::TurnPoints, "the turn-point layer alone: straight drives between full-rotation points (not complete)"},
+      {PlannerKind::TurnPointsMvn, "the turn-point layer, then the window search with jumps (an acceleration of mvn)"},
+      {PlannerKind::TurnPointsMvnRefine, "turn-points+mvn, then the refinement near tight spots (the command line's default)"},
+      {PlannerKind::MvnHolonomic, "paper 7.1: A* over CONFIG codes, a turn at every crossing"},
+  };
+  return word_of(kSummaries, kind);
 }
 
 bool refines(PlannerKind kind) {

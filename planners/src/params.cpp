@@ -1,5 +1,6 @@
 // Declared parameters (params.hpp) and those of the section 7 searches.
 #include "mvnplan/planners/params.hpp"
+#include "mvnplan/core/number_text.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -48,13 +49,7 @@ ParamSet::Param make_param(std::string name, ParamSet::Type type, std::string he
 
 }  // namespace
 
-std::string ParamSet::number_text(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
+std::string ParamSet::number_text(double v) { return shortest_text(v); }
 
 std::string ParamSet::Param::range() const {
   switch (type) {
@@ -93,30 +88,30 @@ void ParamSet::add_bool(std::string name, std::string help, std::function<bool()
   declare(std::move(p));
 }
 
-void ParamSet::add_int(std::string name, std::string help, double lo, double hi, std::function<double()> get,
-                       std::function<void(double)> set) {
-  Param p = make_param(std::move(name), Type::Int, std::move(help), lo, hi);
+void ParamSet::add_number(Type type, std::string name, std::string help, double lo, double hi,
+                          std::function<double()> get, std::function<void(double)> set) {
+  Param p = make_param(std::move(name), type, std::move(help), lo, hi);
   const std::string n = p.name;
-  p.set = [n, lo, hi, set = std::move(set)](const std::string& v) {
+  const bool integer = type == Type::Int;
+  p.set = [n, type, integer, lo, hi, set = std::move(set)](const std::string& v) {
     const auto x = parse_number(v);
-    if (!x || !(*x >= lo && *x <= hi) || *x != std::floor(*x)) throw bad_value(n, number_rule(Type::Int, lo, hi), v);
+    if (!x || !std::isfinite(*x) || !(*x >= lo && *x <= hi) || (integer && *x != std::floor(*x))) {
+      throw bad_value(n, number_rule(type, lo, hi), v);
+    }
     set(*x);
   };
   p.get = [get = std::move(get)] { return number_text(get()); };
   declare(std::move(p));
 }
 
+void ParamSet::add_int(std::string name, std::string help, double lo, double hi, std::function<double()> get,
+                       std::function<void(double)> set) {
+  add_number(Type::Int, std::move(name), std::move(help), lo, hi, std::move(get), std::move(set));
+}
+
 void ParamSet::add_double(std::string name, std::string help, double lo, double hi, std::function<double()> get,
                           std::function<void(double)> set) {
-  Param p = make_param(std::move(name), Type::Double, std::move(help), lo, hi);
-  const std::string n = p.name;
-  p.set = [n, lo, hi, set = std::move(set)](const std::string& v) {
-    const auto x = parse_number(v);
-    if (!x || !std::isfinite(*x) || !(*x >= lo && *x <= hi)) throw bad_value(n, number_rule(Type::Double, lo, hi), v);
-    set(*x);
-  };
-  p.get = [get = std::move(get)] { return number_text(get()); };
-  declare(std::move(p));
+  add_number(Type::Double, std::move(name), std::move(help), lo, hi, std::move(get), std::move(set));
 }
 
 void ParamSet::add_enum(std::string name, std::string help, std::vector<std::string> choices,

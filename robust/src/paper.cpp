@@ -252,18 +252,9 @@ class Step2 {
     along = std::clamp(along, 2 * res, dist - 2 * res);
     const Vec2 p{a.x + along * std::cos(a.theta) + side * depth * std::sin(a.theta),
                  a.y + along * std::sin(a.theta) - side * depth * std::cos(a.theta)};
-    const double phi1 = std::atan2(p.y - a.y, p.x - a.x), phi2 = std::atan2(b.y - p.y, b.x - p.x);
-    std::vector<Pose> sub{a};
-    if (std::abs(wrap_angle(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
-    const std::size_t marked = sub.size() - 1;  // index in `inner` of the pose at P
-    sub.push_back({p.x, p.y, phi1});
-    if (std::abs(wrap_angle(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
-    sub.push_back({b.x, b.y, phi2});
-    if (std::abs(wrap_angle(b.theta - phi2)) > 1e-12) {
-      sub.push_back(b);
-    } else {
-      sub.back() = b;
-    }
+    std::size_t at_p = 0;
+    const std::vector<Pose> sub = planners::detour_through(a, p.x, p.y, b, &at_p);
+    const std::size_t marked = at_p - 1;  // index in `inner` of the pose at P
     if (!planners::check_path_on_model(model_, frame_, sub)) {
       ++st_.intermediate_rejected;
       return std::nullopt;
@@ -698,12 +689,8 @@ PaperRobustResult plan_robust_paper(const planners::ModelCache& cache, const Pos
     return out;
   }
   Work w;
-  for (const auto& p : out.plain.poses) {
-    if (!w.poses.empty() && std::hypot(p.x - w.poses.back().x, p.y - w.poses.back().y) <= 1e-9 &&
-        std::abs(wrap_angle(p.theta - w.poses.back().theta)) <= 1e-12) {
-      continue;
-    }
-    w.poses.push_back(p);
+  w.poses = planners::without_repeats(out.plain.poses);
+  for (std::size_t k = 0; k < w.poses.size(); ++k) {
     w.origin.push_back(w.next_origin++);
     w.intermediate.push_back(0);
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mvnplan/core/lookup.hpp"
 #include "mvnplan/robust/paper.hpp"
 #include "mvnplan/robust/track_check.hpp"
 
@@ -76,19 +77,13 @@ QuadGrid quad_grid(const std::array<Vec2, 4>& quad) {
   return g;
 }
 
-Vec2 to_cells(const cspace::GridFrame& f, Vec2 p) { return {(p.x - f.x0) / f.resolution, (p.y - f.y0) / f.resolution}; }
-
 }  // namespace
 
 const char* to_string(PaperCase c) {
-  switch (c) {
-    case PaperCase::Free: return "free";
-    case PaperCase::Case1: return "case 1";
-    case PaperCase::Case2: return "case 2";
-    case PaperCase::Case3: return "case 3";
-    case PaperCase::Ends: return "ends";
-  }
-  return "?";
+  static constexpr std::pair<PaperCase, const char*> kWords[] = {
+      {PaperCase::Free, "free"}, {PaperCase::Case1, "case 1"}, {PaperCase::Case2, "case 2"},
+      {PaperCase::Case3, "case 3"}, {PaperCase::Ends, "ends"}};
+  return word_of(kWords, c);
 }
 
 QuadCells quadrilateral_cells(const std::array<Vec2, 4>& quad) {
@@ -107,7 +102,7 @@ QuadCells quadrilateral_cells(const std::array<Vec2, 4>& quad) {
 PaperTrackCheck check_track_paper(const cspace::Model& model, const cspace::GridFrame& frame, const Track& track,
                                   double theta_lo, double theta_hi) {
   std::array<Vec2, 4> quad;
-  for (std::size_t k = 0; k < 4; ++k) quad[k] = to_cells(frame, track.quadrilateral[k]);
+  for (std::size_t k = 0; k < 4; ++k) quad[k] = frame.to_cells(track.quadrilateral[k]);
   const QuadGrid g = quad_grid(quad);
   PaperTrackCheck out;
   // Blocked cells of the track, each looked up once (-1: not yet).

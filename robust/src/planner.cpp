@@ -267,17 +267,7 @@ class Step2 {
       const double slide = depth * f;
       const Vec2 p{a.x + along * std::cos(a.theta) - side * slide * normal.x(),
                    a.y + along * std::sin(a.theta) - side * slide * normal.y()};
-      const double phi1 = std::atan2(p.y - a.y, p.x - a.x), phi2 = std::atan2(b.y - p.y, b.x - p.x);
-      std::vector<Pose> sub{a};
-      if (std::abs(wrap_angle(phi1 - a.theta)) > 1e-12) sub.push_back({a.x, a.y, phi1});
-      sub.push_back({p.x, p.y, phi1});
-      if (std::abs(wrap_angle(phi2 - phi1)) > 1e-12) sub.push_back({p.x, p.y, phi2});
-      sub.push_back({b.x, b.y, phi2});
-      if (std::abs(wrap_angle(b.theta - phi2)) > 1e-12) {
-        sub.push_back(b);
-      } else {
-        sub.back() = b;
-      }
+      const std::vector<Pose> sub = planners::detour_through(a, p.x, p.y, b);
       if (!planners::check_path_on_model(model_, frame_, sub)) continue;
       Covariance cc = c, next;
       std::size_t blocked = 0;
@@ -536,13 +526,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     return out;
   }
   Work w;
-  for (const auto& p : out.plain.poses) {
-    if (!w.poses.empty() && std::hypot(p.x - w.poses.back().x, p.y - w.poses.back().y) <= 1e-9 &&
-        std::abs(wrap_angle(p.theta - w.poses.back().theta)) <= 1e-12) {
-      continue;
-    }
-    w.poses.push_back(p);
-  }
+  w.poses = planners::without_repeats(out.plain.poses);
   w.reloc.assign(w.poses.size(), 0);
   w.intermediate.assign(w.poses.size(), 0);
   st.plain_poses = w.poses.size();

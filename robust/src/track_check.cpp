@@ -1,3 +1,4 @@
+#include "mvnplan/core/lookup.hpp"
 #include "mvnplan/robust/track_check.hpp"
 
 #include <algorithm>
@@ -29,18 +30,13 @@ bool square_meets(const std::vector<Vec2>& poly, int i, int j) {
   return true;
 }
 
-Vec2 to_cells(const cspace::GridFrame& f, Vec2 p) { return {(p.x - f.x0) / f.resolution, (p.y - f.y0) / f.resolution}; }
-
 }  // namespace
 
 const char* to_string(TrackCase c) {
-  switch (c) {
-    case TrackCase::Free: return "free";
-    case TrackCase::OneSide: return "case 1";
-    case TrackCase::BothSides: return "case 2";
-    case TrackCase::Inside: return "case 3";
-  }
-  return "?";
+  static constexpr std::pair<TrackCase, const char*> kWords[] = {
+      {TrackCase::Free, "free"}, {TrackCase::OneSide, "case 1"}, {TrackCase::BothSides, "case 2"},
+      {TrackCase::Inside, "case 3"}};
+  return word_of(kWords, c);
 }
 
 bool cell_free_for_headings(const cspace::Model& model, const cspace::GridFrame& frame, int i, int j, double theta_lo,
@@ -72,7 +68,7 @@ TrackCheck check_track_on_model(const cspace::Model& model, const cspace::GridFr
                                 const std::array<Vec2, 2>& t2, double theta_lo, double theta_hi) {
   TrackCheck out;
   std::vector<Vec2> cells;
-  for (Vec2 p : region) cells.push_back(to_cells(frame, p));
+  for (Vec2 p : region) cells.push_back(frame.to_cells(p));
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (Vec2 v : cells) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   for (int j = static_cast<int>(std::floor(y0)) - 1; j <= static_cast<int>(std::floor(y1)) + 1; ++j) {
@@ -84,7 +80,7 @@ TrackCheck check_track_on_model(const cspace::Model& model, const cspace::GridFr
   out.region_free = out.blocked_cells.empty();
   // Ray tracing of T1 and T2 (sampled at a quarter cell: every cell the segment crosses is met).
   const auto trace = [&](const std::array<Vec2, 2>& t, bool& hit, double& first, Vec2& point) {
-    const Vec2 a = to_cells(frame, t[0]), b = to_cells(frame, t[1]);
+    const Vec2 a = frame.to_cells(t[0]), b = frame.to_cells(t[1]);
     const int steps = std::max(1, static_cast<int>(std::ceil(4 * std::hypot(b.x - a.x, b.y - a.y))));
     for (int s = 0; s <= steps; ++s) {
       const double u = static_cast<double>(s) / steps;

@@ -2,6 +2,8 @@
 // stderr naming the file and the problem, no output file).
 #include <gtest/gtest.h>
 
+#include "../common/files.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,7 +18,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
+using namespace mvnplan::testing_files;
 const std::string kData = MVNPLAN_SOURCE_DIR "/data";
 const std::string kChecker = MVNPLAN_CHECKER;  // the project's independent checker (tools/)
 
@@ -25,19 +27,8 @@ struct Outcome {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 fs::path temp_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("mvnplan-cli-test-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = process_dir("mvnplan-cli-test-");
   return dir;
 }
 

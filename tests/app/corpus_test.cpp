@@ -3,6 +3,8 @@
 // one), and leave its output folder empty (no output file, no temporary file).
 #include <gtest/gtest.h>
 
+#include "../common/files.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -21,7 +23,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
+using namespace mvnplan::testing_files;
 const std::string kCorpus = MVNPLAN_SOURCE_DIR "/tests/corpus";
 const std::string kData = MVNPLAN_SOURCE_DIR "/data";
 constexpr auto kTimeLimit = std::chrono::seconds(120);
@@ -105,13 +107,6 @@ std::vector<std::string> split_args(const std::string& s) {
   }
   if (any) out.push_back(cur);
   return out;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 struct Outcome {

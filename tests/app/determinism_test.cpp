@@ -3,6 +3,8 @@
 // it the files may differ only in their "_ms" statistics.
 #include <gtest/gtest.h>
 
+#include "../common/files.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,16 +18,12 @@
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
+using namespace mvnplan::testing_files;
 const std::string kData = MVNPLAN_SOURCE_DIR "/data";
 const std::string kMaps = MVNPLAN_MAPS_DIR;
 
 fs::path temp_dir() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("mvnplan-determinism-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = process_dir("mvnplan-determinism-");
   return dir;
 }
 
@@ -35,13 +33,6 @@ std::string numbered(const std::string& prefix, int k, const std::string& ext) {
   s.append(std::to_string(k));
   s.append(ext);
   return s;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 struct Outcome {

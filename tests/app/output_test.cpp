@@ -2,6 +2,8 @@
 // and no temporary file is left behind.
 #include <gtest/gtest.h>
 
+#include "../common/files.hpp"
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +22,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using namespace mvnplan::testing_files;
 using mvnplan::app::write_file_atomically;
 
 fs::path fresh_dir(const std::string& name) {
@@ -27,13 +30,6 @@ fs::path fresh_dir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::vector<std::string> entries(const fs::path& d) {

@@ -2,6 +2,8 @@
 // ROS / MovingAI / polygon-map semantics on small files the tests write.
 #include <gtest/gtest.h>
 
+#include "../common/names.hpp"
+
 #include <array>
 #include <cmath>
 #include <sstream>
@@ -209,13 +211,7 @@ INSTANTIATE_TEST_SUITE_P(PublicMaps, geometry_movingai,
                          ::testing::Values("movingai/arena2.map", "movingai/8room_000.map",
                                            "bench-mr/moving_ai_scenarios/Berlin_0_256.map",
                                            "bench-mr/moving_ai_scenarios/Denver_1_256.map"),
-                         [](const auto& param_info) {
-                           std::string n = std::filesystem::path(param_info.param).stem().string();
-                           for (char& c : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return n;
-                         });
+                         mvnplan::testing_names::map_stem);
 
 TEST(geometry_movingai_semantics, FreeCharactersAndRowOrder) {
   TempDir dir;

@@ -2,6 +2,8 @@
 // (CGAL-free checks; the exact differential tests are in exact_test.cpp).
 #include <gtest/gtest.h>
 
+#include "../common/names.hpp"
+
 #include <bit>
 #include <chrono>
 #include <cstdint>
@@ -192,13 +194,7 @@ INSTANTIATE_TEST_SUITE_P(PublicMaps, geometry_native_raster,
                                            "movingai/arena2.map", "movingai/8room_000.map",
                                            "bench-mr/moving_ai_scenarios/Berlin_0_256.map",
                                            "bench-mr/moving_ai_scenarios/Denver_1_256.map"),
-                         [](const auto& param_info) {
-                           std::string n = std::filesystem::path(param_info.param).stem().string();
-                           for (char& c : n) {
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           }
-                           return n;
-                         });
+                         mvnplan::testing_names::map_stem);
 
 TEST(geometry_native_raster, TouchingDoesNotBlock) {
   // One blocked pixel in the middle of a 5 x 5 map: exactly one blocked cell at any

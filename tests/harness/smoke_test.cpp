@@ -3,6 +3,8 @@
 // claim, the result files are complete, OMPL's logs hold every run, shards merge into the same
 // records, the report is written, bad input exits 2 with one line.
 #include <gtest/gtest.h>
+
+#include "../common/files.hpp"
 #include <sqlite3.h>
 #include <sys/wait.h>
 
@@ -24,15 +26,11 @@
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kBinary = MVNPLAN_BINARY_DIR "/app/mvnplan";
+using namespace mvnplan::testing_files;
 const std::string kSuite = MVNPLAN_SOURCE_DIR "/harness/suites/smoke.json";
 
 fs::path temp_dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("mvnplan-smoke-" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = process_dir("mvnplan-smoke-");
   return d;
 }
 

@@ -1,3 +1,4 @@
+#include "mvnplan/core/random.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
 #include <algorithm>
@@ -36,12 +37,7 @@ std::vector<Primitive> primitives(const std::vector<Pose>& poses) {
   return out;
 }
 
-uint64_t mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
+uint64_t mix(uint64_t x) { return splitmix64(x); }
 
 }  // namespace
 

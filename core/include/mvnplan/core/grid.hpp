@@ -32,6 +32,8 @@ struct GridFrame {
   [[nodiscard]] int64_t cell_x(double x) const { return static_cast<int64_t>(std::floor((x - x0) / resolution)); }
   [[nodiscard]] int64_t cell_y(double y) const { return static_cast<int64_t>(std::floor((y - y0) / resolution)); }
   [[nodiscard]] double x_of(double i) const { return x0 + i * resolution; }
+  /// A world point in cell units (cell (i, j) spans [i, i + 1) x [j, j + 1)).
+  [[nodiscard]] Vec2 to_cells(Vec2 p) const { return {(p.x - x0) / resolution, (p.y - y0) / resolution}; }
   [[nodiscard]] double y_of(double j) const { return y0 + j * resolution; }
   /// The sector whose interval holds theta (ties at a boundary go to the higher sector).
   [[nodiscard]] int sector_of(double theta) const {

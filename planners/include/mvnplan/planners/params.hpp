@@ -69,6 +69,8 @@ class ParamSet {
 
  private:
   void declare(Param p);
+  void add_number(Type type, std::string name, std::string help, double lo, double hi, std::function<double()> get,
+                  std::function<void(double)> set);
   std::vector<Param> params_;
   std::function<void(const std::string&, const std::string&)> passthrough_;
   std::string passthrough_help_;

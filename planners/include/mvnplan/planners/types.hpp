@@ -122,6 +122,16 @@ enum class PlannerKind {
 [[nodiscard]] const char* planner_name(PlannerKind kind);
 [[nodiscard]] std::optional<PlannerKind> planner_from_name(std::string_view name);
 
+/// The poses with consecutive repeats left out (same position within 1e-9 m, same heading
+/// within 1e-12 rad): a path whose every step moves.
+[[nodiscard]] std::vector<Pose> without_repeats(const std::vector<Pose>& poses);
+
+/// From a through the point (px, py) to b in CONTRACT motions: turn at a to face the point,
+/// drive there, turn to face b, drive, turn to b's heading (turns of 1e-12 rad or less left
+/// out). `at_point`: the index of the pose reached at the point (the one before it turns).
+[[nodiscard]] std::vector<Pose> detour_through(const Pose& a, double px, double py, const Pose& b,
+                                               std::size_t* at_point = nullptr);
+
 /// Statistics of a path: turns, total rotation, driven length, drives (fills those fields).
 void measure_path(const std::vector<Pose>& poses, PlanStats& stats);
 
