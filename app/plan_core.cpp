@@ -134,6 +134,11 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   run.solved = solved;
   run.poses = doc.poses;
   run.stats = r.plan_stats;
+  if (run.stats.planner.empty()) {  // a planner outside section 7 (OMPL): measured here
+    run.stats.planner = o.planner;
+    run.stats.time_ms = r.time_total_s * 1000;
+    if (solved) planners::measure_path(run.poses, run.stats);
+  }
   if (r.robust) run.odometry = r.robust->odometry;
   if (const auto* refined = std::any_cast<planners::RefinedPlan>(&r.extra)) {
     run.windows = refined->windows;

@@ -1,7 +1,9 @@
 // The baselines as planners of the registry (registry.hpp).
 #include "mvnplan/baselines/registry.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "mvnplan/baselines/lower_bound.hpp"
@@ -48,7 +50,9 @@ class OmplPlanner final : public planners::Planner {
   [[nodiscard]] planners::Result solve(planners::Workspace& ws, const planners::Query& q,
                                        const planners::StopCondition& stop) const override {
     BaselineOptions o = options_;
-    o.time_limit_s = stop.seconds_left();
+    // The query's deadline, or OMPL's planning time of BaselineOptions (1 s) when it has none.
+    const double left = stop.seconds_left();
+    o.time_limit_s = std::isfinite(left) ? std::max(left, 1e-3) : options_.time_limit_s;
     o.seed = q.seed;
     const BaselineResult r = plan_ompl(world_of(ws), q.start, q.goal, o);
     planners::Result out;

@@ -2,6 +2,8 @@
 // stderr naming the file and the problem, no output file).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../common/files.hpp"
 
 #include <cmath>
@@ -306,6 +308,33 @@ TEST(Cli, PlanWritesAPathBothCheckersAccept) {
     const int raw = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << slurp(temp_dir() / "verify.txt");
   }
+}
+
+// Every planner of the registry is reached by `plan --planner`: OMPL's turn-in-place planner
+// writes a CONTRACT path both checkers accept; a planner without CONTRACT paths is refused with
+// one line and exit status 2, and no file.
+TEST(Cli, PlanReachesEveryPlannerOfTheRegistry) {
+  const std::string common = "plan --map " + kData + "/apartment.json --robot " + kData +
+                             "/wheelchair.json --start 1.5,3.5,0 --goal 3.5,7.0,180deg --time-limit 2 --out ";
+  const fs::path out = temp_dir() / "plan_ompl.json";
+  const Outcome r = run(common + out.string() + " --planner ompl --param space=turn_in_place --param algorithm=RRTConnect");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto path = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(path["status"], "solved");
+  EXPECT_EQ(path["stats"]["planner"], "ompl");
+  const Outcome ours = run("validate --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
+                           out.string());
+  EXPECT_EQ(ours.status, 0) << ours.out;
+  const std::string cmd = kChecker + " --map " + kData + "/apartment.json --robot " + kData + "/wheelchair.json --path " +
+                          out.string() + " > " + (temp_dir() / "verify_ompl.txt").string();
+  const int raw = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(raw) && WEXITSTATUS(raw) == 0) << slurp(temp_dir() / "verify_ompl.txt");
+  const fs::path none = temp_dir() / "plan_bound.json";
+  const Outcome bound = run(common + none.string() + " --planner grid-lower-bound");
+  EXPECT_EQ(bound.status, 2);
+  EXPECT_EQ(std::count(bound.err.begin(), bound.err.end(), '\n'), 1) << bound.err;
+  EXPECT_NE(bound.err.find("--planner"), std::string::npos) << bound.err;
+  EXPECT_FALSE(fs::exists(none));
 }
 
 TEST(Cli, PlanSaysNoPathWithExitThreeOnADisconnectedMap) {
