@@ -19,8 +19,10 @@ mvnplan_add_fuzzer(fuzz_movingai_map fuzz_movingai_map.cpp)
 mvnplan_add_fuzzer(fuzz_scen fuzz_scen.cpp)
 mvnplan_add_fuzzer(fuzz_robot fuzz_robot.cpp)
 # The path reader lives in the program's sources (app/), compiled in here directly.
-mvnplan_add_fuzzer(fuzz_path fuzz_path.cpp ${PROJECT_SOURCE_DIR}/app/path_io.cpp)
-target_include_directories(fuzz_path PRIVATE ${PROJECT_SOURCE_DIR}/app)
+# The path file reader (app/) and the one path writer it shares with the harness (validation/).
+mvnplan_add_fuzzer(fuzz_path fuzz_path.cpp ${PROJECT_SOURCE_DIR}/app/path_io.cpp
+                   ${PROJECT_SOURCE_DIR}/validation/src/path_file.cpp)
+target_include_directories(fuzz_path PRIVATE ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/validation/include)
 target_link_libraries(fuzz_path PRIVATE nlohmann_json::nlohmann_json)
 
 add_custom_target(mvnplan_fuzzers DEPENDS ${MVNPLAN_FUZZ_TARGETS})
