@@ -1,6 +1,7 @@
 // The planners of planners/ by name: what each runs, its parameters with their ranges, its
-// defaults, and one entry point (run_planner) that the command line, `mvnplan bench` and the
-// Python module all call, so that one name is one planner with one set of defaults everywhere.
+// defaults, and run_planner, which runs one. add_catalog_planners (planner.hpp) makes each a
+// planners::Planner of the registry, through which the command line, `mvnplan bench`, the Python
+// module and the OMPL adapter reach it, so one name is one planner with one set of defaults.
 //
 //   mvn                     paper 7.2-7.4 only: PLANNING(S, G), the window search over CONFIG
 //                           codes with the image codes in a multivalue tree (nothing voxel-based
