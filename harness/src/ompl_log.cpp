@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "mvnplan/core/input_error.hpp"
@@ -136,43 +137,42 @@ void check_value(const Lines& in, const OmplLogExperiment& e, const OmplLogPrope
   if (!ok) in.fail(where + ": property '" + p.name + "' is " + p.type + ", got \"" + value + "\"");
 }
 
+// The pieces of `text` when every piece is followed by `terminator` ("a;b;" -> a, b); nullopt
+// when the last one is not.
+std::optional<std::vector<std::string>> terminated_pieces(const std::string& text, const std::string& terminator) {
+  std::vector<std::string> out;
+  size_t from = 0;
+  while (from < text.size()) {
+    const size_t end = text.find(terminator, from);
+    if (end == std::string::npos) return std::nullopt;
+    out.push_back(text.substr(from, end - from));
+    from = end + terminator.size();
+  }
+  return out;
+}
+
 // "v1; v2; ...; " (every value followed by "; ").
 std::vector<std::string> run_values(Lines& in) {
   const std::string line = in.take();
-  std::vector<std::string> out;
-  size_t from = 0;
-  while (from < line.size()) {
-    const size_t sep = line.find("; ", from);
-    if (sep == std::string::npos) in.fail("a run's values must each end with \"; \", got \"" + line + "\"");
-    out.push_back(line.substr(from, sep - from));
-    from = sep + 2;
-  }
-  return out;
+  auto values = terminated_pieces(line, "; ");
+  if (!values) in.fail("a run's values must each end with \"; \", got \"" + line + "\"");
+  return std::move(*values);
 }
 
 // "a,b,;c,d,;" (every sample's values followed by ",", every sample by ";").
 std::vector<std::vector<std::string>> progress_values(Lines& in, size_t per_sample) {
   const std::string line = in.take();
+  const auto samples = terminated_pieces(line, ";");
+  if (!samples) in.fail("a progress sample must end with \";\", got \"" + line + "\"");
   std::vector<std::vector<std::string>> out;
-  size_t from = 0;
-  while (from < line.size()) {
-    const size_t end = line.find(';', from);
-    if (end == std::string::npos) in.fail("a progress sample must end with \";\", got \"" + line + "\"");
-    const std::string sample = line.substr(from, end - from);
-    std::vector<std::string> values;
-    size_t at = 0;
-    while (at < sample.size()) {
-      const size_t comma = sample.find(',', at);
-      if (comma == std::string::npos) in.fail("a progress value must end with \",\", got \"" + sample + "\"");
-      values.push_back(sample.substr(at, comma - at));
-      at = comma + 1;
-    }
-    if (values.size() != per_sample) {
-      in.fail("a progress sample has " + std::to_string(values.size()) + " values, the properties say " +
+  for (const std::string& sample : *samples) {
+    auto values = terminated_pieces(sample, ",");
+    if (!values) in.fail("a progress value must end with \",\", got \"" + sample + "\"");
+    if (values->size() != per_sample) {
+      in.fail("a progress sample has " + std::to_string(values->size()) + " values, the properties say " +
               std::to_string(per_sample));
     }
-    out.push_back(std::move(values));
-    from = end + 1;
+    out.push_back(std::move(*values));
   }
   return out;
 }
