@@ -119,8 +119,11 @@ TEST(ExactWorld, BoxFreeIsMonotone) {
 // with and without it, on random poses, rotations, drives and noisy odometry steps (many near
 // the walls and the box, where it must defer), and it decides most of the queries far from them.
 TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
-  const auto robot = small_robot();
-  for (const auto& map : {room_map(), geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json")}) {
+  const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  for (const auto& [map, robot] :
+       {std::pair{room_map(), small_robot()},
+        std::pair{geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json"), small_robot()},
+        std::pair{geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json"), wheelchair}}) {
     const ExactWorld fast(map, robot);
     WorldOptions slow_options;
     slow_options.clearance_fast_path = false;

@@ -106,6 +106,14 @@ struct ExactWorld::Impl {
   double clear_h = 1, clear_x0 = 0, clear_y0 = 0;
   int clear_nx = 0, clear_ny = 0;
   std::vector<uint32_t> touched_sum;  // (nx + 1) x (ny + 1), row-major
+  // A lower bound of the distance from any point of a cell to any touched cell (so to every
+  // obstacle and to the outside of the bounds): h (d - sqrt 2), d the Euclidean distance in
+  // cells between the cell's centre and the nearest touched cell's centre.
+  std::vector<float> clear_distance;  // nx x ny, row-major
+  // Discs covering the footprint (robot frame): its bounding box cut along the longer side into
+  // slabs, one disc of radius disc_radius around each slab's centre.
+  std::vector<Vec2> disc_centres;
+  double disc_radius = 0;
 
   Impl(const geometry::Map& map, const geometry::Robot& robot, WorldOptions opts) : options(opts) {
     footprint = robot.footprint();
@@ -155,6 +163,95 @@ struct ExactWorld::Impl {
       }
     }
     build_clearance();
+    build_discs();
+  }
+
+  void build_discs() {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Vec2& v : footprint) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    const double w = x1 - x0, h = y1 - y0;
+    const bool along_x = w >= h;
+    const double longer = along_x ? w : h, shorter = along_x ? h : w;
+    const int slabs = std::clamp(static_cast<int>(std::ceil(2 * longer / std::max(shorter, 1e-9))), 1, 8);
+    const double slab = longer / slabs;
+    disc_radius = 0.5 * std::hypot(slab, shorter) * (1 + 1e-12) + kPushAbsolute;
+    for (int k = 0; k < slabs; ++k) {
+      const double c = (along_x ? x0 : y0) + slab * (k + 0.5);
+      disc_centres.push_back(along_x ? Vec2{c, (y0 + y1) / 2} : Vec2{(x0 + x1) / 2, c});
+    }
+  }
+
+  // The distance lower bound at a point (0 outside the grid's inner cells).
+  double distance_at(double x, double y) const {
+    return clear_distance[static_cast<size_t>(clear_cell_y(y)) * static_cast<size_t>(clear_nx) +
+                          static_cast<size_t>(clear_cell_x(x))];
+  }
+
+  // True only when every point within `grow` of the footprint at `pose` is clear of every
+  // obstacle and inside the bounds (each covering disc, grown, clear). False: undecided.
+  bool discs_clear(const Pose& pose, double grow) const {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    const double need = disc_radius + grow + kTolerance * scale;
+    for (const Vec2& d : disc_centres) {
+      if (distance_at(pose.x + c * d.x - s * d.y, pose.y + s * d.x + c * d.y) <= need) return false;
+    }
+    return true;
+  }
+
+  // Felzenszwalb and Huttenlocher's squared distance transform of one row/column (f: 0 at
+  // touched cells, a large value elsewhere), in place.
+  static void distance_transform_1d(std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+                                    std::vector<double>& z) {
+    const int n = static_cast<int>(f.size());
+    int k = 0;
+    v[0] = 0;
+    z[0] = -1e300;
+    z[1] = 1e300;
+    for (int q = 1; q < n; ++q) {
+      double sq = ((f[q] + q * q) - (f[v[k]] + v[k] * v[k])) / (2.0 * q - 2.0 * v[k]);
+      while (sq <= z[k]) {
+        --k;
+        sq = ((f[q] + q * q) - (f[v[k]] + v[k] * v[k])) / (2.0 * q - 2.0 * v[k]);
+      }
+      ++k;
+      v[k] = q;
+      z[k] = sq;
+      z[k + 1] = 1e300;
+    }
+    k = 0;
+    for (int q = 0; q < n; ++q) {
+      while (z[k + 1] < q) ++k;
+      d[q] = (q - v[k]) * (q - v[k]) + f[v[k]];
+    }
+    f.swap(d);
+  }
+
+  void build_distance(const std::vector<uint8_t>& touched) {
+    const auto nx = static_cast<size_t>(clear_nx), ny = static_cast<size_t>(clear_ny);
+    constexpr double kFar = 1e20;
+    std::vector<double> grid(nx * ny);
+    for (size_t i = 0; i < nx * ny; ++i) grid[i] = touched[i] ? 0.0 : kFar;
+    const size_t longest = std::max(nx, ny);
+    std::vector<double> f(longest), d(longest), z(longest + 1);
+    std::vector<int> v(longest);
+    for (size_t j = 0; j < ny; ++j) {  // rows
+      f.resize(nx), d.resize(nx);
+      for (size_t i = 0; i < nx; ++i) f[i] = grid[j * nx + i];
+      distance_transform_1d(f, d, v, z);
+      for (size_t i = 0; i < nx; ++i) grid[j * nx + i] = f[i];
+    }
+    for (size_t i = 0; i < nx; ++i) {  // columns
+      f.resize(ny), d.resize(ny);
+      for (size_t j = 0; j < ny; ++j) f[j] = grid[j * nx + i];
+      distance_transform_1d(f, d, v, z);
+      for (size_t j = 0; j < ny; ++j) grid[j * nx + i] = f[j];
+    }
+    clear_distance.resize(nx * ny);
+    for (size_t i = 0; i < nx * ny; ++i) {
+      // Rounded down to float (and by a relative 1e-6) so the bound stays a lower bound.
+      const double lb = clear_h * (std::sqrt(grid[i]) - std::numbers::sqrt2) * (1 - 1e-6);
+      clear_distance[i] = lb > 0 ? std::nextafter(static_cast<float>(lb), 0.0F) : 0.0F;
+    }
   }
 
   void build_clearance() {
@@ -184,6 +281,7 @@ struct ExactWorld::Impl {
         }
       }
     }
+    build_distance(touched);
     touched_sum.assign((nx + 1) * (ny + 1), 0);
     for (size_t j = 0; j < ny; ++j) {
       for (size_t i = 0; i < nx; ++i) {
@@ -308,7 +406,18 @@ uint64_t ExactWorld::exact_fallbacks() const { return impl_->fallbacks.load(); }
 bool ExactWorld::pose_free(const Pose& pose) const { return rotation_free(pose.x, pose.y, pose.theta, 0.0); }
 
 bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta) const {
-  return impl_->for_pieces(theta0, dtheta, [&](double a, double b) {
+  const Impl& w = *impl_;
+  // The enclosure of a piece of at most max_piece reaches out to R (1 + d) / cos(half piece + d)
+  // from P (its outer tangent points); `reach` bounds that factor.
+  const double reach = (1 + 1e-8) / std::cos(0.5 * w.options.max_piece + 1e-6);
+  const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
+  if (w.options.clearance_fast_path && w.distance_at(x, y) > w.max_radius * reach + push) return true;
+  return w.for_pieces(theta0, dtheta, [&](double a, double b) {
+    // Each point of a piece's enclosure lies within R ((b - a) + reach - 1) + push of the
+    // footprint at heading a (an arc of b - a, the radial excess), so in its discs grown so.
+    if (w.options.clearance_fast_path && w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) {
+      return true;
+    }
     std::vector<Vec2> pts;
     impl_->enclose_rotation(a, b, pts);
     Impl::translate(pts, 0, x, y);
@@ -343,6 +452,10 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
     const double grow = impl_->max_radius * (std::abs(turn) * (1 + 1e-12) + 4 * kPushRelative) + 4 * kPushAbsolute +
                         kTolerance * impl_->scale;
     if (impl_->surely_clear(x0 - grow, y0 - grow, x1 + grow, y1 + grow)) return true;
+    // Tighter: the enclosed sweep lies within |b - a| + grow of the footprint at a (the hull of
+    // two copies of a convex set is its sweep along the segment), so inside the covering discs
+    // grown by that much.
+    if (impl_->discs_clear(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) return true;
   }
   return impl_->for_pieces(a.theta, turn, [&](double lo, double hi) {
     std::vector<Vec2> pts;
