@@ -3,15 +3,19 @@
 #include "mvnplan/robust/planner.hpp"
 
 #include <Eigen/LU>
+#include <boost/math/distributions/binomial.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <optional>
+#include <tuple>
 #include <stdexcept>
 
 #include "mvnplan/core/angle.hpp"
+#include "mvnplan/core/number_text.hpp"
 #include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/mvn/code.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
@@ -63,9 +67,8 @@ struct Piece {
 
 // The tracks of motion poses[m] -> poses[m + 1] from covariance c (at poses[m]); *c_end gets
 // the covariance at poses[m + 1].
-std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridFrame& frame, const Pose& a,
-                                 const Pose& b, const Covariance& c, const Noise& noise, double k, double max_piece,
-                                 Covariance* c_end) {
+std::vector<Piece> motion_pieces(SectorLookup& lookup, const Pose& a, const Pose& b, const Covariance& c,
+                                 const Noise& noise, double k, double max_piece, Covariance* c_end) {
   std::vector<Piece> out;
   if (is_rotation(a, b)) {
     const double d = wrap_angle(b.theta - a.theta);
@@ -78,7 +81,7 @@ std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridF
     const double spread = k * std::sqrt(std::max(p.c1(2, 2), 0.0));
     p.lo = std::min(a.theta, a.theta + d) - spread;
     p.hi = std::max(a.theta, a.theta + d) + spread;
-    p.check = check_track_on_model(model, frame, p.track.hull, p.track.t1, p.track.t2, p.lo, p.hi);
+    p.check = check_track_on_model(lookup, p.track.hull, p.track.t1, p.track.t2, p.lo, p.hi);
     *c_end = p.c1;
     out.push_back(std::move(p));
     return out;
@@ -100,7 +103,7 @@ std::vector<Piece> motion_pieces(const cspace::Model& model, const cspace::GridF
     const double spread = k * std::sqrt(std::max(p.c1(2, 2), 0.0));
     p.lo = a.theta - spread;
     p.hi = a.theta + spread;
-    p.check = check_track_on_model(model, frame, p.track.hull, p.track.t1, p.track.t2, p.lo, p.hi);
+    p.check = check_track_on_model(lookup, p.track.hull, p.track.t1, p.track.t2, p.lo, p.hi);
     out.push_back(std::move(p));
   }
   *c_end = cur;
@@ -162,7 +165,7 @@ class Step2 {
  public:
   Step2(const planners::ModelCache& cache, const RobustOptions& o, Work& work, RobustStats& stats,
         std::vector<RiskNode>& risk)
-      : model_(cache.model()), frame_(cache.frame()), o_(o), w_(work), stats_(stats), risk_(risk) {}
+      : model_(cache.model()), frame_(cache.frame()), lookup_(model_, frame_), o_(o), w_(work), stats_(stats), risk_(risk) {}
 
   // Section 8.3 step 2 over the whole path with radius k.
   void run(double k, const Pose& goal) {
@@ -212,29 +215,15 @@ class Step2 {
           continue;
         }
       }
-      // Relocalisation at the track's start, else just before the blocked piece.
-      if (m > 0 && !w_.reloc[m]) {
-        w_.reloc[m] = 1;
-        ++stats_.relocalisations;
-        continue;
-      }
-      if (drive && first->s0 >= 2 * frame_.resolution) {
-        const Pose a = w_.poses[m];
-        const Pose split{a.x + first->s0 * std::cos(a.theta), a.y + first->s0 * std::sin(a.theta), a.theta};
-        w_.insert(m + 1, {split}, 0);
-        w_.reloc[m + 1] = 1;
-        ++stats_.relocalisations;
-        ++stats_.drive_splits;
-        continue;  // motion m (now shorter) is checked again
-      }
+      // What the cases cannot free is left to the relocalisation step (plan_robust).
       ++stats_.unresolved_tracks;
       c = c_end, ++m, tries = 0, risk_done = false;
     }
   }
 
  private:
-  std::vector<Piece> pieces_of(std::size_t m, const Covariance& c, Covariance* c_end) const {
-    return motion_pieces(model_, frame_, w_.poses[m], w_.poses[m + 1], c, o_.noise, k_, o_.max_piece, c_end);
+  std::vector<Piece> pieces_of(std::size_t m, const Covariance& c, Covariance* c_end) {
+    return motion_pieces(lookup_, w_.poses[m], w_.poses[m + 1], c, o_.noise, k_, o_.max_piece, c_end);
   }
 
   // Case 1 (and 2, 3): slide toward the track axis until the obstacle leaves the track; the
@@ -272,7 +261,7 @@ class Step2 {
       Covariance cc = c, next;
       std::size_t blocked = 0;
       for (std::size_t i = 0; i + 1 < sub.size(); ++i) {
-        blocked += blocked_cells(motion_pieces(model_, frame_, sub[i], sub[i + 1], cc, o_.noise, k_, o_.max_piece, &next));
+        blocked += blocked_cells(motion_pieces(lookup_, sub[i], sub[i + 1], cc, o_.noise, k_, o_.max_piece, &next));
         cc = next;
       }
       if (blocked < best_blocked) best_blocked = blocked, best = sub, best_point = p;
@@ -341,6 +330,12 @@ class Step2 {
     // A* again from the prefix: the penalised code weighs 1/R on the cost of reaching it; the
     // search on the model without the risk codes finds the best way around, which replaces the
     // rest of the path when it costs less than the way through the code with its penalty.
+    const auto replan_start = std::chrono::steady_clock::now();
+    struct Timed {
+      std::chrono::steady_clock::time_point t0;
+      double& ms;
+      ~Timed() { ms += ms_since(t0); }
+    } timed{replan_start, stats_.replan_ms};
     cspace::Model reduced;
     reduced.space = model_.space;
     std::vector<std::size_t> removed;
@@ -394,6 +389,7 @@ class Step2 {
 
   const cspace::Model& model_;
   const cspace::GridFrame& frame_;
+  SectorLookup lookup_;  // the model's free sectors per cell, for every track of this query
   const RobustOptions& o_;
   Work& w_;
   RobustStats& stats_;
@@ -410,75 +406,283 @@ std::vector<int> reloc_indices(const Work& w) {
   return out;
 }
 
-// The Wilson score interval at z.
-std::array<double, 2> wilson(uint64_t successes, uint64_t runs, double z) {
-  if (runs == 0) return {0.0, 1.0};
-  const double n = static_cast<double>(runs), p = static_cast<double>(successes) / n;
-  const double denom = 1 + z * z / n;
-  const double centre = (p + z * z / (2 * n)) / denom;
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom;
-  return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == runs ? 1.0 : std::min(1.0, centre + half)};
+// Relocalisations besides the start and the goal's (its arrival, when a rotation follows).
+int counted_relocalisations(const Work& w) {
+  int n = 0;
+  for (std::size_t i = 1; i + 1 < w.poses.size(); ++i) n += w.reloc[i] ? 1 : 0;
+  std::size_t arrival = w.poses.size() - 1;
+  while (arrival > 0 && is_rotation(w.poses[arrival - 1], w.poses[arrival])) --arrival;
+  if (arrival > 0 && arrival + 1 < w.poses.size() && w.reloc[arrival]) --n;
+  return n;
 }
 
-// The certificate, sequential: up to kLooks batches (10, 25, 50, 75, 100 % of the runs in all);
-// after each, the Wilson interval of all runs so far at z = 2.576 (one-sided 0.5 % per look, so at most
-// 2.5 % over the looks, as the one-sided error of a single 95 % interval). It stops as soon as
-// the lower bound reaches p (certified) or the upper bound falls below it (not certifiable).
-// The interval reported is the plain 95 % Wilson interval of all runs made.
 constexpr int kLooks = 5;
-constexpr double kLookZ = 2.5758293035489;
 
+// Clopper-Pearson (exact) one-sided bounds of a success probability at error alpha.
+double lower_bound_on_p(uint64_t successes, uint64_t runs, double alpha) {
+  if (runs == 0 || successes == 0) return 0.0;
+  return boost::math::binomial_distribution<>::find_lower_bound_on_p(static_cast<double>(runs),
+                                                                     static_cast<double>(successes), alpha);
+}
+double upper_bound_on_p(uint64_t successes, uint64_t runs, double alpha) {
+  if (runs == 0 || successes == runs) return 1.0;
+  return boost::math::binomial_distribution<>::find_upper_bound_on_p(static_cast<double>(runs),
+                                                                     static_cast<double>(successes), alpha);
+}
+
+// The fewest runs with which a path that never fails is certified at p with error alpha:
+// p^n <= alpha.
+uint64_t fewest_runs(double probability, double alpha) {
+  return static_cast<uint64_t>(std::ceil(std::log(alpha) / std::log(probability) - 1e-9));
+}
+
+// The certificate, one sequential test with error at most alpha: up to `looks` looks, at n0, 2 n0,
+// 4 n0, ... runs in all (n0 the fewest runs that can certify at alpha / looks, the last look at
+// max(runs, n0)); after each, the Clopper-Pearson bounds at alpha / looks (so at most alpha over the
+// looks). Certified as soon as the lower bound reaches p; stops when the upper bound falls below it.
 Certificate certify_runs(const validation::ExactWorld& world, const std::vector<Pose>& path,
                          const std::vector<int>& relocalize, const Noise& model_noise, double probability,
-                         uint64_t runs, uint64_t seed, const planners::StopCondition& stop,
-                         std::vector<uint64_t>* first_collisions) {
-  // Enough runs that a path never failing can be certified: n >= 2 z^2 / (1 - p).
-  const auto needed = static_cast<uint64_t>(std::ceil(2 * kLookZ * kLookZ / (1 - probability)));
-  const uint64_t total = std::min<uint64_t>(std::max(runs, needed), 200'000);
-  // Cumulative runs after each look: 10, 25, 50, 75 and 100 % of the total (a clear path is
-  // certified after the first look).
-  constexpr double kShare[kLooks] = {0.10, 0.25, 0.50, 0.75, 1.0};
+                         uint64_t runs, uint64_t seed, const planners::StopCondition& stop, double alpha, int looks) {
+  const double alpha_look = alpha / looks;
+  const uint64_t n0 = fewest_runs(probability, alpha_look);
+  const uint64_t total = std::min<uint64_t>(std::max(runs, n0), 200'000);
   Certificate c;
   c.run = true;
   c.seed = seed;
-  bool certified = false;
-  first_collisions->clear();
-  for (int look = 0; look < kLooks; ++look) {
+  c.alpha = alpha;
+  c.looks = looks;
+  uint64_t until = n0;
+  for (int look = 0; look < looks; ++look) {
     if (look > 0 && stop.reached()) break;  // the claim then rests on the runs made
-    const uint64_t until = std::max<uint64_t>(c.runs + 1, static_cast<uint64_t>(std::ceil(kShare[look] * static_cast<double>(total))));
+    until = look + 1 == looks ? total : std::min(total, until);
+    if (until <= c.runs) continue;
     const auto r = validation::simulate(world, path, relocalize, model_noise, until - c.runs,
                                         seed + 7919ULL * static_cast<uint64_t>(look));
     c.runs += r.runs;
     c.successes += r.successes;
-    first_collisions->resize(r.first_collision_at.size(), 0);
-    for (std::size_t i = 0; i < r.first_collision_at.size(); ++i) (*first_collisions)[i] += r.first_collision_at[i];
-    const auto bounds = wilson(c.successes, c.runs, kLookZ);
-    if (bounds[0] >= probability) {
-      certified = true;
+    c.lower_bound = lower_bound_on_p(c.successes, c.runs, alpha_look);
+    if (c.lower_bound >= probability) {
+      c.certified = true;
       break;
     }
-    if (bounds[1] < probability) break;
+    if (upper_bound_on_p(c.successes, c.runs, alpha_look) < probability) break;
+    until *= 2;
   }
-  c.success_rate = static_cast<double>(c.successes) / static_cast<double>(c.runs);
+  c.success_rate = c.runs ? static_cast<double>(c.successes) / static_cast<double>(c.runs) : 0.0;
   c.wilson95 = validation::wilson_interval(c.successes, c.runs);
-  c.certified = certified;
   return c;
 }
 
-Certificate certify(const validation::ExactWorld& world, const Work& w, const RobustOptions& o,
-                    std::vector<uint64_t>* first_collisions) {
-  return certify_runs(world, w.poses, reloc_indices(w), o.noise, o.probability, o.certificate_runs, o.seed,
-                      o.mvn.limits.stop, first_collisions);
-}
+// The relocalisation step: the fewest relocalisations whose segments (start -> relocalisation ->
+// ... -> goal) reach the success asked, by dynamic programming over candidate poses. The
+// segments between relocalisations are independent under the noise model (the pose error is
+// drawn afresh at each), so the path's success is the product of the segments' successes; each
+// segment's failure is estimated from the Monte Carlo of validation::profile_from.
+class Relocaliser {
+ public:
+  Relocaliser(const validation::ExactWorld& world, const RobustOptions& o, RobustStats& stats)
+      : world_(world), o_(o), stats_(stats) {}
+
+  struct Choice {
+    bool feasible = false;      ///< the estimated success reaches the target
+    double estimated = 0;       ///< estimated success of the chosen placement
+    int relocalisations = 0;    ///< besides start and goal
+    int one_per_turn = 0;       ///< a simple rule: one at every intermediate turn position
+  };
+
+  // Places the relocalisations of `w` (split poses inserted in long drives where chosen) for
+  // the target success `target`, with `runs` runs per segment profile.
+  Choice place(Work& w, double target, uint64_t runs, uint64_t seed) {
+    // The candidate path: the drives longer than 2 split_spacing cut at every split_spacing.
+    Work cand;
+    std::vector<uint8_t> split;
+    for (std::size_t i = 0; i < w.poses.size(); ++i) {
+      cand.poses.push_back(w.poses[i]);
+      cand.intermediate.push_back(w.intermediate[i]);
+      split.push_back(0);
+      if (i + 1 == w.poses.size()) break;
+      const Pose a = w.poses[i], b = w.poses[i + 1];
+      const double d = std::hypot(b.x - a.x, b.y - a.y);
+      if (is_rotation(a, b) || d <= 2 * o_.split_spacing) continue;
+      const int n = static_cast<int>(std::floor(d / o_.split_spacing));
+      for (int k = 1; k < n; ++k) {
+        const double t = d * k / n;
+        cand.poses.push_back({a.x + t * std::cos(a.theta), a.y + t * std::sin(a.theta), a.theta});
+        cand.intermediate.push_back(0);
+        split.push_back(1);
+      }
+    }
+    const std::size_t n = cand.poses.size();
+    cand.reloc.assign(n, 0);
+    // The goal's relocalisation (at the arrival) is the paper's and always made.
+    std::size_t goal = n - 1;
+    while (goal > 0 && is_rotation(cand.poses[goal - 1], cand.poses[goal])) --goal;
+    // Candidates: the start, the first pose of every later position before the goal's arrival
+    // (a relocalisation there also serves the rotation that follows), the splits, the arrival.
+    std::vector<std::size_t> nodes{0};
+    Choice choice;
+    for (std::size_t i = 1; i < goal; ++i) {
+      if (is_rotation(cand.poses[i - 1], cand.poses[i])) continue;
+      nodes.push_back(i);
+      if (!split[i]) ++choice.one_per_turn;
+    }
+    if (goal > 0) nodes.push_back(goal);
+    const std::size_t k = nodes.size();
+    // Segment profiles, made when first needed: from a node, runs until more than max_failures
+    // of them failed (no segment that fails more often is of use to the pass that asks).
+    uint64_t max_failures = static_cast<uint64_t>(std::ceil(static_cast<double>(runs) * (1 - target)));
+    std::vector<std::optional<validation::SegmentProfile>> profile(k);
+    const auto profiled = [&](std::size_t a) -> const validation::SegmentProfile& {
+      if (!profile[a]) {
+        profile[a] = validation::profile_from(world_, cand.poses, nodes[a], o_.noise, runs, seed + 104'729ULL * nodes[a],
+                                              max_failures);
+        ++stats_.profiles;
+      }
+      return *profile[a];
+    };
+    // The weight of a segment: -log of its estimated success (the share of runs that passed; the
+    // target's margin and the certificate answer for the estimate's error).
+    const auto weight_to_pose = [&](std::size_t a, std::size_t end_pose) {
+      if (end_pose == nodes[a]) return 0.0;
+      const auto& pr = profiled(a);
+      if (end_pose > pr.valid_until) return std::numeric_limits<double>::infinity();
+      const auto fails = static_cast<double>(pr.failed_before[end_pose]);
+      if (fails >= static_cast<double>(runs)) return std::numeric_limits<double>::infinity();
+      return -std::log(1.0 - fails / static_cast<double>(runs));
+    };
+    const double budget = -std::log(target);
+    const double last = weight_to_pose(k - 1, n - 1);  // the arrival -> the goal heading
+    // Greedy passes (linear in the route: each profiles only from the nodes it chooses): from
+    // each relocalisation the farthest node whose segment weighs at most `allowance`; the
+    // allowance shrinks until the segments' sum fits the budget.
+    RelocalisationChoice best;
+    double allowance = budget - last;
+    for (int pass = 0; pass < 12 && allowance > 0 && !o_.mvn.limits.stop.reached(); ++pass) {
+      RelocalisationChoice g;
+      g.count = 0;
+      g.total = 0;
+      std::size_t a = 0;
+      while (a + 1 < k) {
+        std::size_t b = a + 1;
+        for (std::size_t c = a + 1; c < k; ++c) {
+          const double wc = weight_to_pose(a, nodes[c]);
+          if (wc == std::numeric_limits<double>::infinity()) break;
+          if (wc <= allowance) b = c;
+        }
+        g.total += weight_to_pose(a, nodes[b]);
+        if (b + 1 < k) g.nodes.push_back(b), ++g.count;
+        a = b;
+        if (o_.mvn.limits.stop.reached()) break;
+      }
+      g.feasible = g.total <= budget - last;
+      if (best.count < 0 || (g.feasible && (!best.feasible || g.count < best.count)) ||
+          (!g.feasible && !best.feasible && g.total < best.total)) {
+        best = g;
+      }
+      if (g.feasible) break;
+      // Spread the budget over one more segment than this pass used; new profiles then stop
+      // once the allowance is spent.
+      allowance = std::min(allowance * 0.7, (budget - last) / (g.count + 2));
+      max_failures = static_cast<uint64_t>(std::ceil(static_cast<double>(runs) * -std::expm1(-allowance)));
+    }
+    // Then the exact optimum over the nodes profiled so far (fewest, then least weight).
+    const RelocalisationChoice dp = fewest_relocalisations(
+        k,
+        [&](std::size_t a, std::size_t b) {
+          return profile[a] ? weight_to_pose(a, nodes[b]) : std::numeric_limits<double>::infinity();
+        },
+        budget - last);
+    if (dp.count >= 0 && (best.count < 0 || (dp.feasible && (!best.feasible || dp.count <= best.count)) ||
+                          (!dp.feasible && !best.feasible && dp.total < best.total))) {
+      best = dp;
+    }
+    choice.feasible = best.feasible;
+    choice.estimated = best.count >= 0 && std::isfinite(best.total + last) ? std::exp(-(best.total + last)) : 0.0;
+    if (best.count < 0) return choice;  // no placement reaches the goal at all
+    for (std::size_t b : best.nodes) cand.reloc[nodes[b]] = 1;
+    if (goal > 0) cand.reloc[goal] = 1;
+    // Back to the path: the chosen splits kept, the others dropped.
+    Work out;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (split[i] && !cand.reloc[i]) continue;
+      out.poses.push_back(cand.poses[i]);
+      out.reloc.push_back(cand.reloc[i]);
+      out.intermediate.push_back(cand.intermediate[i]);
+      if (split[i]) ++stats_.drive_splits;
+    }
+    w = std::move(out);
+    choice.relocalisations = counted_relocalisations(w);
+    return choice;
+  }
+
+ private:
+  const validation::ExactWorld& world_;
+  const RobustOptions& o_;
+  RobustStats& stats_;
+};
 
 }  // namespace
+
+RelocalisationChoice fewest_relocalisations(std::size_t n, const std::function<double(std::size_t, std::size_t)>& weight,
+                                            double budget) {
+  RelocalisationChoice out;
+  if (n < 2) return out;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // best[r][b]: the least weight reaching node b (a relocalisation there) with r intermediate
+  // nodes before it; the last node (the goal's arrival) adds none.
+  std::vector<std::vector<double>> best;
+  std::vector<std::vector<uint32_t>> from;
+  const auto row = [&](std::size_t r) {
+    while (best.size() <= r) best.emplace_back(n, kInf), from.emplace_back(n, 0);
+  };
+  row(0);
+  best[0][0] = 0;
+  int fallback = -1;
+  double fallback_total = kInf;
+  for (std::size_t r = 0; r + 1 < n; ++r) {
+    row(r + 1);
+    bool any = false;
+    for (std::size_t a = 0; a + 1 < n; ++a) {
+      if (best[r][a] == kInf) continue;
+      any = true;
+      for (std::size_t b = a + 1; b < n; ++b) {
+        const double w = weight(a, b);
+        if (w == kInf) break;  // a segment from a only fails more often further on
+        const std::size_t rb = b + 1 == n ? r : r + 1;
+        if (best[r][a] + w < best[rb][b]) best[rb][b] = best[r][a] + w, from[rb][b] = static_cast<uint32_t>(a);
+      }
+    }
+    const double total = best[r][n - 1];
+    if (total < fallback_total) fallback_total = total, fallback = static_cast<int>(r);
+    if (total <= budget) {
+      out.feasible = true;
+      fallback = static_cast<int>(r);
+      fallback_total = total;
+      break;
+    }
+    if (!any) break;
+  }
+  if (fallback < 0) return out;
+  out.count = fallback;
+  out.total = fallback_total;
+  std::size_t b = n - 1, r = static_cast<std::size_t>(fallback);
+  while (b > 0) {
+    const std::size_t a = from[r][b];
+    if (b + 1 != n) {
+      out.nodes.push_back(b);
+      --r;
+    }
+    b = a;
+  }
+  std::reverse(out.nodes.begin(), out.nodes.end());
+  return out;
+}
 
 Certificate certify_path(const validation::ExactWorld& world, const std::vector<Pose>& poses,
                          const std::vector<int>& relocalize, const Noise& noise, double probability, uint64_t runs,
                          uint64_t seed, const planners::StopCondition& stop) {
   if (!(probability > 0 && probability < 1)) throw std::invalid_argument("certify_path: the probability must be in (0, 1)");
-  std::vector<uint64_t> first;
-  return certify_runs(world, poses, relocalize, noise, probability, runs, seed, stop, &first);
+  return certify_runs(world, poses, relocalize, noise, probability, runs, seed, stop, kCertificateError, kLooks);
 }
 
 double k_for(KRule rule, double probability, std::size_t n_tracks) {
@@ -496,10 +700,11 @@ std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::Gr
   }
   const Covariance initial = initial_covariance(noise);
   Covariance c = initial;
+  SectorLookup lookup(model, frame);
   for (std::size_t m = 0; m + 1 < poses.size(); ++m) {
     if (reset[m]) c = initial;
     Covariance next;
-    for (auto& p : motion_pieces(model, frame, poses[m], poses[m + 1], c, noise, k, max_piece, &next)) {
+    for (auto& p : motion_pieces(lookup, poses[m], poses[m + 1], c, noise, k, max_piece, &next)) {
       out.push_back({m, p.e0, p.e1, p.track, p.lo, p.hi, p.check.result});
     }
     c = next;
@@ -516,6 +721,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   RobustResult out;
   auto& st = out.stats;
   const planners::StopCondition& stop = options.mvn.limits.stop;
+  const double p = options.probability;
   // Step 1: the path of section 7.
   out.plain = planners::plan_mvn(cache, start, goal, options.mvn);
   st.plain_ms = ms_since(t0);
@@ -529,103 +735,73 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   w.poses = planners::without_repeats(out.plain.poses);
   w.reloc.assign(w.poses.size(), 0);
   w.intermediate.assign(w.poses.size(), 0);
+  mark_goal_relocalisation(w);
   st.plain_poses = w.poses.size();
   st.plain_length_m = path_length(w.poses);
-  st.k_paper = k_for(KRule::Paper, options.probability, 1);
-  double k = k_for(options.k_rule, options.probability, w.poses.size() - 1);
-  Step2 step2(cache, options, w, st, out.risk_nodes);
-  const auto t1 = std::chrono::steady_clock::now();
-  step2.run(k, goal);
-  st.robust_ms = ms_since(t1);
+  st.k_paper = k_for(KRule::Paper, p, 1);
+  const double k = k_for(options.k_rule, p, w.poses.size() - 1);
+  // The error budget: at most 1 + max_rounds tests (the plain path's quick one, then one per
+  // round), each at kCertificateError / tests; the claim rests on the first one that certifies,
+  // so the chance that any certifies a path below p is at most kCertificateError.
+  const int tests = 1 + options.max_rounds;
+  const double alpha = kCertificateError / tests;
+  st.test_error = alpha;
+  uint64_t next_seed = options.seed;
+  std::optional<Work> best;  // the path with the best certified lower bound so far
+  Certificate best_certificate;
+  const auto test = [&](const Work& path, int looks) {
+    const auto t = std::chrono::steady_clock::now();
+    const Certificate c = certify_runs(world, path.poses, reloc_indices(path), options.noise, p,
+                                       looks == 1 ? 2 * fewest_runs(p, alpha) : options.certificate_runs, next_seed,
+                                       stop, alpha, looks);
+    next_seed += 1'000'003;
+    ++st.tests;
+    st.certificate_ms += ms_since(t);
+    if (!best || c.lower_bound > best_certificate.lower_bound) best = path, best_certificate = c;
+    return c.certified;
+  };
+  bool certified = false;
+  // Stage 0: the plain path as it is, one quick look (twice the fewest runs that can certify).
+  if (options.certify) certified = test(w, 1);
+  if (!certified && !stop.reached()) {
+    // Step 2 (section 8.3): the tracks checked, the intermediate points and the risk re-plans
+    // move the path away from obstacles before any relocalisation is added.
+    Step2 step2(cache, options, w, st, out.risk_nodes);
+    const auto t1 = std::chrono::steady_clock::now();
+    step2.run(k, goal);
+    st.robust_ms = ms_since(t1);
+    // The relocalisations, rounds of: place (estimated success at least the target), test.
+    Relocaliser relocaliser(world, options, st);
+    double target = options.certify ? 1 - (1 - p) / 2 : p;
+    uint64_t runs = options.profile_runs;
+    const Work shifted = w;
+    for (int round = 0; round < std::max(1, options.max_rounds) && !stop.reached(); ++round) {
+      ++st.rounds;
+      w = shifted;
+      const auto t2 = std::chrono::steady_clock::now();
+      const auto choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+      st.relocalisation_ms += ms_since(t2);
+      st.estimated_success = choice.estimated;
+      st.relocalisations_one_per_turn = choice.one_per_turn;
+      if (!options.certify || stop.reached()) break;
+      certified = test(w, kLooks);
+      if (certified) break;
+      // Not certified: a higher target and more runs per segment.
+      target = 1 - (1 - target) / 3;
+      runs *= 2;
+    }
+  }
   if (options.certify) {
-    const auto t2 = std::chrono::steady_clock::now();
-    std::vector<uint64_t> first;
-    st.certificate = certify(world, w, options, &first);
-    while (!st.certificate.certified && st.rounds < options.max_rounds && !stop.reached()) {
-      ++st.rounds;
-      // Repair where the runs fail first: relocalise at the start of that motion (or split it
-      // and relocalise before its second half), then a wider k and step 2 again.
-      const auto worst = std::max_element(first.begin(), first.end());
-      if (worst != first.end() && *worst > 0) {
-        const auto m = static_cast<std::size_t>(worst - first.begin());
-        if (m > 0 && !w.reloc[m]) {
-          w.reloc[m] = 1;
-          ++st.relocalisations;
-        } else if (m + 1 < w.poses.size() && !is_rotation(w.poses[m], w.poses[m + 1]) &&
-                   std::hypot(w.poses[m + 1].x - w.poses[m].x, w.poses[m + 1].y - w.poses[m].y) >
-                       4 * cache.frame().resolution) {
-          const Pose a = w.poses[m], b = w.poses[m + 1];
-          w.insert(m + 1, {Pose{(a.x + b.x) / 2, (a.y + b.y) / 2, a.theta}}, 0);
-          w.reloc[m + 1] = 1;
-          ++st.relocalisations;
-          ++st.drive_splits;
-        }
-      }
-      k *= options.k_growth;
-      const auto t3 = std::chrono::steady_clock::now();
-      step2.run(k, goal);
-      st.robust_ms += ms_since(t3);
-      st.certificate = certify(world, w, options, &first);
-    }
-    if (!st.certificate.certified && !stop.reached()) {
-      // Last resort: drives split into pieces of at most max_piece, a relocalisation at every pose.
-      for (std::size_t i = 0; i + 1 < w.poses.size(); ++i) {
-        const Pose a = w.poses[i], b = w.poses[i + 1];
-        const double d = std::hypot(b.x - a.x, b.y - a.y);
-        if (is_rotation(a, b) || d <= options.max_piece) continue;
-        const int n = static_cast<int>(std::ceil(d / options.max_piece - 1e-9));
-        std::vector<Pose> splits;
-        for (int j = 1; j < n; ++j) {
-          const double t = d * j / n;
-          splits.push_back({a.x + t * std::cos(a.theta), a.y + t * std::sin(a.theta), a.theta});
-        }
-        w.insert(i + 1, splits, 0);
-        st.drive_splits += static_cast<int>(splits.size());
-        i += splits.size();
-      }
-      for (std::size_t i = 1; i + 1 < w.poses.size(); ++i) {
-        if (!w.reloc[i]) w.reloc[i] = 1, ++st.relocalisations;
-      }
-      ++st.rounds;
-      st.certificate = certify(world, w, options, &first);
-    }
-    bool selected = st.rounds > 0;
-    if (options.prune_relocalisations && st.certificate.certified && !stop.reached()) {
-      // Drop added relocalisations one by one (the latest first) while the certificate holds.
-      std::size_t arrival = w.poses.size() - 1;
-      while (arrival > 0 && is_rotation(w.poses[arrival - 1], w.poses[arrival])) --arrival;
-      for (std::size_t i = w.poses.size() - 1; i-- > 1;) {
-        if (!w.reloc[i] || i == arrival) continue;
-        w.reloc[i] = 0;
-        const Certificate c = certify(world, w, options, &first);
-        if (c.certified) {
-          st.certificate = c;
-          --st.relocalisations;
-          ++st.pruned_relocalisations;
-          selected = true;
-        } else {
-          w.reloc[i] = 1;
-        }
-      }
-    }
-    if (selected && !stop.reached()) {
-      // The path was chosen among several by their certificates: the claim rests on a fresh
-      // one, with another seed, of the path finally chosen.
-      RobustOptions fresh = options;
-      fresh.seed = options.seed + 1'000'003;
-      st.certificate = certify(world, w, fresh, &first);
-      st.confirmed = true;
-    }
-    st.certificate_ms = ms_since(t2);
-    if (selected && !st.confirmed) st.certificate.certified = false;  // chosen, never confirmed: no claim
-    out.certified = st.certificate.certified;
-    out.claimed_probability =
-        out.certified ? options.probability : std::floor(wilson(st.certificate.successes, st.certificate.runs, kLookZ)[0] * 1000.0) / 1000.0;
+    if (!certified && best) w = *best;  // the best path tried, with the lower bound it reached
+    st.certificate = best_certificate;
+    out.certified = certified;
+    out.claimed_probability = certified ? p : std::floor(best_certificate.lower_bound * 1000.0) / 1000.0;
   } else {
     // Uncertified: no claim is made (claimed_probability stays 0, certified false).
     out.certified = false;
     out.claimed_probability = 0;
   }
+  st.relocalisations = counted_relocalisations(w);
   st.k_used = k;
   // The whole path must still pass the model check (every motion was checked when it was made).
   const auto check = planners::check_path_on_model(cache.model(), cache.frame(), w.poses);
@@ -636,10 +812,15 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     st.time_ms = ms_since(t0);
     return out;
   }
-  if (stop.reached() && !out.certified) {
-    // The time limit ended the repairs: the path so far with the claim its runs support.
-    out.status = planners::PlanStatus::Timeout;
-    out.message = "timeout: the time limit ended the robust planning; the claim is the certificate's lower bound";
+  if (options.certify && !certified) {
+    if (stop.reached()) {
+      out.status = planners::PlanStatus::Timeout;
+      out.message = "timeout: the time limit ended the robust planning; the claim is the best certified lower bound";
+    } else {
+      out.status = planners::PlanStatus::Incomplete;
+      out.message = "incomplete: no placement of relocalisations was certified at p = " + shortest_text(p) + " in " +
+                    std::to_string(st.rounds) + " round(s) (max_rounds); the claim is the best certified lower bound";
+    }
   }
   // Limits that ended or skipped something, named.
   if (st.limits_hit.step2_iterations > 0) {

@@ -97,14 +97,15 @@ class RobustPlanner final : public planners::Planner {
                [this](double v) { options_.certificate_runs = static_cast<uint64_t>(v); });
     ps.add_int("seed", "the certificate's seed", 0, 1e15, [this] { return static_cast<double>(options_.seed); },
                [this](double v) { options_.seed = static_cast<uint64_t>(v); });
-    ps.add_int("max_rounds", "certificate repair rounds", 0, 100, [this] { return static_cast<double>(options_.max_rounds); },
+    ps.add_int("max_rounds", "rounds of the relocalisation step (place, certify); the error is split over 1 + max_rounds tests", 1, 20, [this] { return static_cast<double>(options_.max_rounds); },
                [this](double v) { options_.max_rounds = static_cast<int>(v); });
     ps.add_double("max_piece", "longest drive piece between two ellipses of a track (m)", 0.05, 10,
                   [this] { return options_.max_piece; }, [this](double v) { options_.max_piece = v; });
-    ps.add_bool("prune", "1: drop added relocalisations while the certificate holds",
-                [this] { return options_.prune_relocalisations; }, [this](bool v) { options_.prune_relocalisations = v; });
-    ps.add_double("k_growth", "factor on k per repair round", 1, 3, [this] { return options_.k_growth; },
-                  [this](double v) { options_.k_growth = v; });
+    ps.add_int("profile_runs", "Monte Carlo runs per segment profile of the relocalisation step (first round)", 16, 100000,
+               [this] { return static_cast<double>(options_.profile_runs); },
+               [this](double v) { options_.profile_runs = static_cast<uint64_t>(v); });
+    ps.add_double("split_spacing", "drives longer than twice this (m) offer a relocalisation every split_spacing", 0.2, 1000,
+                  [this] { return options_.split_spacing; }, [this](double v) { options_.split_spacing = v; });
     // Step 1 is turn-points+mvn: every parameter of the window search and the turn-point layer.
     planners::declare_parameters(ps, options_.mvn);
   }
@@ -333,15 +334,24 @@ nlohmann::ordered_json robust_stats_json(const RobustResult& r) {
                       {"successes", s.certificate.successes},
                       {"success_rate", s.certificate.success_rate},
                       {"wilson95", {s.certificate.wilson95[0], s.certificate.wilson95[1]}},
+                      {"lower_bound", s.certificate.lower_bound},
+                      {"error", s.certificate.alpha},
+                      {"looks", s.certificate.looks},
                       {"seed", s.certificate.seed},
                       {"rounds", s.rounds},
-                      {"confirmed_with_fresh_seed", s.confirmed}};
-  j["pruned_relocalisations"] = s.pruned_relocalisations;
+                      {"tests", s.tests}};
+  j["relocalisation"] = {{"rounds", s.rounds},
+                         {"profiles", s.profiles},
+                         {"estimated_success", s.estimated_success},
+                         {"one_per_turn_count", s.relocalisations_one_per_turn},
+                         {"time_ms", s.relocalisation_ms}};
   j["plain"] = {{"time_ms", s.plain_ms}, {"length_m", s.plain_length_m}, {"poses", s.plain_poses}};
   j["robust_length_m"] = s.length_m;
   j["length_overhead"] = s.plain_length_m > 0 ? s.length_m / s.plain_length_m - 1.0 : 0.0;
   j["waypoints_added"] = static_cast<long long>(r.poses.size()) - static_cast<long long>(s.plain_poses);
   j["step2_ms"] = s.robust_ms;
+  j["replan_ms"] = s.replan_ms;
+  j["relocalisation_ms"] = s.relocalisation_ms;
   j["certificate_ms"] = s.certificate_ms;
   return j;
 }

@@ -63,9 +63,61 @@ bool cell_free_for_headings(const cspace::Model& model, const cspace::GridFrame&
   return column(a, n - 1) && column(0, b - n);
 }
 
+SectorLookup::SectorLookup(const cspace::Model& model, const cspace::GridFrame& frame)
+    : model_(model), frame_(frame), words_(static_cast<std::size_t>((frame.sectors + 63) / 64)) {}
+
+const uint64_t* SectorLookup::mask(int i, int j) {
+  const uint64_t key = static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32 | static_cast<uint32_t>(j);
+  const auto [it, added] = offset_.try_emplace(key, bits_.size());
+  if (added) {
+    bits_.resize(bits_.size() + words_, 0);
+    uint64_t* m = bits_.data() + it->second;
+    const auto ui = static_cast<uint32_t>(i), uj = static_cast<uint32_t>(j);
+    const auto top = static_cast<uint32_t>(frame_.sectors - 1);
+    const mvn::Box column{{ui, uj, 0}, {ui, uj, top}};
+    for (const mvn::Code& q : mvn::create_codes(model_.space, column)) {
+      model_.tree.for_each_intersecting(q, [&](const mvn::Code& c, mvn::MvnTree::Value) {
+        const auto both = mvn::intersection(c, q);
+        if (!both) return;
+        for (uint32_t s = 0; s <= top; ++s) {
+          if (both->contains({ui, uj, s})) m[s / 64] |= uint64_t{1} << (s % 64);
+        }
+      });
+    }
+  }
+  return bits_.data() + it->second;
+}
+
+bool SectorLookup::free_for_headings(int i, int j, double theta_lo, double theta_hi) {
+  if (i < 0 || j < 0 || i >= frame_.side() || j >= frame_.side()) return false;
+  const int n = frame_.sectors;
+  const double w = frame_.sector_width();
+  // Every sector whose closed interval meets [theta_lo, theta_hi], as cell_free_for_headings.
+  const auto s_lo = static_cast<int64_t>(std::floor((theta_lo + w / 2) / w - 1e-9));
+  const auto s_hi = static_cast<int64_t>(std::floor((theta_hi + w / 2) / w + 1e-9));
+  const uint64_t* m = mask(i, j);
+  const auto all_set = [&](int64_t a, int64_t b) {
+    for (int64_t s = a; s <= b; ++s) {
+      if (!(m[s / 64] >> (s % 64) & 1)) return false;
+    }
+    return true;
+  };
+  if (s_hi - s_lo + 1 >= n) return all_set(0, n - 1);
+  const int64_t a = ((s_lo % n) + n) % n, b = a + (s_hi - s_lo);
+  if (b < n) return all_set(a, b);
+  return all_set(a, n - 1) && all_set(0, b - n);
+}
+
 TrackCheck check_track_on_model(const cspace::Model& model, const cspace::GridFrame& frame,
                                 const std::vector<Vec2>& region, const std::array<Vec2, 2>& t1,
                                 const std::array<Vec2, 2>& t2, double theta_lo, double theta_hi) {
+  SectorLookup lookup(model, frame);
+  return check_track_on_model(lookup, region, t1, t2, theta_lo, theta_hi);
+}
+
+TrackCheck check_track_on_model(SectorLookup& lookup, const std::vector<Vec2>& region, const std::array<Vec2, 2>& t1,
+                                const std::array<Vec2, 2>& t2, double theta_lo, double theta_hi) {
+  const cspace::GridFrame& frame = lookup.frame();
   TrackCheck out;
   std::vector<Vec2> cells;
   for (Vec2 p : region) cells.push_back(frame.to_cells(p));
@@ -74,7 +126,7 @@ TrackCheck check_track_on_model(const cspace::Model& model, const cspace::GridFr
   for (int j = static_cast<int>(std::floor(y0)) - 1; j <= static_cast<int>(std::floor(y1)) + 1; ++j) {
     for (int i = static_cast<int>(std::floor(x0)) - 1; i <= static_cast<int>(std::floor(x1)) + 1; ++i) {
       if (!square_meets(cells, i, j)) continue;
-      if (!cell_free_for_headings(model, frame, i, j, theta_lo, theta_hi)) out.blocked_cells.emplace_back(i, j);
+      if (!lookup.free_for_headings(i, j, theta_lo, theta_hi)) out.blocked_cells.emplace_back(i, j);
     }
   }
   out.region_free = out.blocked_cells.empty();
@@ -85,7 +137,7 @@ TrackCheck check_track_on_model(const cspace::Model& model, const cspace::GridFr
     for (int s = 0; s <= steps; ++s) {
       const double u = static_cast<double>(s) / steps;
       const int i = static_cast<int>(std::floor(a.x + u * (b.x - a.x))), j = static_cast<int>(std::floor(a.y + u * (b.y - a.y)));
-      if (!cell_free_for_headings(model, frame, i, j, theta_lo, theta_hi)) {
+      if (!lookup.free_for_headings(i, j, theta_lo, theta_hi)) {
         hit = true;
         first = u;
         point = {frame.x_of(i + 0.5), frame.y_of(j + 0.5)};

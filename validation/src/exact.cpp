@@ -114,6 +114,7 @@ struct ExactWorld::Impl {
   // slabs, one disc of radius disc_radius around each slab's centre.
   std::vector<Vec2> disc_centres;
   double disc_radius = 0;
+  double box_x0 = 0, box_x1 = 0, box_y0 = 0, box_y1 = 0;  // the footprint's box (robot frame)
 
   Impl(const geometry::Map& map, const geometry::Robot& robot, WorldOptions opts) : options(opts) {
     footprint = robot.footprint();
@@ -169,6 +170,7 @@ struct ExactWorld::Impl {
   void build_discs() {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const Vec2& v : footprint) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    box_x0 = x0, box_x1 = x1, box_y0 = y0, box_y1 = y1;
     const double w = x1 - x0, h = y1 - y0;
     const bool along_x = w >= h;
     const double longer = along_x ? w : h, shorter = along_x ? h : w;
@@ -196,6 +198,20 @@ struct ExactWorld::Impl {
       if (distance_at(pose.x + c * d.x - s * d.y, pose.y + s * d.x + c * d.y) <= need) return false;
     }
     return true;
+  }
+
+  // True when the footprint's box (robot frame) at `pose`, grown by `grow` on every side, is
+  // free: then so is every region within `grow` of the footprint there. False: undecided.
+  bool grown_box_free(const Pose& pose, double grow) const {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    const double g = grow + kTolerance * scale;
+    std::vector<Vec2> corners;
+    corners.reserve(4);
+    for (const auto& [u, v] : {std::pair{box_x0 - g, box_y0 - g}, std::pair{box_x1 + g, box_y0 - g},
+                               std::pair{box_x1 + g, box_y1 + g}, std::pair{box_x0 - g, box_y1 + g}}) {
+      corners.push_back({pose.x + c * u - s * v, pose.y + s * u + c * v});
+    }
+    return region_free(corners);
   }
 
   // Felzenszwalb and Huttenlocher's squared distance transform of one row/column (f: 0 at
@@ -256,7 +272,8 @@ struct ExactWorld::Impl {
 
   void build_clearance() {
     const double extent = std::max({bounds.width(), bounds.height(), 1e-9});
-    clear_h = extent / 512;
+    // Fine enough to decide most steps near walls, at most 2048 x 2048 cells (about 40 MB).
+    clear_h = std::max(extent / 2048, 0.01);
     clear_x0 = bounds.xmin - clear_h;
     clear_y0 = bounds.ymin - clear_h;
     clear_nx = static_cast<int>(std::ceil(bounds.width() / clear_h)) + 2;
@@ -412,17 +429,31 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
   const double reach = (1 + 1e-8) / std::cos(0.5 * w.options.max_piece + 1e-6);
   const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
   if (w.options.clearance_fast_path && w.distance_at(x, y) > w.max_radius * reach + push) return true;
-  return w.for_pieces(theta0, dtheta, [&](double a, double b) {
-    // Each point of a piece's enclosure lies within R ((b - a) + reach - 1) + push of the
-    // footprint at heading a (an arc of b - a, the radial excess), so in its discs grown so.
-    if (w.options.clearance_fast_path && w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) {
-      return true;
-    }
-    std::vector<Vec2> pts;
-    impl_->enclose_rotation(a, b, pts);
-    Impl::translate(pts, 0, x, y);
-    return impl_->region_free(pts);
-  });
+  const auto fine = [&](double lo, double span) {
+    return w.for_pieces(lo, span, [&](double a, double b) {
+      // Each point of a piece's enclosure lies within R ((b - a) + reach - 1) + push of the
+      // footprint at heading a (an arc of b - a, the radial excess), so in its discs grown so.
+      if (w.options.clearance_fast_path && w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) {
+        return true;
+      }
+      std::vector<Vec2> pts;
+      w.enclose_rotation(a, b, pts);
+      Impl::translate(pts, 0, x, y);
+      return w.region_free(pts);
+    });
+  };
+  if (!w.options.clearance_fast_path) return fine(theta0, dtheta);
+  // Coarse pieces of at most 0.1 rad first: free when the footprint's box grown by what the
+  // fine pieces' enclosures reach is free; else the fine pieces of that one.
+  const double lo = std::min(theta0, theta0 + dtheta), hi = std::max(theta0, theta0 + dtheta);
+  const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 0.1)));
+  for (int k = 0; k < n; ++k) {
+    const double a = lo + (hi - lo) * k / n, b = lo + (hi - lo) * (k + 1) / n;
+    if (w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) continue;
+    if (w.grown_box_free({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) continue;
+    if (!fine(a, b - a)) return false;
+  }
+  return true;
 }
 
 bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
@@ -456,6 +487,7 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
     // two copies of a convex set is its sweep along the segment), so inside the covering discs
     // grown by that much.
     if (impl_->discs_clear(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) return true;
+    if (impl_->grown_box_free(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) return true;
   }
   return impl_->for_pieces(a.theta, turn, [&](double lo, double hi) {
     std::vector<Vec2> pts;

@@ -51,27 +51,43 @@ std::array<double, 2> wilson_interval(uint64_t successes, uint64_t runs) {
   return {successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == runs ? 1.0 : std::min(1.0, centre + half)};
 }
 
-MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
-                          const NoiseModel& noise, uint64_t runs, uint64_t seed, unsigned threads) {
-  const std::vector<Primitive> prims = primitives(poses);
-  std::vector<uint8_t> reset(poses.size(), 0);
-  for (int i : relocalize) {
-    if (i > 0 && static_cast<size_t>(i) < poses.size()) reset[static_cast<size_t>(i)] = 1;
+namespace {
+
+// One execution under the noise model: from a fresh draw at the first primitive's pose, the
+// primitives first..prims.size() (a relocalisation where `reset` says), until a collision or
+// until a primitive that starts at pose `stop_pose` or later. Returns the primitive index of the
+// first collision, prims.size() on success, SIZE_MAX - 1 when stopped.
+struct Executor {
+  const ExactWorld& world;
+  const std::vector<Pose>& poses;
+  std::vector<Primitive> prims;
+  std::vector<uint8_t> reset;
+  const NoiseModel& noise;
+  double step;
+
+  Executor(const ExactWorld& w, const std::vector<Pose>& p, const std::vector<int>& relocalize, const NoiseModel& n)
+      : world(w), poses(p), prims(primitives(p)), reset(p.size(), 0), noise(n), step(std::clamp(n.step, 1e-4, 0.05)) {
+    for (int i : relocalize) {
+      if (i > 0 && static_cast<size_t>(i) < poses.size()) reset[static_cast<size_t>(i)] = 1;
+    }
   }
-  const double step = std::clamp(noise.step, 1e-4, 0.05);
-  // Returns the primitive index of the first collision, or prims.size() on success.
-  const auto one_run = [&](uint64_t r) -> size_t {
+
+  static constexpr size_t kStopped = SIZE_MAX - 1;
+  static constexpr size_t kStartBlocked = SIZE_MAX - 2;
+
+  size_t run(uint64_t seed, uint64_t r, size_t first, size_t start_pose, size_t stop_pose) const {
     std::mt19937_64 rng(mix(seed ^ mix(r)));
     std::normal_distribution<double> gauss(0.0, 1.0);
     const auto draw_around = [&](const Pose& p) {
       return Pose{p.x + noise.initial_sigma[0] * gauss(rng), p.y + noise.initial_sigma[1] * gauss(rng),
                   p.theta + noise.initial_sigma[2] * gauss(rng)};
     };
-    Pose at = draw_around(poses.front());
-    if (!world.pose_free(at)) return prims.empty() ? SIZE_MAX : 0;
-    for (size_t k = 0; k < prims.size(); ++k) {
+    Pose at = draw_around(poses[start_pose]);
+    if (!world.pose_free(at)) return kStartBlocked;
+    for (size_t k = first; k < prims.size(); ++k) {
       const Primitive& m = prims[k];
-      if (reset[m.pose]) at = draw_around(poses[m.pose]);
+      if (m.pose >= stop_pose) return kStopped;
+      if (reset[m.pose] && m.pose != start_pose) at = draw_around(poses[m.pose]);
       if (m.rotate) {
         // A rotation by dtheta adds N(0, sigma_rot^2 |dtheta|) to the heading.
         const double turn = m.amount + noise.sigma_rot * std::sqrt(std::abs(m.amount)) * gauss(rng);
@@ -93,6 +109,24 @@ MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& pose
       }
     }
     return prims.size();
+  }
+};
+
+unsigned thread_count(unsigned threads, uint64_t runs) {
+  const unsigned n = threads ? threads : std::clamp(std::thread::hardware_concurrency(), 1U, 16U);
+  return static_cast<unsigned>(std::max<uint64_t>(1, std::min<uint64_t>(n, runs)));
+}
+
+}  // namespace
+
+MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
+                          const NoiseModel& noise, uint64_t runs, uint64_t seed, unsigned threads) {
+  const Executor exec(world, poses, relocalize, noise);
+  const std::vector<Primitive>& prims = exec.prims;
+  const auto one_run = [&](uint64_t r) -> size_t {
+    const size_t o = exec.run(seed, r, 0, 0, SIZE_MAX);
+    if (o == Executor::kStartBlocked) return prims.empty() ? SIZE_MAX : 0;
+    return o;
   };
   MonteCarloReport report;
   report.runs = runs;
@@ -102,9 +136,9 @@ MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& pose
   const auto work = [&] {
     for (uint64_t r = next++; r < runs; r = next++) outcome[r] = one_run(r);
   };
-  const unsigned n = threads ? threads : std::clamp(std::thread::hardware_concurrency(), 1U, 16U);
+  const unsigned n = thread_count(threads, runs);
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n && t < runs; ++t) pool.emplace_back(work);
+  for (unsigned t = 1; t < n; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
   for (size_t o : outcome) {
@@ -117,6 +151,61 @@ MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& pose
   report.success_rate = runs ? static_cast<double>(report.successes) / static_cast<double>(runs) : 0.0;
   report.wilson95 = wilson_interval(report.successes, runs);
   return report;
+}
+
+SegmentProfile profile_from(const ExactWorld& world, const std::vector<Pose>& poses, std::size_t from,
+                            const NoiseModel& noise, uint64_t runs, uint64_t seed, uint64_t max_failures,
+                            unsigned threads) {
+  SegmentProfile out;
+  out.from = from;
+  out.runs = runs;
+  out.failed_before.assign(poses.size(), 0);
+  out.valid_until = poses.size() - 1;
+  if (from + 1 >= poses.size() || runs == 0) return out;
+  const Executor exec(world, poses, {}, noise);
+  size_t first = 0;
+  while (first < exec.prims.size() && exec.prims[first].pose < from) ++first;
+  const unsigned n = thread_count(threads, runs);
+  // Each thread keeps its own counts and stops its runs at the first pose before which more than
+  // its share of max_failures runs failed: beyond that pose the segment is of no use.
+  struct Local {
+    std::vector<uint64_t> failed_at;  // by the start pose of the failed motion
+    size_t cutoff = SIZE_MAX;
+    uint64_t failed = 0;
+  };
+  std::vector<Local> local(n);
+  const uint64_t share = max_failures / n + 1;
+  const auto work = [&](unsigned t) {
+    Local& l = local[t];
+    l.failed_at.assign(poses.size(), 0);
+    for (uint64_t r = t; r < runs; r += n) {
+      const size_t o = exec.run(seed, r, first, from, l.cutoff);
+      if (o == Executor::kStopped || o == exec.prims.size()) continue;
+      ++l.failed;
+      ++l.failed_at[o == Executor::kStartBlocked ? from : exec.prims[o].pose];
+      // The cutoff: the first pose j with more than `share` failures in motions before it.
+      uint64_t sum = 0;
+      for (size_t j = from; j + 1 < poses.size() && j + 1 < l.cutoff; ++j) {
+        sum += l.failed_at[j];
+        if (sum > share) {
+          l.cutoff = j + 1;
+          break;
+        }
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < n; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+  std::vector<uint64_t> failed_at(poses.size(), 0);
+  for (const Local& l : local) {
+    out.valid_until = std::min(out.valid_until, l.cutoff);
+    for (size_t j = 0; j < poses.size(); ++j) failed_at[j] += l.failed_at[j];
+  }
+  // failed_before[j]: failures in motions starting in [from, j).
+  for (size_t j = from + 1; j < poses.size(); ++j) out.failed_before[j] = out.failed_before[j - 1] + failed_at[j - 1];
+  return out;
 }
 
 }  // namespace mvnplan::validation

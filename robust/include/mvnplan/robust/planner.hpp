@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,19 +55,21 @@ struct RobustOptions {
   std::size_t max_codes_for_replan = 400'000;
   /// Iterations of one pass of step 2; reaching it ends the pass (counted, named).
   int max_step2_iterations = 4000;
-  /// The certificate: Monte Carlo runs, seed, repair rounds. certify = false skips it: the
-  /// result is then uncertified (certified = false, claimed_probability 0: no claim is made).
-  /// The paper's own variant is plan_robust_paper (paper.hpp).
+  /// The certificate: Monte Carlo runs, seed, rounds. certify = false skips it: the result is
+  /// then uncertified (certified = false, claimed_probability 0: no claim is made). The paper's
+  /// own variant is plan_robust_paper (paper.hpp).
   bool certify = true;
-  /// At most this many runs (raised to 2 z^2 / (1 - p) when p needs more), in 5 sequential looks.
+  /// At most this many runs per certificate (at least the fewest that can certify), in 5
+  /// sequential looks.
   uint64_t certificate_runs = 1000;
   uint64_t seed = 1;
-  int max_rounds = 8;
-  /// Factor on k per repair round.
-  double k_growth = 1.15;
-  /// After certification, drop added relocalisations one by one while the certificate holds
-  /// (fewer sensor uses, one certificate per relocalisation tried).
-  bool prune_relocalisations = false;
+  /// Rounds of the relocalisation step (place, then certify); each round that fails raises the
+  /// target and doubles profile_runs. The error budget is split over 1 + max_rounds tests.
+  int max_rounds = 3;
+  /// Monte Carlo runs per segment profile of the relocalisation step (first round).
+  uint64_t profile_runs = 128;
+  /// Drives longer than twice this (m) offer a relocalisation candidate every split_spacing.
+  double split_spacing = 0.5;
   /// The plain planner of step 1: turn-points+mvn (the turn-point layer, then the window search).
   planners::MvnOptions mvn = planners::MvnOptions::with_turn_points();
 };
@@ -91,6 +94,9 @@ struct Certificate {
   uint64_t runs = 0, successes = 0, seed = 0;
   double success_rate = 0;
   std::array<double, 2> wilson95{0, 0};  ///< 95 % Wilson interval of all runs made
+  double alpha = 0;        ///< the test's error (kCertificateError split over the tests made)
+  int looks = 0;           ///< looks allowed (each at alpha / looks)
+  double lower_bound = 0;  ///< Clopper-Pearson lower bound at alpha / looks of the runs made
 };
 
 /// Limits of step 2 that ended or skipped something (named in RobustResult::message).
@@ -100,15 +106,21 @@ struct RobustLimitsHit {
 };
 
 struct RobustStats {
-  double plain_ms = 0, robust_ms = 0, certificate_ms = 0, time_ms = 0;
+  double plain_ms = 0, robust_ms = 0, relocalisation_ms = 0, certificate_ms = 0, time_ms = 0;
+  double replan_ms = 0;  ///< of robust_ms: the Case 2 re-plans (a model without the risk codes, its cache, A*)
   int cases[4] = {0, 0, 0, 0};  ///< tracks met per TrackCase (Free counts the free ones of the last pass)
   int intermediate_points = 0;
   int replans = 0;
   int relocalisations = 0;  ///< besides start and goal
-  int drive_splits = 0;
-  int rounds = 0;           ///< certificate rounds
-  int pruned_relocalisations = 0;
-  bool confirmed = false;   ///< the claim rests on a fresh certificate (after repairs or pruning)
+  int drive_splits = 0;     ///< poses inserted in drives for a relocalisation there
+  int rounds = 0;           ///< rounds of the relocalisation step
+  int tests = 0;            ///< certificates made (the quick one of the plain path included)
+  double test_error = 0;    ///< the error of each test (kCertificateError / (1 + max_rounds))
+  int profiles = 0;         ///< segment profiles of the relocalisation step
+  /// The relocalisation step's estimate of the chosen placement's success.
+  double estimated_success = 0;
+  /// The count of a simple rule: one relocalisation at every intermediate turn position.
+  int relocalisations_one_per_turn = 0;
   double k_paper = 0, k_used = 0;
   double plain_length_m = 0, length_m = 0;
   std::size_t plain_poses = 0;
@@ -132,16 +144,32 @@ struct RobustResult {
   [[nodiscard]] bool solved() const { return status == planners::PlanStatus::Solved; }
 };
 
-/// The certificate's stated error: the probability that it certifies a path whose success
-/// probability is below the one asked (5 looks, one-sided 0.5 % each).
+/// The certificate's stated error: the probability that plan_robust claims a path whose success
+/// probability is below the one asked (split over its tests), or that certify_path certifies one.
 inline constexpr double kCertificateError = 0.025;
 
-/// The certificate alone, as plan_robust runs it on its path: `simulate` in up to 5 looks
-/// (10, 25, 50, 75, 100 % of max(runs, 2 z^2 / (1 - p)), at most 200000), certified when the
-/// Wilson lower bound at z = 2.576 reaches `probability`.
+/// The certificate alone: `simulate` in up to 5 sequential looks (n0, 2 n0, 4 n0, 8 n0 runs, then
+/// max(runs, n0), at most 200000; n0 the fewest runs that can certify), certified when the
+/// Clopper-Pearson lower bound at kCertificateError / 5 reaches `probability`.
 [[nodiscard]] Certificate certify_path(const validation::ExactWorld& world, const std::vector<planners::Pose>& poses,
                                        const std::vector<int>& relocalize, const Noise& noise, double probability,
                                        uint64_t runs, uint64_t seed, const planners::StopCondition& stop = {});
+
+/// The optimisation of plan_robust's relocalisation step. Nodes 0..n-1 along a path: 0 the start
+/// and n-1 the goal's arrival, both relocalised and not counted; weight(a, b) (a < b) is -log of
+/// the estimated success of the segment a -> b (the pose error drawn afresh at a and at b),
+/// infinite when unusable, and once infinite for some b infinite for every later one. Chooses
+/// the fewest intermediate nodes whose segments' weights sum to at most `budget`, and among those
+/// the least sum; when no choice reaches the budget, the least sum over all counts tried.
+struct RelocalisationChoice {
+  bool feasible = false;
+  int count = -1;                  ///< intermediate relocalisations (-1: the goal is unreachable)
+  double total = 0;                ///< the segments' summed weight
+  std::vector<std::size_t> nodes;  ///< the chosen intermediate nodes, ascending
+};
+[[nodiscard]] RelocalisationChoice fewest_relocalisations(std::size_t n,
+                                                          const std::function<double(std::size_t, std::size_t)>& weight,
+                                                          double budget);
 
 /// k for the rule (n_tracks: the tracks of the path, for the union bound).
 [[nodiscard]] double k_for(KRule rule, double probability, std::size_t n_tracks);

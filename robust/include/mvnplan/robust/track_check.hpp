@@ -8,6 +8,8 @@
 // Case 2, both; Case 3, neither while the region is not free (an obstacle inside the track).
 #pragma once
 
+#include <cstdint>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -28,6 +30,33 @@ struct TrackCheck {
   geometry::Vec2 t1_point{}, t2_point{};  ///< the centres of those cells (world)
   std::vector<std::pair<int, int>> blocked_cells;  ///< cells of the region not free for the headings
 };
+
+/// The free sectors of the model's cells, each cell looked up in the tree once (when first
+/// asked) and kept as a bit mask: the answers of cell_free_for_headings, faster when the same
+/// cells are asked again (the tracks of one path overlap). Holds references to model and frame.
+class SectorLookup {
+ public:
+  SectorLookup(const cspace::Model& model, const cspace::GridFrame& frame);
+  /// Is cell (i, j) free for every sector touching [theta_lo, theta_hi]?
+  [[nodiscard]] bool free_for_headings(int i, int j, double theta_lo, double theta_hi);
+  [[nodiscard]] const cspace::Model& model() const { return model_; }
+  [[nodiscard]] const cspace::GridFrame& frame() const { return frame_; }
+  [[nodiscard]] std::size_t cells_looked_up() const { return offset_.size(); }
+
+ private:
+  const uint64_t* mask(int i, int j);
+  const cspace::Model& model_;
+  const cspace::GridFrame& frame_;
+  std::size_t words_;
+  std::unordered_map<uint64_t, std::size_t> offset_;  // cell -> first word in bits_
+  std::vector<uint64_t> bits_;
+};
+
+/// As below, with the cells looked up through `lookup` (its model and frame).
+[[nodiscard]] TrackCheck check_track_on_model(SectorLookup& lookup, const std::vector<geometry::Vec2>& region,
+                                              const std::array<geometry::Vec2, 2>& t1,
+                                              const std::array<geometry::Vec2, 2>& t2, double theta_lo,
+                                              double theta_hi);
 
 /// Is the configuration set {P in `region` (convex, counter-clockwise), theta in [theta_lo,
 /// theta_hi]} inside CONFIG? `t1`, `t2` are traced for the case analysis.

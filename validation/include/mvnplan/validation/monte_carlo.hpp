@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,23 @@ struct MonteCarloReport {
 [[nodiscard]] MonteCarloReport simulate(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
                                         const std::vector<int>& relocalize, const NoiseModel& noise, uint64_t runs,
                                         uint64_t seed, unsigned threads = 0);
+
+/// Executions from a fresh start at poses[from] (the pose error drawn from initial_sigma around
+/// it), with no relocalisation on the way: the failure counts of the segments from -> j that a
+/// relocalisation at pose j would end. Run r draws from the generator seeded by (seed, r), as in
+/// simulate. Runs stop at their first collision, and at pose valid_until once more than about
+/// max_failures runs failed before it (beyond it the counts are incomplete: the segment is of no use).
+struct SegmentProfile {
+  std::size_t from = 0;
+  uint64_t runs = 0;
+  /// failed_before[j] (j > from): runs that collided in a motion starting in [from, j) (or at
+  /// the start draw); failed_before[poses.size() - 1] counts every motion.
+  std::vector<uint64_t> failed_before;
+  std::size_t valid_until = 0;  ///< counts are complete for j <= valid_until
+};
+[[nodiscard]] SegmentProfile profile_from(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
+                                          std::size_t from, const NoiseModel& noise, uint64_t runs, uint64_t seed,
+                                          uint64_t max_failures, unsigned threads = 0);
 
 /// The 95 % Wilson score interval for k successes in n runs.
 [[nodiscard]] std::array<double, 2> wilson_interval(uint64_t successes, uint64_t runs);
