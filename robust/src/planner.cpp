@@ -168,11 +168,14 @@ class Step2 {
       : model_(cache.model()), frame_(cache.frame()), lookup_(model_, frame_), o_(o), w_(work), stats_(stats), risk_(risk) {}
 
   // Section 8.3 step 2 over the whole path with radius k.
-  void run(double k, const Pose& goal) {
+  // replans: whether Case 2 may run A* again from the prefix (else the risk is recorded only).
+  void run(double k, const Pose& goal, bool replans) {
     k_ = k;
+    replans_ = replans;
     mark_goal_relocalisation(w_);
     const Covariance initial = initial_covariance(o_.noise);
     Covariance c = initial;
+    double travelled = 0;  // since the last relocalisation or horizon
     std::size_t m = 0;
     int tries = 0;
     bool risk_done = false;
@@ -183,12 +186,13 @@ class Step2 {
         break;
       }
       if ((guard & 15) == 0 && o_.mvn.limits.stop.reached()) break;  // plan_robust reports the timeout
-      if (m > 0 && w_.reloc[m]) c = initial;
+      if (m > 0 && (w_.reloc[m] || travelled >= o_.step2_horizon)) c = initial, travelled = 0;
       Covariance c_end;
       const auto pieces = pieces_of(m, c, &c_end);
       const auto first = std::find_if(pieces.begin(), pieces.end(), [](const Piece& p) { return p.blocked(); });
       if (first == pieces.end()) {
         ++stats_.cases[static_cast<int>(TrackCase::Free)];
+        travelled += drive_length(m);
         c = c_end, ++m, tries = 0, risk_done = false;
         continue;
       }
@@ -209,7 +213,7 @@ class Step2 {
         if (const auto from = risk_and_replan(m, *first, goal)) {
           m = *from;  // the replaced part is checked from its start
           mark_goal_relocalisation(w_);
-          c = covariance_at(m);
+          std::tie(c, travelled) = state_at(m);
           tries = 0;
           risk_done = false;
           continue;
@@ -217,6 +221,7 @@ class Step2 {
       }
       // What the cases cannot free is left to the relocalisation step (plan_robust).
       ++stats_.unresolved_tracks;
+      travelled += drive_length(m);
       c = c_end, ++m, tries = 0, risk_done = false;
     }
   }
@@ -312,7 +317,7 @@ class Step2 {
     } else {
       known->risk = weight = std::min(known->risk, risk);
     }
-    if (stats_.replans >= o_.max_replans) return std::nullopt;
+    if (!replans_ || stats_.replans >= o_.max_replans) return std::nullopt;
     if (model_.codes.size() > o_.max_codes_for_replan) {
       ++stats_.limits_hit.replans_skipped_by_size;  // named in the message
       return std::nullopt;
@@ -367,14 +372,20 @@ class Step2 {
   }
 
   // The covariance at poses[m] under the current relocalisations.
-  Covariance covariance_at(std::size_t m) const {
+  // The covariance at poses[m] and the distance since its last reset, as run() carries them.
+  std::pair<Covariance, double> state_at(std::size_t m) const {
     const Covariance initial = initial_covariance(o_.noise);
     Covariance c = initial;
+    double travelled = 0;
     for (std::size_t i = 0; i < m; ++i) {
-      if (i > 0 && w_.reloc[i]) c = initial;
+      if (i > 0 && (w_.reloc[i] || travelled >= o_.step2_horizon)) c = initial, travelled = 0;
       c = propagate(w_.poses[i], w_.poses[i + 1], c, o_.noise, o_.max_piece);
+      travelled += drive_length(i);
     }
-    return c;
+    return {c, travelled};
+  }
+  double drive_length(std::size_t m) const {
+    return std::hypot(w_.poses[m + 1].x - w_.poses[m].x, w_.poses[m + 1].y - w_.poses[m].y);
   }
 
   std::optional<std::size_t> code_holding(const Pose& p) const {
@@ -395,6 +406,7 @@ class Step2 {
   RobustStats& stats_;
   std::vector<RiskNode>& risk_;
   double k_ = 1;
+  bool replans_ = true;
 };
 
 std::vector<int> reloc_indices(const Work& w) {
@@ -417,6 +429,7 @@ int counted_relocalisations(const Work& w) {
 }
 
 constexpr int kLooks = 5;
+constexpr uint64_t kMaxProfileRuns = 4096;
 
 // Clopper-Pearson (exact) one-sided bounds of a success probability at error alpha.
 double lower_bound_on_p(uint64_t successes, uint64_t runs, double alpha) {
@@ -488,6 +501,7 @@ class Relocaliser {
     double estimated = 0;       ///< estimated success of the chosen placement
     int relocalisations = 0;    ///< besides start and goal
     int one_per_turn = 0;       ///< a simple rule: one at every intermediate turn position
+    uint64_t runs_needed = 0;   ///< profile runs a placement of this many segments needs
   };
 
   // Places the relocalisations of `w` (split poses inserted in long drives where chosen) for
@@ -535,20 +549,24 @@ class Relocaliser {
     const auto profiled = [&](std::size_t a) -> const validation::SegmentProfile& {
       if (!profile[a]) {
         profile[a] = validation::profile_from(world_, cand.poses, nodes[a], o_.noise, runs, seed + 104'729ULL * nodes[a],
-                                              max_failures);
+                                              max_failures, 0, [this] { return o_.mvn.limits.stop.reached(); });
+        if (profile[a]->stopped) stopped_ = true;
         ++stats_.profiles;
       }
       return *profile[a];
     };
-    // The weight of a segment: -log of its estimated success (the share of runs that passed; the
-    // target's margin and the certificate answer for the estimate's error).
+    // The weight of a segment: -log of its estimated success, the posterior mean under Jeffreys'
+    // prior ((failures + 1/2) / (runs + 1)). A segment the passes choose ends where its runs begin
+    // to fail, so its true failure is of the order of 1/(2 runs) even with no failure seen: the
+    // estimate counts that, and a path of many segments needs more runs.
+    const double floor_weight = -std::log1p(-0.5 / (static_cast<double>(runs) + 1.0));
     const auto weight_to_pose = [&](std::size_t a, std::size_t end_pose) {
       if (end_pose == nodes[a]) return 0.0;
       const auto& pr = profiled(a);
+      if (pr.stopped) return std::numeric_limits<double>::infinity();
       if (end_pose > pr.valid_until) return std::numeric_limits<double>::infinity();
       const auto fails = static_cast<double>(pr.failed_before[end_pose]);
-      if (fails >= static_cast<double>(runs)) return std::numeric_limits<double>::infinity();
-      return -std::log(1.0 - fails / static_cast<double>(runs));
+      return -std::log1p(-(fails + 0.5) / (static_cast<double>(runs) + 1.0));
     };
     const double budget = -std::log(target);
     const double last = weight_to_pose(k - 1, n - 1);  // the arrival -> the goal heading
@@ -556,8 +574,9 @@ class Relocaliser {
     // each relocalisation the farthest node whose segment weighs at most `allowance`; the
     // allowance shrinks until the segments' sum fits the budget.
     RelocalisationChoice best;
+    bool hopeless = false;
     double allowance = budget - last;
-    for (int pass = 0; pass < 12 && allowance > 0 && !o_.mvn.limits.stop.reached(); ++pass) {
+    for (int pass = 0; pass < 12 && allowance > 1.5 * floor_weight && !o_.mvn.limits.stop.reached(); ++pass) {
       RelocalisationChoice g;
       g.count = 0;
       g.total = 0;
@@ -569,7 +588,15 @@ class Relocaliser {
           if (wc == std::numeric_limits<double>::infinity()) break;
           if (wc <= allowance) b = c;
         }
-        g.total += weight_to_pose(a, nodes[b]);
+        const double wab = weight_to_pose(a, nodes[b]);
+        // A segment between neighbouring candidates that fails more often than the whole budget
+        // allows, on more than a few runs: no placement and no number of runs mends that.
+        const auto& pr = *profile[a];
+        if (b == a + 1 && nodes[b] <= pr.valid_until && pr.failed_before[nodes[b]] >= 3 &&
+            wab > budget - last) {
+          hopeless = true;
+        }
+        g.total += wab;
         if (b + 1 < k) g.nodes.push_back(b), ++g.count;
         a = b;
         if (o_.mvn.limits.stop.reached()) break;
@@ -596,20 +623,37 @@ class Relocaliser {
                           (!dp.feasible && !best.feasible && dp.total < best.total))) {
       best = dp;
     }
+    if (stopped_) return choice;  // the time limit: no placement (plan_robust reports the timeout)
     choice.feasible = best.feasible;
+    // The runs with which the estimates' floor would take at most half the budget over the
+    // segments of this placement.
+    choice.runs_needed =
+        hopeless ? 0 : static_cast<uint64_t>(std::ceil(static_cast<double>(std::max(best.count, 0) + 2) / (budget - last)));
     choice.estimated = best.count >= 0 && std::isfinite(best.total + last) ? std::exp(-(best.total + last)) : 0.0;
     if (best.count < 0) return choice;  // no placement reaches the goal at all
     for (std::size_t b : best.nodes) cand.reloc[nodes[b]] = 1;
     if (goal > 0) cand.reloc[goal] = 1;
     // Back to the path: the chosen splits kept, the others dropped.
     Work out;
+    std::vector<std::size_t> index_in_out(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
+      index_in_out[i] = out.poses.size();
       if (split[i] && !cand.reloc[i]) continue;
       out.poses.push_back(cand.poses[i]);
       out.reloc.push_back(cand.reloc[i]);
       out.intermediate.push_back(cand.intermediate[i]);
       if (split[i]) ++stats_.drive_splits;
     }
+    // The segments chosen with their estimated successes (in the returned path's indices).
+    stats_.segments.clear();
+    std::size_t a = 0;
+    std::vector<std::size_t> ends(best.nodes.begin(), best.nodes.end());
+    ends.push_back(k - 1);
+    for (std::size_t b : ends) {
+      stats_.segments.push_back({index_in_out[nodes[a]], index_in_out[nodes[b]], std::exp(-weight_to_pose(a, nodes[b]))});
+      a = b;
+    }
+    if (nodes[k - 1] + 1 < n) stats_.segments.push_back({index_in_out[nodes[k - 1]], out.poses.size() - 1, std::exp(-last)});
     w = std::move(out);
     choice.relocalisations = counted_relocalisations(w);
     return choice;
@@ -619,6 +663,7 @@ class Relocaliser {
   const validation::ExactWorld& world_;
   const RobustOptions& o_;
   RobustStats& stats_;
+  bool stopped_ = false;
 };
 
 }  // namespace
@@ -641,15 +686,17 @@ RelocalisationChoice fewest_relocalisations(std::size_t n, const std::function<d
   double fallback_total = kInf;
   for (std::size_t r = 0; r + 1 < n; ++r) {
     row(r + 1);
-    bool any = false;
+    bool advanced = false;  // some node reached with r + 1 intermediate ones (else no row follows)
     for (std::size_t a = 0; a + 1 < n; ++a) {
       if (best[r][a] == kInf) continue;
-      any = true;
       for (std::size_t b = a + 1; b < n; ++b) {
         const double w = weight(a, b);
         if (w == kInf) break;  // a segment from a only fails more often further on
         const std::size_t rb = b + 1 == n ? r : r + 1;
-        if (best[r][a] + w < best[rb][b]) best[rb][b] = best[r][a] + w, from[rb][b] = static_cast<uint32_t>(a);
+        if (best[r][a] + w < best[rb][b]) {
+          best[rb][b] = best[r][a] + w, from[rb][b] = static_cast<uint32_t>(a);
+          advanced = advanced || rb == r + 1;
+        }
       }
     }
     const double total = best[r][n - 1];
@@ -660,7 +707,7 @@ RelocalisationChoice fewest_relocalisations(std::size_t n, const std::function<d
       fallback_total = total;
       break;
     }
-    if (!any) break;
+    if (!advanced) break;
   }
   if (fallback < 0) return out;
   out.count = fallback;
@@ -692,7 +739,7 @@ double k_for(KRule rule, double probability, std::size_t n_tracks) {
 
 std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
                                     const std::vector<Pose>& poses, const std::vector<int>& relocalize,
-                                    const Noise& noise, double k, double max_piece) {
+                                    const Noise& noise, double k, double max_piece, double horizon) {
   std::vector<TrackPiece> out;
   std::vector<uint8_t> reset(poses.size(), 0);
   for (int i : relocalize) {
@@ -700,14 +747,16 @@ std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::Gr
   }
   const Covariance initial = initial_covariance(noise);
   Covariance c = initial;
+  double travelled = 0;
   SectorLookup lookup(model, frame);
   for (std::size_t m = 0; m + 1 < poses.size(); ++m) {
-    if (reset[m]) c = initial;
+    if (reset[m] || (m > 0 && travelled >= horizon)) c = initial, travelled = 0;
     Covariance next;
     for (auto& p : motion_pieces(lookup, poses[m], poses[m + 1], c, noise, k, max_piece, &next)) {
       out.push_back({m, p.e0, p.e1, p.track, p.lo, p.hi, p.check.result});
     }
     c = next;
+    travelled += std::hypot(poses[m + 1].x - poses[m].x, poses[m + 1].y - poses[m].y);
   }
   return out;
 }
@@ -766,27 +815,52 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   if (!certified && !stop.reached()) {
     // Step 2 (section 8.3): the tracks checked, the intermediate points and the risk re-plans
     // move the path away from obstacles before any relocalisation is added.
-    Step2 step2(cache, options, w, st, out.risk_nodes);
-    const auto t1 = std::chrono::steady_clock::now();
-    step2.run(k, goal);
-    st.robust_ms = ms_since(t1);
+    // First without the Case 2 re-plans (they build a model without the risk codes and its
+    // cache); with them only when the first round is not certified.
+    const Work plain_path = w;
+    const auto shift = [&](bool replans) {
+      Work x = plain_path;
+      Step2 step2(cache, options, x, st, out.risk_nodes);
+      const auto t1 = std::chrono::steady_clock::now();
+      step2.run(k, goal, replans);
+      st.robust_ms += ms_since(t1);
+      return x;
+    };
+    // (Uncertified, nothing decides between the two: the re-plans at once.)
+    Work shifted = shift(!options.certify);
+    bool replanned = !options.certify || options.max_replans == 0;
     // The relocalisations, rounds of: place (estimated success at least the target), test.
     Relocaliser relocaliser(world, options, st);
     double target = options.certify ? 1 - (1 - p) / 2 : p;
     uint64_t runs = options.profile_runs;
-    const Work shifted = w;
     for (int round = 0; round < std::max(1, options.max_rounds) && !stop.reached(); ++round) {
       ++st.rounds;
       w = shifted;
       const auto t2 = std::chrono::steady_clock::now();
-      const auto choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+      auto choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+      // Not feasible with this few runs per profile: again with as many as the placement needs
+      // (no test is spent on it), up to kMaxProfileRuns.
+      while (!choice.feasible && choice.runs_needed > runs && runs < kMaxProfileRuns && !stop.reached()) {
+        runs = std::min(kMaxProfileRuns, std::max(2 * runs, choice.runs_needed));
+        w = shifted;
+        choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1) + runs);
+      }
+      st.profile_runs = runs;
       st.relocalisation_ms += ms_since(t2);
       st.estimated_success = choice.estimated;
       st.relocalisations_one_per_turn = choice.one_per_turn;
       if (!options.certify || stop.reached()) break;
       certified = test(w, kLooks);
       if (certified) break;
-      // Not certified: a higher target and more runs per segment.
+      if (!replanned) {  // the next round on the path the re-plans change
+        replanned = true;
+        shifted = shift(true);
+        continue;
+      }
+      // Not certified. When even the estimate stays below p, more runs will not find a placement
+      // on this path: no more rounds.
+      if (!choice.feasible && choice.estimated < p) break;
+      // Else a higher target and more runs per segment.
       target = 1 - (1 - target) / 3;
       runs *= 2;
     }
@@ -842,7 +916,12 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     if (w.intermediate[i]) out.intermediate_points.push_back({w.poses[i].x, w.poses[i].y});
   }
   st.length_m = path_length(w.poses);
-  out.tracks = path_tracks(cache.model(), cache.frame(), w.poses, out.relocalize, options.noise, k, options.max_piece);
+  // The tracks as step 2 sees them (the error of at most step2_horizon of travel), for the picture
+  // and the statistics; none when the time limit ended the query.
+  if (!stop.reached()) {
+    out.tracks = path_tracks(cache.model(), cache.frame(), w.poses, out.relocalize, options.noise, k, options.max_piece,
+                             options.step2_horizon);
+  }
   st.time_ms = ms_since(t0);
   return out;
 }

@@ -104,6 +104,8 @@ class RobustPlanner final : public planners::Planner {
     ps.add_int("profile_runs", "Monte Carlo runs per segment profile of the relocalisation step (first round)", 16, 100000,
                [this] { return static_cast<double>(options_.profile_runs); },
                [this](double v) { options_.profile_runs = static_cast<uint64_t>(v); });
+    ps.add_double("step2_horizon", "step 2 checks tracks with the error of at most this much travel (m)", 0.5, 1e6,
+                  [this] { return options_.step2_horizon; }, [this](double v) { options_.step2_horizon = v; });
     ps.add_double("split_spacing", "drives longer than twice this (m) offer a relocalisation every split_spacing", 0.2, 1000,
                   [this] { return options_.split_spacing; }, [this](double v) { options_.split_spacing = v; });
     // Step 1 is turn-points+mvn: every parameter of the window search and the turn-point layer.
@@ -340,10 +342,14 @@ nlohmann::ordered_json robust_stats_json(const RobustResult& r) {
                       {"seed", s.certificate.seed},
                       {"rounds", s.rounds},
                       {"tests", s.tests}};
+  nlohmann::ordered_json segments = nlohmann::ordered_json::array();
+  for (const auto& e : s.segments) segments.push_back({{"from", e.from}, {"to", e.to}, {"estimated_success", e.success}});
   j["relocalisation"] = {{"rounds", s.rounds},
                          {"profiles", s.profiles},
+                         {"profile_runs", s.profile_runs},
                          {"estimated_success", s.estimated_success},
                          {"one_per_turn_count", s.relocalisations_one_per_turn},
+                         {"segments", segments},
                          {"time_ms", s.relocalisation_ms}};
   j["plain"] = {{"time_ms", s.plain_ms}, {"length_m", s.plain_length_m}, {"poses", s.plain_poses}};
   j["robust_length_m"] = s.length_m;

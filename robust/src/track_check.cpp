@@ -12,24 +12,6 @@ namespace {
 
 using geometry::Vec2;
 
-// The closed unit square of cell (i, j) (in cell coordinates) meets the convex polygon.
-bool square_meets(const std::vector<Vec2>& poly, int i, int j) {
-  const Vec2 box[4] = {{double(i), double(j)}, {i + 1.0, double(j)}, {i + 1.0, j + 1.0}, {double(i), j + 1.0}};
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (Vec2 v : poly) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
-  constexpr double eps = 1e-9;  // conservative: near-touching counts as meeting
-  if (x1 < i - eps || x0 > i + 1 + eps || y1 < j - eps || y0 > j + 1 + eps) return false;
-  for (size_t k = 0; k < poly.size(); ++k) {
-    const Vec2 a = poly[k], b = poly[(k + 1) % poly.size()];
-    const double len = std::hypot(b.x - a.x, b.y - a.y);
-    if (len == 0) continue;
-    bool all_outside = true;
-    for (Vec2 c : box) all_outside = all_outside && geometry::cross(a, b, c) / len < -eps;
-    if (all_outside) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 const char* to_string(TrackCase c) {
@@ -121,11 +103,33 @@ TrackCheck check_track_on_model(SectorLookup& lookup, const std::vector<Vec2>& r
   TrackCheck out;
   std::vector<Vec2> cells;
   for (Vec2 p : region) cells.push_back(frame.to_cells(p));
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (Vec2 v : cells) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
-  for (int j = static_cast<int>(std::floor(y0)) - 1; j <= static_cast<int>(std::floor(y1)) + 1; ++j) {
-    for (int i = static_cast<int>(std::floor(x0)) - 1; i <= static_cast<int>(std::floor(x1)) + 1; ++i) {
-      if (!square_meets(cells, i, j)) continue;
+  double y0 = 1e300, y1 = -1e300;
+  for (Vec2 v : cells) y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  // Row by row: the closed cells of row j that meet the convex region are those whose x-range
+  // meets the x-extent of the region clipped to the row's strip [j, j + 1] (each cell spans the
+  // strip's height). Near-touching counts as meeting (the slack eps), as a superset.
+  constexpr double eps = 1e-9;
+  std::vector<Vec2> clipped, next;
+  for (int j = static_cast<int>(std::floor(y0 - eps)); j <= static_cast<int>(std::floor(y1 + eps)); ++j) {
+    const double lo = j - eps, hi = j + 1 + eps;
+    clipped = cells;
+    for (const auto& [bound, keep_above] : {std::pair{lo, true}, std::pair{hi, false}}) {
+      next.clear();
+      const auto inside = [&](Vec2 v) { return keep_above ? v.y >= bound : v.y <= bound; };
+      for (std::size_t k = 0; k < clipped.size(); ++k) {
+        const Vec2 a = clipped[k], b = clipped[(k + 1) % clipped.size()];
+        if (inside(a)) next.push_back(a);
+        if (inside(a) != inside(b) && a.y != b.y) {
+          const double t = (bound - a.y) / (b.y - a.y);
+          next.push_back({a.x + t * (b.x - a.x), bound});
+        }
+      }
+      clipped.swap(next);
+    }
+    if (clipped.empty()) continue;
+    double x0 = 1e300, x1 = -1e300;
+    for (Vec2 v : clipped) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
+    for (int i = static_cast<int>(std::ceil(x0 - eps - 1)); i <= static_cast<int>(std::floor(x1 + eps)); ++i) {
       if (!lookup.free_for_headings(i, j, theta_lo, theta_hi)) out.blocked_cells.emplace_back(i, j);
     }
   }

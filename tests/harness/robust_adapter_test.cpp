@@ -67,7 +67,7 @@ harness::Query RobustAdapter::query_;
 harness::RunOutcome* RobustAdapter::outcome_ = nullptr;
 
 TEST_F(RobustAdapter, TraitsAndSettings) {
-  const auto planner = make_robust({{"probability", 0.8}, {"timeout_s", 30}, {"params", {{"k_rule", 1}, {"prune", 1}}}});
+  const auto planner = make_robust({{"probability", 0.8}, {"timeout_s", 30}, {"params", {{"k_rule", 1}, {"profile_runs", 64}}}});
   const auto t = planner->traits();
   EXPECT_TRUE(t.isolate);
   EXPECT_TRUE(t.deterministic);
@@ -81,7 +81,7 @@ TEST_F(RobustAdapter, TraitsAndSettings) {
   };
   EXPECT_TRUE(has("probability", "0.8"));
   EXPECT_TRUE(has("k_rule", "1"));
-  EXPECT_TRUE(has("prune", "1"));
+  EXPECT_TRUE(has("profile_runs", "64"));
 }
 
 TEST_F(RobustAdapter, SolvedPathIsExactAndCarriesItsRelocalisations) {

@@ -3,7 +3,8 @@
 // added, length overhead (docs/robust.md, "Benchmark"); the extended planner's table first, then
 // the paper's variant (plan_robust_paper) on the same queries.
 //
-//   build/tests/robust/robust_bench [--maps tb3,depot,8room,arena2] [--queries N] [--seed S]
+//   build/tests/robust/robust_bench [--maps apartment,flat0,flat1,flat2,flat3,tb3,depot,8room,arena2]
+//                                   [--queries N] [--seed S]
 //                                   [--max-distance M] [--runs R]
 //
 // Queries: random start and goal poses inside CONFIG with 0.1 m / 0.1 rad of room around them
@@ -50,7 +51,7 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string maps = "tb3,depot,8room,arena2";
+  std::string maps = "apartment,flat0,flat1,flat2,flat3,tb3,depot,8room,arena2";
   int queries = 5;
   unsigned seed = 1;
   double max_distance = 12.0;
@@ -74,16 +75,22 @@ int main(int argc, char** argv) {
     }
   }
   const std::string dir = MVNPLAN_MAPS_DIR "/";
+  const std::string data = MVNPLAN_SOURCE_DIR "/data/";
   const std::vector<MapSpec> specs{
+      {"apartment", data + "apartment.json", "wheelchair", 1.0, std::nullopt, false},
+      {"flat0", data + "generated/apartment_00.json", "wheelchair", 1.0, std::nullopt, false},
+      {"flat1", data + "generated/apartment_01.json", "wheelchair", 1.0, std::nullopt, false},
+      {"flat2", data + "generated/apartment_02.json", "wheelchair", 1.0, std::nullopt, false},
+      {"flat3", data + "generated/apartment_03.json", "wheelchair", 1.0, std::nullopt, false},
       {"tb3", dir + "nav2/tb3_sandbox.yaml", "0.3 x 0.3 m robot (P at its centre)", 1.0, std::nullopt, true},
       {"depot", dir + "nav2/depot.yaml", "wheelchair", 1.0, std::nullopt, false},
       {"8room", dir + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
       {"arena2", dir + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
   std::vector<std::string> paper_rows;
-  std::printf("| map | robot | queries | robust solved | certified | plain ms (median) | robust ms (median) | "
-              "ratio (median) | step 2 ms | certificate ms | plain MC | robust MC | claim holds | waypoints added | "
-              "relocalisations | intermediate | risk | length overhead |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::printf("| map | robot | queries | solved (certified) | not certified: incomplete / timeout | plain ms (median) | "
+              "robust ms (median) | ratio (median) | step 2 ms | relocalisation ms | certificate ms | plain MC | robust MC | "
+              "claim confirmed | relocalisations | one-per-turn rule | waypoints added | intermediate | length overhead |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& spec : specs) {
     if (("," + maps + ",").find("," + spec.name + ",") == std::string::npos) continue;
     const auto map = geometry::Map::load(spec.file, {.cell_size = spec.cell_size});
@@ -113,18 +120,16 @@ int main(int argc, char** argv) {
     const auto& odo = robot.odometry();
     options.noise = odo;
     const validation::NoiseModel& noise = odo;
-    std::vector<double> plain_ms, robust_ms, ratio, step2_ms, cert_ms, plain_mc, robust_mc, added, relocs, inter, risk,
-        overhead;
-    int solved = 0, certified = 0, holds = 0, confirmed = 0, made = 0;
+    std::vector<double> plain_ms, robust_ms, ratio, step2_ms, reloc_ms, cert_ms, plain_mc, robust_mc, added, relocs, rule,
+        inter, overhead;
+    int solved = 0, certified = 0, confirmed = 0, made = 0, incomplete = 0, timeouts = 0;
     int paper_status[7] = {0, 0, 0, 0, 0, 0, 0};
     std::vector<double> paper_ms, paper_mc, paper_blocked, paper_inter, paper_replans, paper_overhead, paper_plain_mc;
     for (int trial = 0; trial < 200000 && made < queries; ++trial) {
       const planners::Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
       const double d = std::hypot(g.x - s.x, g.y - s.y);
       if (d < 2 || d > max_distance || !roomy(s) || !roomy(g)) continue;
-      const auto t0 = std::chrono::steady_clock::now();
       const auto plain = planners::plan_mvn(cache, s, g);
-      const double p_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (!plain.solved()) continue;
       ++made;
       {
@@ -148,37 +153,45 @@ int main(int argc, char** argv) {
                      pr.tracks.size());
       }
       const auto r = robust::plan_robust(cache, world, s, g, options);
-      if (!r.solved()) continue;
+      incomplete += r.status == planners::PlanStatus::Incomplete;
+      timeouts += r.status == planners::PlanStatus::Timeout;
+      if (!r.solved()) {
+        std::fprintf(stderr, "%s query %d: %s (%s)\n", spec.name.c_str(), made, planners::to_string(r.status), r.message.c_str());
+        continue;
+      }
       ++solved;
       certified += r.certified;
-      plain_ms.push_back(p_ms);
+      // Both times inside the same call: step 1 (the plain plan) and the whole robust planning.
+      plain_ms.push_back(r.stats.plain_ms);
       robust_ms.push_back(r.stats.time_ms);
-      ratio.push_back(r.stats.time_ms / std::max(p_ms, 1e-3));
+      ratio.push_back(r.stats.time_ms / std::max(r.stats.plain_ms, 1e-3));
       step2_ms.push_back(r.stats.robust_ms);
+      reloc_ms.push_back(r.stats.relocalisation_ms);
       cert_ms.push_back(r.stats.certificate_ms);
       const auto mc_plain = validation::simulate(world, r.plain.poses, {}, noise, runs, seed + 1000);
       const auto mc_robust = validation::simulate(world, r.poses, r.relocalize, noise, runs, seed + 1000);
       plain_mc.push_back(mc_plain.success_rate);
       robust_mc.push_back(mc_robust.success_rate);
-      holds += mc_robust.wilson95[1] >= r.claimed_probability;  // one-sided: a path below the claim can pass
       confirmed += mc_robust.wilson95[0] >= r.claimed_probability - 0.01;  // the claim confirmed (lower bound)
       added.push_back(static_cast<double>(r.poses.size()) - static_cast<double>(r.stats.plain_poses));
-      relocs.push_back(static_cast<double>(r.relocalize.size()) - 2);
+      relocs.push_back(r.stats.relocalisations);
+      rule.push_back(r.stats.relocalisations_one_per_turn);
       inter.push_back(r.stats.intermediate_points);
-      risk.push_back(static_cast<double>(r.risk_nodes.size()));
       overhead.push_back(r.stats.plain_length_m > 0 ? r.stats.length_m / r.stats.plain_length_m - 1 : 0);
-      std::fprintf(stderr, "%s query %d: %.1f m, plain %.1f ms MC %.3f; robust %.0f ms (step 2 %.0f, certificate %.0f) "
-                   "MC %.3f claim %.3f, +%zu poses, %zu relocalisations\n",
-                   spec.name.c_str(), made, d, p_ms, mc_plain.success_rate, r.stats.time_ms, r.stats.robust_ms,
-                   r.stats.certificate_ms, mc_robust.success_rate, r.claimed_probability,
-                   r.poses.size() - r.stats.plain_poses, r.relocalize.size());
+      std::fprintf(stderr, "%s query %d: %.1f m, plain %.1f ms MC %.3f; robust %.0f ms (step 2 %.0f, relocalisation %.0f, "
+                   "certificate %.0f) MC %.3f claim %.3f, +%zu poses, %d relocalisations (rule %d)\n",
+                   spec.name.c_str(), made, r.stats.plain_length_m, r.stats.plain_ms, mc_plain.success_rate, r.stats.time_ms,
+                   r.stats.robust_ms, r.stats.relocalisation_ms, r.stats.certificate_ms, mc_robust.success_rate,
+                   r.claimed_probability, r.poses.size() - r.stats.plain_poses, r.stats.relocalisations,
+                   r.stats.relocalisations_one_per_turn);
     }
     std::fprintf(stderr, "%s: claim confirmed (Monte Carlo lower 95 %% bound >= claim - 0.01) on %d of %d\n",
                  spec.name.c_str(), confirmed, solved);
-    std::printf("| %s | %s | %d | %d | %d | %.1f | %.0f | %.0fx | %.0f | %.0f | %.3f | %.3f | %d/%d | %.1f | %.1f | %.1f | %.1f | %.1f %% |\n",
-                spec.name.c_str(), spec.robot_note.c_str(), made, solved, certified, median(plain_ms), median(robust_ms),
-                median(ratio), mean(step2_ms), mean(cert_ms), mean(plain_mc), mean(robust_mc), holds, solved, mean(added),
-                mean(relocs), mean(inter), mean(risk), 100 * mean(overhead));
+    std::printf("| %s | %s | %d | %d (%d) | %d / %d | %.1f | %.1f | %.1fx | %.1f | %.1f | %.1f | %.3f | %.3f | %d/%d | %.1f | %.1f | "
+                "%.1f | %.1f | %.1f %% |\n",
+                spec.name.c_str(), spec.robot_note.c_str(), made, solved, certified, incomplete, timeouts, median(plain_ms),
+                median(robust_ms), median(ratio), mean(step2_ms), mean(reloc_ms), mean(cert_ms), mean(plain_mc),
+                mean(robust_mc), confirmed, solved, mean(relocs), mean(rule), mean(added), mean(inter), 100 * mean(overhead));
     std::fflush(stdout);
     char row[512];
     std::snprintf(row, sizeof row, "| %s | %d | %d | %d | %d | %d | %.0f | %.3f | %.3f | %.1f %% | %.1f | %.1f | %.1f %% |",

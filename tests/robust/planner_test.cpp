@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <bit>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -101,22 +103,122 @@ TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
   std::printf("%d of %zu plain paths below 0.9\n", plain_below, qs.size());
 }
 
-// Pruning drops relocalisations the certificate does not need; the claim still holds.
-TEST(RobustPlanner, PruningKeepsTheClaim) {
+// The relocalisation step's optimisation against brute force: on random segment weights
+// (growing along the path from each node, infinite beyond a reach), every subset of the
+// intermediate nodes is tried; the optimisation finds the fewest nodes that fit the budget, and
+// among those the least sum.
+TEST(RobustPlanner, FewestRelocalisationsAgainstBruteForce) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int feasible = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const std::size_t n = 2 + trial % 10;
+    std::vector<std::vector<double>> w(n, std::vector<double>(n, std::numeric_limits<double>::infinity()));
+    for (std::size_t a = 0; a < n; ++a) {
+      double sum = 0;
+      const std::size_t reach = a + 1 + static_cast<std::size_t>(u(rng) * 4);
+      for (std::size_t b = a + 1; b < n && b <= reach; ++b) w[a][b] = sum += 0.05 * u(rng) * u(rng);
+    }
+    const double budget = 0.02 + 0.2 * u(rng);
+    const auto got = fewest_relocalisations(n, [&](std::size_t a, std::size_t b) { return w[a][b]; }, budget);
+    // Brute force over the subsets of 1..n-2.
+    int best_count = -1;
+    double best_sum = std::numeric_limits<double>::infinity();
+    for (uint32_t mask = 0; mask < (1U << (n - 2)); ++mask) {
+      std::size_t a = 0;
+      double sum = 0;
+      for (std::size_t b = 1; b < n; ++b) {
+        if (b + 1 < n && !(mask >> (b - 1) & 1)) continue;
+        sum += w[a][b];
+        a = b;
+      }
+      const int count = std::popcount(mask);
+      if (sum > budget) continue;
+      if (best_count < 0 || count < best_count || (count == best_count && sum < best_sum)) best_count = count, best_sum = sum;
+    }
+    ASSERT_EQ(got.feasible, best_count >= 0) << "trial " << trial;
+    if (best_count < 0) continue;
+    ++feasible;
+    EXPECT_EQ(got.count, best_count) << "trial " << trial;
+    EXPECT_NEAR(got.total, best_sum, 1e-12) << "trial " << trial;
+    ASSERT_EQ(got.nodes.size(), static_cast<std::size_t>(got.count));
+    // The nodes returned make that sum.
+    double sum = 0;
+    std::size_t a = 0;
+    for (std::size_t b : got.nodes) sum += w[a][b], a = b;
+    sum += w[a][n - 1];
+    EXPECT_NEAR(sum, got.total, 1e-12) << "trial " << trial;
+  }
+  EXPECT_GT(feasible, 100);
+}
+
+// The segment profile from a pose is the Monte Carlo of the path from there (same seeds): its
+// failures at the end equal those of simulate on the sub-path, and its counts grow along it.
+TEST(RobustPlanner, SegmentProfileMatchesTheSubPathMonteCarlo) {
+  const Apartment a;
+  const RobustOptions options;
+  const auto plain = planners::plan_mvn(a.cache, {1.5, 3.5, 0.0}, {10.5, 4.5, std::numbers::pi / 2});
+  ASSERT_TRUE(plain.solved());
+  const auto poses = planners::without_repeats(plain.poses);
+  for (std::size_t from : {std::size_t{0}, poses.size() / 2}) {
+    const auto profile = validation::profile_from(a.world, poses, from, options.noise, 300, 77, 300);
+    ASSERT_EQ(profile.valid_until, poses.size() - 1);
+    const std::vector<planners::Pose> sub(poses.begin() + static_cast<std::ptrdiff_t>(from), poses.end());
+    const auto mc = validation::simulate(a.world, sub, {}, options.noise, 300, 77);
+    EXPECT_EQ(profile.failed_before.back(), mc.runs - mc.successes) << "from " << from;
+    for (std::size_t j = from + 1; j + 1 < poses.size(); ++j) EXPECT_LE(profile.failed_before[j], profile.failed_before[j + 1]);
+    // With a cutoff the counts before it are the same.
+    const auto cut = validation::profile_from(a.world, poses, from, options.noise, 300, 77, 3);
+    for (std::size_t j = from + 1; j <= cut.valid_until; ++j) EXPECT_EQ(cut.failed_before[j], profile.failed_before[j]);
+  }
+}
+
+// The README query: the certified path needs fewer relocalisations than the simple rule (one at
+// every turn position), its claim holds in an independent Monte Carlo, and its paths pass the
+// exact check.
+TEST(RobustPlanner, RelocalisationsChosenForTheClaim) {
   const Apartment a;
   RobustOptions options;
-  const planners::Pose s{1.5, 3.5, 0.0}, g{10.5, 4.5, std::numbers::pi / 2};
-  const auto plain = plan_robust(a.cache, a.world, s, g, options);
-  options.prune_relocalisations = true;
-  const auto pruned = plan_robust(a.cache, a.world, s, g, options);
-  ASSERT_TRUE(plain.solved() && pruned.solved());
-  EXPECT_LE(pruned.relocalize.size(), plain.relocalize.size());
-  EXPECT_EQ(pruned.stats.confirmed, pruned.stats.pruned_relocalisations > 0 || pruned.stats.rounds > 0);
-  EXPECT_TRUE(validation::check_path(a.world, pruned.poses).valid);
-  const auto mc = validation::simulate(a.world, pruned.poses, pruned.relocalize, options.noise, 2000, 4242);
-  EXPECT_GE(mc.wilson95[0], pruned.claimed_probability - kClaimTolerance) << mc.successes << "/2000";
-  std::printf("relocalisations %zu -> %zu (pruned %d), MC %.3f, claim %.3f\n", plain.relocalize.size(),
-              pruned.relocalize.size(), pruned.stats.pruned_relocalisations, mc.success_rate, pruned.claimed_probability);
+  const auto r = plan_robust(a.cache, a.world, {1.5, 3.5, 0.0}, {10.5, 4.5, std::numbers::pi / 2}, options);
+  ASSERT_TRUE(r.solved()) << r.message;
+  ASSERT_TRUE(r.certified);
+  EXPECT_LT(r.stats.relocalisations, r.stats.relocalisations_one_per_turn);
+  EXPECT_GE(r.stats.estimated_success, 0.9);
+  EXPECT_GE(r.stats.tests, 1);
+  EXPECT_LE(r.stats.tests, 1 + options.max_rounds);
+  EXPECT_DOUBLE_EQ(r.stats.certificate.alpha, kCertificateError / (1 + options.max_rounds));
+  EXPECT_TRUE(validation::check_path(a.world, r.poses).valid);
+  const auto mc = validation::simulate(a.world, r.poses, r.relocalize, options.noise, 2000, 4242);
+  EXPECT_GE(mc.wilson95[0], r.claimed_probability - kClaimTolerance) << mc.successes << "/2000";
+  std::printf("relocalisations %d (one per turn: %d), estimated %.3f, MC %.3f, claim %.3f\n", r.stats.relocalisations,
+              r.stats.relocalisations_one_per_turn, r.stats.estimated_success, mc.success_rate, r.claimed_probability);
+}
+
+// When no placement can reach the claim (the start error alone fails more often than allowed
+// along a tight corridor), the result is `incomplete` with the best certified lower bound, not a
+// path relocalised everywhere.
+TEST(RobustPlanner, UnreachableClaimIsIncomplete) {
+  const auto box = [](double x0, double y0, double x1, double y1) {
+    return geometry::Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  };
+  const auto map = geometry::Map::from_polygons("corridor", {0, 0, 8, 2}, {box(0.0, 0.0, 8.0, 0.6), box(0.0, 1.42, 8.0, 2.0)});
+  const auto robot = geometry::Robot::from_footprint("robuter", {{-0.3, -0.35}, {0.7, -0.35}, {0.7, 0.35}, {-0.3, 0.35}});
+  const auto built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = 0.02,
+                                                                          .construction = cspace::Construction::Dilation,
+                                                                          .max_log2_side = 12});
+  const validation::ExactWorld world(map, robot);
+  const planners::ModelCache cache(built.model, built.frame);
+  RobustOptions options;
+  options.probability = 0.99;
+  options.noise.initial_sigma = {0.02, 0.02, 0.02};
+  options.max_rounds = 1;
+  const auto r = plan_robust(cache, world, {1.0, 1.01, 0.0}, {6.0, 1.01, 0.0}, options);
+  ASSERT_EQ(r.status, planners::PlanStatus::Incomplete) << r.message;
+  EXPECT_FALSE(r.certified);
+  EXPECT_LT(r.claimed_probability, 0.99);
+  EXPECT_FALSE(r.poses.empty());
+  EXPECT_NE(r.message.find("incomplete"), std::string::npos) << r.message;
+  EXPECT_DOUBLE_EQ(r.claimed_probability, std::floor(r.stats.certificate.lower_bound * 1000.0) / 1000.0);
 }
 
 // Uncertified (certify = false): per-pose chi-square k, step 2 only, no certificate; its tracks

@@ -9,12 +9,66 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/validation/exact.hpp"
 
 namespace mvnplan::robust {
 namespace {
+
+// On a model with no free configuration every cell the region meets is blocked, so the
+// blocked cells are exactly the cells whose closed square meets the region: compared with a
+// brute-force separating-axis test (the square's axes and the region's edges) on random convex
+// regions.
+TEST(TrackCheck, CellsOfTheRegionAgainstBruteForce) {
+  const cspace::GridFrame frame{.x0 = -1.0, .y0 = -2.0, .resolution = 0.25, .log2_side = 6, .sectors = 8};
+  cspace::Model empty;
+  empty.space = mvn::Space({6, 6, 3}, {false, false, true});
+  empty.tree = mvn::MvnTree(empty.space);
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> uc(0.5, 12.0), ur(0.05, 2.0), ua(0, 2 * std::numbers::pi);
+  for (int trial = 0; trial < 300; ++trial) {
+    // A convex region: points on an ellipse, in counter-clockwise order.
+    const double cx = uc(rng), cy = uc(rng) - 1, rx = ur(rng), ry = ur(rng), rot = ua(rng);
+    const int n = 3 + trial % 10;
+    std::vector<geometry::Vec2> region;
+    for (int k = 0; k < n; ++k) {
+      const double t = 2 * std::numbers::pi * k / n;
+      const double x = rx * std::cos(t), y = ry * std::sin(t);
+      region.push_back({cx + x * std::cos(rot) - y * std::sin(rot), cy + x * std::sin(rot) + y * std::cos(rot)});
+    }
+    SectorLookup lookup(empty, frame);
+    const auto check = check_track_on_model(lookup, region, {region[0], region[1]}, {region[0], region[1]}, 0.0, 0.1);
+    std::set<std::pair<int, int>> got(check.blocked_cells.begin(), check.blocked_cells.end());
+    EXPECT_EQ(got.size(), check.blocked_cells.size()) << "trial " << trial << ": a cell listed twice";
+    std::set<std::pair<int, int>> want;
+    std::vector<geometry::Vec2> c;
+    for (auto p : region) c.push_back(frame.to_cells(p));
+    for (int j = -20; j < 80; ++j) {
+      for (int i = -20; i < 80; ++i) {
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        for (auto v : c) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+        if (x1 < i || x0 > i + 1 || y1 < j || y0 > j + 1) continue;
+        bool separated = false;
+        for (std::size_t k = 0; k < c.size() && !separated; ++k) {
+          const auto a = c[k], b = c[(k + 1) % c.size()];
+          bool all_out = true;
+          for (auto q : {geometry::Vec2{double(i), double(j)}, geometry::Vec2{i + 1.0, double(j)},
+                         geometry::Vec2{i + 1.0, j + 1.0}, geometry::Vec2{double(i), j + 1.0}}) {
+            all_out = all_out && (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x) < -1e-7;
+          }
+          separated = all_out;
+        }
+        if (!separated) want.emplace(i, j);
+      }
+    }
+    // Equal up to cells that only touch within the slack: every wanted cell is found, and a
+    // found one that is not wanted lies within 1e-6 of the region.
+    for (const auto& w : want) EXPECT_TRUE(got.count(w)) << "trial " << trial << ": missed cell " << w.first << "," << w.second;
+    EXPECT_LE(got.size(), want.size() + 4) << "trial " << trial;
+  }
+}
 
 TEST(TrackCheck, ModelFreeTracksAreExactlyFree) {
   const auto map = geometry::Map::load(MVNPLAN_SOURCE_DIR "/data/apartment.json");

@@ -155,7 +155,7 @@ MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& pose
 
 SegmentProfile profile_from(const ExactWorld& world, const std::vector<Pose>& poses, std::size_t from,
                             const NoiseModel& noise, uint64_t runs, uint64_t seed, uint64_t max_failures,
-                            unsigned threads) {
+                            unsigned threads, const std::function<bool()>& stop) {
   SegmentProfile out;
   out.from = from;
   out.runs = runs;
@@ -172,6 +172,7 @@ SegmentProfile profile_from(const ExactWorld& world, const std::vector<Pose>& po
     std::vector<uint64_t> failed_at;  // by the start pose of the failed motion
     size_t cutoff = SIZE_MAX;
     uint64_t failed = 0;
+    bool stopped = false;
   };
   std::vector<Local> local(n);
   const uint64_t share = max_failures / n + 1;
@@ -179,6 +180,10 @@ SegmentProfile profile_from(const ExactWorld& world, const std::vector<Pose>& po
     Local& l = local[t];
     l.failed_at.assign(poses.size(), 0);
     for (uint64_t r = t; r < runs; r += n) {
+      if (stop && stop()) {
+        l.stopped = true;
+        return;
+      }
       const size_t o = exec.run(seed, r, first, from, l.cutoff);
       if (o == Executor::kStopped || o == exec.prims.size()) continue;
       ++l.failed;
@@ -201,6 +206,7 @@ SegmentProfile profile_from(const ExactWorld& world, const std::vector<Pose>& po
   std::vector<uint64_t> failed_at(poses.size(), 0);
   for (const Local& l : local) {
     out.valid_until = std::min(out.valid_until, l.cutoff);
+    out.stopped = out.stopped || l.stopped;
     for (size_t j = 0; j < poses.size(); ++j) failed_at[j] += l.failed_at[j];
   }
   // failed_before[j]: failures in motions starting in [from, j).

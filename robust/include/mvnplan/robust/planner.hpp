@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,9 @@ struct RobustOptions {
   /// Codes above which a re-plan (which builds a model without the risk codes) is skipped
   /// (counted in RobustStats::limits_hit, named in the message).
   std::size_t max_codes_for_replan = 400'000;
+  /// Step 2 checks each track with the error gathered since the last relocalisation, but over at
+  /// most this much travel (m): farther, the error it would have is the relocalisation step's.
+  double step2_horizon = 15.0;
   /// Iterations of one pass of step 2; reaching it ends the pass (counted, named).
   int max_step2_iterations = 4000;
   /// The certificate: Monte Carlo runs, seed, rounds. certify = false skips it: the result is
@@ -105,6 +109,12 @@ struct RobustLimitsHit {
   int replans_skipped_by_size = 0;  ///< Case 2 re-plans skipped: more than max_codes_for_replan codes
 };
 
+/// A segment between two relocalisations of the chosen placement, with its estimated success.
+struct SegmentEstimate {
+  std::size_t from = 0, to = 0;  ///< pose indices of the returned path
+  double success = 1;
+};
+
 struct RobustStats {
   double plain_ms = 0, robust_ms = 0, relocalisation_ms = 0, certificate_ms = 0, time_ms = 0;
   double replan_ms = 0;  ///< of robust_ms: the Case 2 re-plans (a model without the risk codes, its cache, A*)
@@ -117,8 +127,10 @@ struct RobustStats {
   int tests = 0;            ///< certificates made (the quick one of the plain path included)
   double test_error = 0;    ///< the error of each test (kCertificateError / (1 + max_rounds))
   int profiles = 0;         ///< segment profiles of the relocalisation step
+  uint64_t profile_runs = 0;  ///< runs per profile of the last placement (raised where needed, at most 4096)
   /// The relocalisation step's estimate of the chosen placement's success.
   double estimated_success = 0;
+  std::vector<SegmentEstimate> segments;  ///< of the last placement made
   /// The count of a simple rule: one relocalisation at every intermediate turn position.
   int relocalisations_one_per_turn = 0;
   double k_paper = 0, k_used = 0;
@@ -180,10 +192,12 @@ struct RelocalisationChoice {
                                        const planners::Pose& start, const planners::Pose& goal,
                                        const RobustOptions& options = {});
 
-/// The tracks of a path under a relocalisation set with a given k (what step 2 checks).
+/// The tracks of a path under a relocalisation set with a given k (what step 2 checks; the error
+/// restarts after `horizon` metres of travel, as step 2's does).
 [[nodiscard]] std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
                                                   const std::vector<planners::Pose>& poses,
                                                   const std::vector<int>& relocalize, const Noise& noise, double k,
-                                                  double max_piece = 0.5);
+                                                  double max_piece = 0.5,
+                                                  double horizon = std::numeric_limits<double>::infinity());
 
 }  // namespace mvnplan::robust

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "mvnplan/core/noise.hpp"
@@ -45,10 +46,14 @@ struct SegmentProfile {
   /// the start draw); failed_before[poses.size() - 1] counts every motion.
   std::vector<uint64_t> failed_before;
   std::size_t valid_until = 0;  ///< counts are complete for j <= valid_until
+  bool stopped = false;         ///< ended by `stop` before all runs were made
 };
+/// `stop` (when set) is asked before each run; when it says so the profile ends with
+/// `stopped` true (its counts then incomplete).
 [[nodiscard]] SegmentProfile profile_from(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
                                           std::size_t from, const NoiseModel& noise, uint64_t runs, uint64_t seed,
-                                          uint64_t max_failures, unsigned threads = 0);
+                                          uint64_t max_failures, unsigned threads = 0,
+                                          const std::function<bool()>& stop = {});
 
 /// The 95 % Wilson score interval for k successes in n runs.
 [[nodiscard]] std::array<double, 2> wilson_interval(uint64_t successes, uint64_t runs);
