@@ -3,7 +3,7 @@
 find_package(Boost REQUIRED)
 mvnplan_add_library(planners
   SOURCES src/cache.cpp src/cache_data.cpp src/check.cpp src/common.cpp src/engine.cpp src/holonomic.cpp
-          src/model_index.cpp src/mvn.cpp src/params.cpp src/region.cpp src/shortcut.cpp src/smooth.cpp
+          src/model_index.cpp src/mvn.cpp src/params.cpp src/region.cpp src/shortcut.cpp src/shorten.cpp src/smooth.cpp
           src/turns.cpp src/types.cpp
   PUBLIC mvnplan::cspace
   PRIVATE Boost::headers)

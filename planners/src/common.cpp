@@ -78,9 +78,23 @@ void report_not_found(PlanResult& result, const std::string& search, bool timed_
   st.limit = names;
 }
 
+void shorten_result(const CacheData& cache, const cspace::Model& model, const cspace::GridFrame& frame,
+                    const CheckOptions& check, PlanResult& result) {
+  size_t moves = 0;
+  auto taut = shorten_path(cache, result.poses, check, moves);
+  if (moves == 0 || !check_path_on_model(model, frame, taut, check)) return;
+  // (no turn added: each move counts the turns it touches; checked again on the whole)
+  PlanStats before, after;
+  measure_path(result.poses, before);
+  measure_path(taut, after);
+  if (after.rotations > before.rotations || !(after.length_m < before.length_m)) return;
+  result.poses = std::move(taut);
+  result.stats.shortened = moves;
+}
+
 void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawing, const cspace::Model& model,
-            const cspace::GridFrame& frame, const CheckOptions& check, bool smooth, PlanResult& result,
-            Stopwatch& clock) {
+            const cspace::GridFrame& frame, const CheckOptions& check, bool smooth, bool shorten,
+            PlanResult& result, Stopwatch& clock) {
   result.stats.corridor_codes = chain.size();
   // The drawing asked for first; the waypoint drawing (a stop at every window) if it fails
   // (never seen in the tests; kept so that rounding cannot turn a found corridor into NoPath).
@@ -109,6 +123,7 @@ void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawi
         result.stats.smoothed = replaced;
       }
     }
+    if (shorten) shorten_result(engine.cache(), model, frame, check, result);
     measure_path(result.poses, result.stats);
     clock.lap("realise");
     return;

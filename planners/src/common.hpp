@@ -61,9 +61,14 @@ void report_not_found(PlanResult& result, const std::string& search, bool timed_
 
 /// Draws the chain, checks it on the model and fills the result (Solved, or NoPath with the
 /// reason when drawing or the check fails: a bug, never an invalid path). With `smooth`, the
-/// drawn path is straightened first (smooth_path) when that passes the check.
+/// drawn path is straightened first (smooth_path) when that passes the check; with `shorten`,
+/// then pulled taut (shorten_path) when that passes the check.
 void finish(Engine& engine, const std::vector<const Node*>& chain, Drawing drawing, const cspace::Model& model,
-            const cspace::GridFrame& frame, const CheckOptions& check, bool smooth, PlanResult& result,
-            Stopwatch& clock);
+            const cspace::GridFrame& frame, const CheckOptions& check, bool smooth, bool shorten,
+            PlanResult& result, Stopwatch& clock);
+
+/// shorten_path on a solved result's poses, kept when it passes the check (stats.shortened).
+void shorten_result(const CacheData& cache, const cspace::Model& model, const cspace::GridFrame& frame,
+                    const CheckOptions& check, PlanResult& result);
 
 }  // namespace mvnplan::planners::detail

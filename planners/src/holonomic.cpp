@@ -192,7 +192,7 @@ PlanResult plan_holonomic(const ModelCache& cache, const Pose& start, const Pose
   std::vector<const Node*> chain;
   for (uint32_t v = outcome.goal->second; v != 0; v = graph.node(v).parent) chain.push_back(&graph.node(v));
   std::reverse(chain.begin(), chain.end());
-  finish(engine, chain, Drawing::Waypoints, model, frame, options.check, options.smooth, result, clock);
+  finish(engine, chain, Drawing::Waypoints, model, frame, options.check, options.smooth, false, result, clock);
   if (result.solved()) result.stats.method = "codes";  // 7.1: A* over CONFIG codes
   clock.total();
   return result;

@@ -102,6 +102,9 @@ struct WindowNode : Node {
   /// every window since with a heading of `cone` (allowed in every code crossed).
   V2 anchor;
   Arcs cone;
+  /// The cost up to `anchor` (its turn included): with MvnOptions::line_cost, g is this plus the
+  /// straight line from the anchor, the drive the drawing makes, not the sum over the middles.
+  double g_anchor = 0;
   bool superseded = false;          ///< an image stored later holds this window: never expanded
   uint32_t next_in_code = kNoNode;  ///< the node stored before it in the same code
 };
@@ -224,6 +227,7 @@ class WindowSearch {
       s.g = 0;
       s.f = options_.limits.heuristic_weight * h(c, s.crossing);
       s.anchor = s.crossing;
+      s.g_anchor = 0;
       s.cone = intersect_arcs({engine_.info(c).arc}, {Arc{wrap_angle(start_theta), 0.0}});
       s.entry = Entry::Start;
       store(std::move(s), search);
@@ -301,6 +305,17 @@ class WindowSearch {
       i.window = std::move(cand.window);
       i.crossing = cp;
       i.g = n.g + norm(cp - n.crossing) + turn;
+      // line_cost: the length of the straight line the drawing makes from the last turn (any
+      // angle through the windows crossed since), no longer than the chain of middles; the turn
+      // at the previous crossing point or here starts a new line.
+      if (options_.line_cost) {
+        if (turn == 0.0) {
+          i.g = std::min(i.g, n.g_anchor + norm(cp - n.anchor));
+          i.g_anchor = n.g_anchor;
+        } else {
+          i.g_anchor = cand.entry == Entry::Theta ? i.g : n.g + turn;
+        }
+      }
       i.f = i.g + options_.limits.heuristic_weight * h(i.code, cp);
       i.anchor = anchor;
       i.cone = std::move(cone);
@@ -338,6 +353,7 @@ class WindowSearch {
       i.g = g0 + norm(p - c) + jump_cost(phi);
       i.f = i.g + hw * h(code, p);
       i.anchor = c;
+      i.g_anchor = g0 + jump_cost(phi);
       i.cone = {Arc{phi, 0.0}};
       i.entry = entry;
       i.jump_heading = phi;
@@ -387,6 +403,7 @@ class WindowSearch {
           o.f = i.f;
           o.parent = i.parent;
           o.anchor = i.anchor;
+          o.g_anchor = i.g_anchor;
           o.cone = std::move(i.cone);
           o.jump_heading = i.jump_heading;
           o.goal_turn = i.goal_turn;
@@ -450,6 +467,7 @@ bool try_turn_points(const ModelCache& cache, const Pose& start, const Pose& goa
     }
     if (!result.poses.empty()) {
       result.status = PlanStatus::Solved;
+      if (options.shorten) shorten_result(data, cache.model(), cache.frame(), options.check, result);
       stats.method = "turn-points";
       measure_path(result.poses, stats);
       clock.lap("turn-points");
@@ -476,7 +494,8 @@ void draw_path(Engine& engine, ImageStore& nodes, uint32_t goal_node, const Mode
     chain.push_back(&nodes[v]);
   }
   std::reverse(chain.begin(), chain.end());
-  finish(engine, chain, Drawing::Straight, cache.model(), cache.frame(), options.check, options.smooth, result, clock);
+  finish(engine, chain, Drawing::Straight, cache.model(), cache.frame(), options.check, options.smooth, options.shorten,
+         result, clock);
   if (result.solved()) result.stats.method = "windows";
 }
 

@@ -222,6 +222,11 @@ void declare_parameters(ParamSet& ps, MvnOptions& o, const MvnParamScope& scope)
   }
   if (all) declare_flag(ps, "turn_points", "1: the turn-point layer before the window search", o.turn_points);
   declare_flag(ps, "smooth", "1: straighten the path found (checked), 0: the raw drawing", o.smooth);
+  if (scope.windows || all) {
+    declare_flag(ps, "line_cost", "1: window cost = the straight line from the last turn, 0: the chain of middles",
+                 o.line_cost);
+  }
+  declare_flag(ps, "shorten", "1: then pull it taut (turn points moved for length, strict, checked), 0: not", o.shorten);
   declare_limits(ps, o.limits, scope.windows || all);
 }
 

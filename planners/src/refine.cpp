@@ -107,6 +107,7 @@ void add_counts(PlanStats& into, const PlanStats& from) {
   into.turn_layer_expanded += from.turn_layer_expanded;
   into.turn_layer_edges += from.turn_layer_edges;
   into.smoothed += from.smoothed;
+  into.shortened += from.shortened;
   // The searches that made the pieces ("windows", "turn-points"), each once.
   if (from.method.empty()) return;
   size_t at = 0;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cache_data.hpp"
+#include "mvnplan/planners/check.hpp"
 #include "mvnplan/planners/types.hpp"
 
 namespace mvnplan::planners::detail {
@@ -49,5 +50,13 @@ size_t straighten_polyline(const CacheData& cache, const Pose& start, const Pose
 /// `replaced`, the number of replacements (0: the input unchanged).
 [[nodiscard]] std::vector<Pose> smooth_path(const CacheData& cache, const std::vector<Pose>& poses,
                                             size_t& replaced);
+
+/// Pulls a checked path taut (MvnOptions::shorten, shorten.cpp): each turn station is moved
+/// toward the straight line between its neighbours or along one of its drives, or dropped, when
+/// strict motions make the change (strict poses where they meet the original motions), the path
+/// gets shorter and no turn is added. Returns the new poses (start and goal poses unchanged) and,
+/// in `moves`, the changes made (0: the input unchanged). The caller checks the result.
+[[nodiscard]] std::vector<Pose> shorten_path(const CacheData& cache, const std::vector<Pose>& poses,
+                                             const CheckOptions& check, size_t& moves);
 
 }  // namespace mvnplan::planners::detail

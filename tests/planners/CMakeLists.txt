@@ -14,3 +14,7 @@ mvnplan_add_test(NAME planners_refine_test SOURCES refine_test.cpp
                  LIBS mvnplan::planners_refine mvnplan::validation mvnplan::geometry LABELS planners)
 mvnplan_add_test(NAME planners_limits_test SOURCES limits_test.cpp
                  LIBS mvnplan::planners_refine mvnplan::geometry LABELS planners)
+find_package(nlohmann_json REQUIRED)
+mvnplan_add_test(NAME planners_shorten_test SOURCES shorten_test.cpp
+                 LIBS mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
+                      nlohmann_json::nlohmann_json LABELS planners)

@@ -1,7 +1,7 @@
 // The accelerations of plan_mvn and plan_holonomic (docs/planners.md): the per-model cache, the
-// turn-point layer, the jumps of the window search, the voxel-graph components and the
-// smoothing. Each stage, alone or combined, keeps the guarantees the planners had: complete for
-// the realisable graph R, never beyond the 6-connected graph S, every path passes the model
+// turn-point layer, the jumps of the window search, the voxel-graph components, the smoothing
+// and the taut pulling. Each stage, alone or combined, keeps the guarantees the planners had:
+// complete for the realisable graph R, never beyond the 6-connected graph S, every path passes the model
 // check and the CONTRACT rules and starts and ends exactly at the requested poses.
 #include <gtest/gtest.h>
 
@@ -19,15 +19,16 @@ using namespace testing;
 
 struct Variant {
   const char* name;
-  bool turn_points, jumps, smooth;
+  bool turn_points, jumps, smooth, shorten;
 };
 
 constexpr Variant kVariants[] = {
-    {"paper only (no turn points, no jumps, raw drawing)", false, false, false},
-    {"turn points only", true, false, false},
-    {"jumps only", false, true, false},
-    {"smoothing only", false, false, true},
-    {"defaults", true, true, true},
+    {"paper only (no turn points, no jumps, raw drawing)", false, false, false, false},
+    {"turn points only", true, false, false, false},
+    {"jumps only", false, true, false, false},
+    {"smoothing only", false, false, true, false},
+    {"taut pulling only", false, false, false, true},
+    {"defaults", true, true, true, true},
 };
 
 void expect_exact_ends(const std::vector<Pose>& poses, const Pose& start, const Pose& goal, const std::string& who) {
@@ -56,6 +57,7 @@ TEST(planners_fast, EveryStageKeepsCompletenessAndSoundness) {
       o.jumps = v.jumps;
       o.component_split = v.turn_points;
       o.smooth = v.smooth;
+      o.shorten = v.shorten;
       for (int q = 0; q < 10; ++q) {
         const Pose start = random_free_pose(rng, vox, frame);
         Pose goal = random_free_pose(rng, vox, frame);

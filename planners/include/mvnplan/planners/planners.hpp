@@ -106,6 +106,18 @@ struct MvnOptions {
   /// Straighten the path found (strict rotations and drives replacing runs of motions, only
   /// when the result passes the model check). false: the raw drawing of the stage that found it.
   bool smooth = true;
+  /// Beyond the paper (7.3 leaves the crossing points open; this also leaves the windows): after
+  /// the smoothing, pull the path taut, each turn station moved toward the straight line between
+  /// its neighbours or along its drives, or dropped, by strict motions that shorten the path and
+  /// add no turn (docs/planners.md, "Smoothing and post-processing"); kept only when the result
+  /// passes the model check. false: the smoothed path as it is.
+  bool shorten = true;
+  /// The window search's cost of a window without a turn since the last one: the straight line
+  /// from where that turn was to the crossing point (the drive the straight drawing makes
+  /// through the windows crossed since), instead of the chain of segments between the
+  /// crossing points (7.4's cost evaluated at the crossing points). Both lead through the same
+  /// windows; the line is the length the path will have, so the search ranks corridors by it.
+  bool line_cost = false;
   /// heuristic_weight 3 here (both stages): the turn costs are in g but not in h, so plain
   /// A* would widen toward the turns the goal still needs.
   SearchLimits limits{.heuristic_weight = 3.0};

@@ -1,0 +1,146 @@
+// The taut pulling of the planners' paths (MvnOptions::shorten, docs/planners.md "Smoothing and
+// post-processing"): on random models and on the generated apartments, the pulled path is never
+// longer than the one before, has no more turns, passes the model check, the CONTRACT rules,
+// the exact check against the map and the project's independent checker, and ends exactly at
+// the requested poses.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "helpers.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/planners/planners.hpp"
+#include "mvnplan/validation/exact.hpp"
+
+namespace mvnplan::planners {
+namespace {
+
+using namespace testing;
+namespace fs = std::filesystem;
+
+const std::string kData = std::string(MVNPLAN_SOURCE_DIR) + "/data";
+
+void expect_no_worse(const PlanResult& before, const PlanResult& after, const std::string& who) {
+  ASSERT_EQ(before.status, after.status) << who;
+  if (!after.solved()) return;
+  EXPECT_LE(after.stats.length_m, before.stats.length_m + 1e-9) << who;
+  EXPECT_LE(after.stats.rotations, before.stats.rotations) << who;
+  EXPECT_EQ(after.poses.front(), before.poses.front()) << who;
+  EXPECT_EQ(after.poses.back(), before.poses.back()) << who;
+  if (after.stats.shortened == 0) {
+    EXPECT_EQ(after.poses, before.poses) << who;
+  }
+}
+
+TEST(planners_shorten, NeverLongerNoMoreTurnsOnRandomModels) {
+  std::mt19937 rng(4242);
+  int solved = 0, pulled = 0;
+  double saved = 0, total = 0;
+  for (int trial = 0; trial < 18; ++trial) {
+    const int log2_side = 4 + trial % 3;
+    const int sectors = 8 << (trial % 3);
+    const auto grid = trial % 2 == 0 ? random_grid(rng, log2_side, 3 + trial % 3, (1 << log2_side) / 2)
+                                     : rooms_grid(rng, log2_side, 3, 1, 3 + trial % 3, trial % 4);
+    const auto masks = trial % 3 == 0 ? random_masks(rng, sectors, 1.0 + trial % 2)
+                                      : rectangle_masks(sectors, 0.3, 1.2 + 0.2 * (trial % 3), 0.6);
+    const auto frame = frame_for(log2_side, sectors, -0.7 + 0.3 * trial, 0.2, 0.05 + 0.025 * (trial % 3));
+    const cspace::Model model = cspace::build(grid, masks);
+    const ModelCache cache(model, frame);
+    const Voxels vox = brute_voxels(grid, masks);
+    for (int q = 0; q < 10; ++q) {
+      const Pose start = random_free_pose(rng, vox, frame);
+      const Pose goal = random_free_pose(rng, vox, frame);
+      if (voxels_holding(vox, frame, start).empty() || voxels_holding(vox, frame, goal).empty()) continue;
+      for (const bool turns : {false, true}) {
+        MvnOptions on = turns ? MvnOptions::with_turn_points() : MvnOptions{};
+        MvnOptions off = on;
+        off.shorten = false;
+        const std::string who = "trial " + std::to_string(trial) + " query " + std::to_string(q) +
+                                (turns ? " turn-points+mvn" : " mvn");
+        const PlanResult a = plan_mvn(cache, start, goal, off);
+        const PlanResult b = plan_mvn(cache, start, goal, on);
+        expect_no_worse(a, b, who);
+        if (!b.solved()) continue;
+        ++solved;
+        pulled += b.stats.shortened > 0 ? 1 : 0;
+        saved += a.stats.length_m - b.stats.length_m;
+        total += a.stats.length_m;
+        const PathCheck c = check_path_on_model(model, frame, b.poses);
+        EXPECT_TRUE(c) << who << ": " << c.reason;
+        expect_contract_path(b.poses, start, goal, who);
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+  }
+  std::printf("[ shorten ] %d solved, %d pulled, %.1f %% of the length saved\n", solved, pulled,
+              total > 0 ? 100 * saved / total : 0.0);
+  EXPECT_GT(pulled, solved / 4);
+}
+
+// The independent checker on one path file (docs/checker.md).
+bool independent_check(const std::string& map_file, const std::vector<Pose>& poses, const std::string& tag) {
+  const fs::path dir = fs::temp_directory_path() / ("mvnplan_shorten_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path path_file = dir / (tag + ".json");
+  {
+    std::ofstream p(path_file);
+    p << R"({"format": "mvnplan-path/1", "status": "solved", "poses": [)";
+    char buf[96];
+    for (size_t k = 0; k < poses.size(); ++k) {
+      std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", poses[k].x, poses[k].y, poses[k].theta);
+      p << (k ? ", " : "") << buf;
+    }
+    p << "]}\n";
+  }
+  const std::string cmd = std::string(MVNPLAN_CHECKER) + " --map " + map_file + " --robot " + kData +
+                          "/wheelchair.json --path " + path_file.string() + " > /dev/null 2>&1";
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
+}
+
+// The 20 queries of the generated apartments (data/generated/queries.json) at the models the
+// benchmarks use (0.05 m cells, 64 sectors).
+TEST(planners_shorten, GeneratedApartmentsPassEveryCheck) {
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  std::ifstream f(kData + "/generated/queries.json");
+  const nlohmann::json queries = nlohmann::json::parse(f);
+  int solved = 0;
+  for (const auto& [name, list] : queries.items()) {
+    const std::string map_file = kData + "/generated/" + name + ".json";
+    const geometry::Map map = geometry::Map::load(map_file);
+    const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
+    const ModelCache cache(built.model, built.frame);
+    const validation::ExactWorld world(map, robot);
+    int q = 0;
+    for (const auto& item : list) {
+      auto pose = [](const nlohmann::json& p) { return Pose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; };
+      const Pose start = pose(item[0]), goal = pose(item[1]);
+      const std::string who = name + " query " + std::to_string(q++);
+      MvnOptions off;
+      off.shorten = false;
+      const PlanResult a = plan_mvn(cache, start, goal, off);
+      const PlanResult b = plan_mvn(cache, start, goal, MvnOptions{});
+      expect_no_worse(a, b, who);
+      if (!b.solved()) continue;
+      ++solved;
+      EXPECT_TRUE(check_path_on_model(built.model, built.frame, b.poses)) << who;
+      const validation::PathReport exact = validation::check_path(world, b.poses);
+      EXPECT_TRUE(exact.valid) << who;
+      EXPECT_TRUE(independent_check(map_file, b.poses, name + "_" + std::to_string(q))) << who;
+    }
+  }
+  EXPECT_GE(solved, 18);
+}
+
+}  // namespace
+}  // namespace mvnplan::planners
