@@ -118,6 +118,7 @@ struct Row {
   std::map<std::string, int> other;
   double first_ms = kNaN, final_ms = kNaN, cold_ms = kNaN, length_ratio = kNaN, length_m = kNaN, rotations = kNaN,
          cusps = kNaN, turned = kNaN, clear_min = kNaN, clear_mean = kNaN, mc = kNaN, memory = kNaN, t105_ms = kNaN;
+  double length_ratio_max = kNaN;  ///< the worst length / best over the successful runs
 };
 
 Row summarise(const Data& d, const std::string& map, const std::string& planner) {
@@ -154,6 +155,7 @@ Row summarise(const Data& d, const std::string& map, const std::string& planner)
   row.final_ms = median(final);
   row.cold_ms = median(cold);
   row.length_ratio = median(ratio);
+  if (!ratio.empty()) row.length_ratio_max = *std::max_element(ratio.begin(), ratio.end());
   row.length_m = median(length);
   row.rotations = median(rot);
   row.cusps = median(cusp);
@@ -175,9 +177,9 @@ std::string others(const Row& row) {
 std::string summary_table(const Data& d, const std::string& map) {
   std::ostringstream s;
   s << "| planner | success | other outcomes | first solution ms | final solution ms | within 1.05x best ms | "
-       "cold ms (model + first) | length m | length / best | rotations | cusps | turned rad | min clearance m | "
+       "cold ms (model + first) | length m | length / best | worst length / best | rotations | cusps | turned rad | min clearance m | "
        "mean clearance m | Monte Carlo success | memory MiB |\n";
-  s << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  s << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : d.planners) {
     const Row r = summarise(d, map, p);
     if (r.total == 0) continue;
@@ -185,7 +187,8 @@ std::string summary_table(const Data& d, const std::string& map) {
     s << "| " << p << (ref ? " (bound)" : "") << " | " << r.ok << "/" << r.total << " | " << others(r) << " | "
       << fmt(r.first_ms) << " | " << fmt(r.final_ms) << " | " << (ref ? "-" : fmt(r.t105_ms)) << " | "
       << (is_mvn(d, p) ? fmt(r.cold_ms) : "-") << " | " << fmt(r.length_m, "%.2f") << " | "
-      << fmt(r.length_ratio, "%.3f") << " | " << (ref ? "-" : fmt(r.rotations, "%.0f")) << " | "
+      << fmt(r.length_ratio, "%.3f") << " | " << (ref ? "-" : fmt(r.length_ratio_max, "%.3f")) << " | "
+      << (ref ? "-" : fmt(r.rotations, "%.0f")) << " | "
       << (ref ? "-" : fmt(r.cusps, "%.0f")) << " | " << (ref ? "-" : fmt(r.turned, "%.2f")) << " | "
       << fmt(r.clear_min, "%.3f") << " | " << fmt(r.clear_mean, "%.3f") << " | " << fmt(r.mc, "%.2f") << " | "
       << fmt(r.memory, "%.1f") << " |\n";
@@ -279,6 +282,102 @@ std::string plot(const Data& d, const std::string& title, const std::string& uni
     const double v = log_scale ? std::pow(10.0, std::log10(lo) + k * (std::log10(hi) - std::log10(lo)) / 4)
                                : lo + k * (hi - lo) / 4;
     s << "<text x=\"" << xpos(v) << "\" y=\"" << y << "\" text-anchor=\"middle\">" << fmt(v) << "</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+// ---- length against time: one point per successful run, every planner ----
+
+// x: time to the path reported (ms, log scale: the first solution; OMPL's final one, whose
+// length is the one recorded), y: length / the best length any planner found
+// on the query (the runs above `y_max` drawn at the top edge, as triangles); a cross per
+// planner at its medians. Colours by planner, a legend.
+std::string length_time_plot(const Data& d) {
+  const double left = 60, top = 44, plot_w = 560, plot_h = 360, legend_w = 240;
+  struct Point {
+    double t, ratio;
+  };
+  std::vector<std::pair<std::string, std::vector<Point>>> series;
+  double t_lo = kInf, t_hi = -kInf, r_hi = 1.0;
+  for (const auto& p : d.planners) {
+    if (d.reference.count(p)) continue;
+    std::vector<Point> pts;
+    for (const auto& r : d.records) {
+      if (r.planner != p || !r.success || !std::isfinite(r.length_m)) continue;
+      const auto it = d.best.find({r.map, r.query});
+      // The time the reported path was there (OMPL's optimising planners improve until their
+      // limit: the length plotted is the final one).
+      const double t = (std::isfinite(r.time_final_s) && r.time_final_s > 0 ? r.time_final_s : r.time_first_s) * 1000;
+      if (it == d.best.end() || !(t > 0) || !std::isfinite(t)) continue;
+      pts.push_back({t, r.length_m / it->second});
+      t_lo = std::min(t_lo, t), t_hi = std::max(t_hi, t), r_hi = std::max(r_hi, r.length_m / it->second);
+    }
+    series.emplace_back(p, std::move(pts));
+  }
+  if (!std::isfinite(t_lo)) t_lo = 1, t_hi = 10;
+  t_lo = std::pow(10.0, std::floor(std::log10(t_lo)));
+  t_hi = std::pow(10.0, std::ceil(std::log10(t_hi)));
+  if (t_hi <= t_lo) t_hi = 10 * t_lo;
+  const double y_max = std::min(1.5, std::max(1.05, std::ceil(r_hi * 20) / 20));
+  const auto xpos = [&](double t) {
+    return left + std::clamp((std::log10(t) - std::log10(t_lo)) / (std::log10(t_hi) - std::log10(t_lo)), 0.0, 1.0) * plot_w;
+  };
+  const auto ypos = [&](double r) { return top + plot_h - std::clamp((r - 1.0) / (y_max - 1.0), 0.0, 1.0) * plot_h; };
+  static const char* const kColours[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
+                                         "#e377c2", "#7f7f7f", "#bcbd22", "#17becf", "#393b79", "#637939",
+                                         "#8c6d31", "#843c39", "#7b4173", "#3182bd", "#31a354", "#756bb1"};
+  constexpr size_t kColourCount = sizeof kColours / sizeof kColours[0];
+  std::ostringstream s;
+  const double height = std::max(top + plot_h + 50, top + 16.0 * static_cast<double>(series.size()) + 20);
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << left + plot_w + legend_w + 20 << "\" height=\"" << height
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  s << "<text x=\"10\" y=\"16\" font-size=\"14\">Length / best length of the query (any planner) against the time "
+       "to the path reported</text>\n<text x=\"10\" y=\"31\">ms, log scale; a dot per successful run, a cross at each "
+       "planner's medians, a triangle at the top: beyond the scale</text>\n";
+  s << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << plot_w << "\" height=\"" << plot_h
+    << "\" fill=\"none\" stroke=\"#888\"/>\n";
+  for (double t = t_lo; t <= t_hi * 1.0001; t *= 10) {
+    s << "<line x1=\"" << xpos(t) << "\" x2=\"" << xpos(t) << "\" y1=\"" << top << "\" y2=\"" << top + plot_h
+      << "\" stroke=\"#eee\"/>\n<text x=\"" << xpos(t) << "\" y=\"" << top + plot_h + 14 << "\" text-anchor=\"middle\">"
+      << fmt(t) << "</text>\n";
+  }
+  const double step = y_max - 1.0 > 0.2 ? 0.1 : 0.02;
+  for (double r = 1.0; r <= y_max + 1e-9; r += step) {
+    s << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << ypos(r) << "\" y2=\"" << ypos(r)
+      << "\" stroke=\"" << (std::abs(r - 1.0) < 1e-9 ? "#888" : "#eee") << "\"/>\n<text x=\"" << left - 4 << "\" y=\""
+      << ypos(r) + 4 << "\" text-anchor=\"end\">" << fmt(r, "%.2f") << "</text>\n";
+  }
+  if (y_max > 1.02) {
+    s << "<line x1=\"" << left << "\" x2=\"" << left + plot_w << "\" y1=\"" << ypos(1.02) << "\" y2=\"" << ypos(1.02)
+      << "\" stroke=\"#888\" stroke-dasharray=\"4,3\"/>\n<text x=\"" << left + plot_w - 2 << "\" y=\"" << ypos(1.02) - 3
+      << "\" text-anchor=\"end\" fill=\"#666\">1.02</text>\n";
+  }
+  s << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << top + plot_h + 32 << "\" text-anchor=\"middle\">time to the "
+       "path reported (the first solution; OMPL's final one), ms</text>\n";
+  for (size_t k = 0; k < series.size(); ++k) {
+    const auto& [planner, pts] = series[k];
+    const std::string colour = kColours[k % kColourCount];
+    std::vector<double> ts, rs;
+    for (const Point& q : pts) {
+      ts.push_back(q.t), rs.push_back(q.ratio);
+      if (q.ratio > y_max) {
+        const double x = xpos(q.t), y = ypos(y_max);
+        s << "<path d=\"M" << x - 3 << "," << y + 5 << " L" << x + 3 << "," << y + 5 << " L" << x << "," << y - 1
+          << " Z\" fill=\"" << colour << "\" fill-opacity=\"0.7\"/>\n";
+      } else {
+        s << "<circle cx=\"" << xpos(q.t) << "\" cy=\"" << ypos(q.ratio) << "\" r=\"2.5\" fill=\"" << colour
+          << "\" fill-opacity=\"0.6\"/>\n";
+      }
+    }
+    const double ly = top + 16.0 * static_cast<double>(k);
+    s << "<circle cx=\"" << left + plot_w + 20 << "\" cy=\"" << ly << "\" r=\"4\" fill=\"" << colour << "\"/>\n<text x=\""
+      << left + plot_w + 30 << "\" y=\"" << ly + 4 << "\">" << escape(planner) << " (" << pts.size() << ")</text>\n";
+    if (pts.empty()) continue;
+    const double x = xpos(median(ts)), y = ypos(std::min(median(rs), y_max));
+    s << "<path d=\"M" << x - 6 << "," << y << " L" << x + 6 << "," << y << " M" << x << "," << y - 6 << " L" << x << ","
+      << y + 6 << "\" stroke=\"" << colour << "\" stroke-width=\"2.5\"/>\n";
   }
   s << "</svg>\n";
   return s.str();
@@ -549,6 +648,7 @@ std::optional<VerifySummary> write_report(const ReportOptions& o) {
                                               return it == d.best.end() ? kNaN : r.length_m / it->second;
                                             },
                                             true));
+  write_text(o.out_dir / "length_time.svg", length_time_plot(d));
   write_text(o.out_dir / "rotations.svg",
              plot(d, "Rotations (turns in place; arcs for the curve spaces)", "count", false,
                   [](const RunRecord& r) { return static_cast<double>(r.rotations); }, true));
@@ -564,6 +664,7 @@ std::optional<VerifySummary> write_report(const ReportOptions& o) {
   md << header(d, o) << "\n";
   md << "## Maps\n\n" << maps_table(d) << "\n";
   md << "## Plots\n\n![time to first solution](time_first.svg)\n\n![length](length.svg)\n\n"
+        "![length against time](length_time.svg)\n\n"
         "![rotations](rotations.svg)\n\n![Monte Carlo success](mc_success.svg)\n\n";
   md << "## Against the targets\n\n" << targets(d) << "\n";
   if (const std::string rs = robust_section(d); !rs.empty()) md << "## The robust planner\n\n" << rs << "\n";
