@@ -202,10 +202,11 @@ void section_planning(std::ostream& md) {
   row("mvn-holonomic (7.1)", planners::plan_holonomic(cache, s, g));
   planners::MvnOptions paper_only;
   paper_only.smooth = false;
-  row("mvn without its smoothing: the paper's window search and drawing alone (7.2-7.4)",
+  paper_only.shorten = false;
+  row("mvn without its smoothing and pulling: the paper's window search and drawing alone (7.2-7.4)",
       planners::plan_mvn(cache, s, g, paper_only));
-  row("mvn (7.2-7.4, the straight drawing smoothed)", planners::plan_mvn(cache, s, g));
-  row("turn-points+mvn (the turn-point layer, jumps, smoothing)",
+  row("mvn (7.2-7.4, the straight drawing smoothed and pulled taut)", planners::plan_mvn(cache, s, g));
+  row("turn-points+mvn (the turn-point layer, jumps, smoothing, pulling)",
       planners::plan_mvn(cache, s, g, planners::MvnOptions::with_turn_points()));
   md << "\nModel build " << fmt(model_ms, 0) << " ms, " << built.model.codes.size()
      << " codes. The ordering of the turn counts is the paper's claim; the accelerations (docs/planners.md)\n"

@@ -17,7 +17,7 @@
 //   tree inside the cell codes, labelled by face; cost evaluated at crossing points (window
 //   middles) with a rotation term; the path is drawn as straight lines through as many
 //   consecutive windows as one heading can cross, so it turns only where it must; after it,
-//   smoothing (checked). Optional accelerations, each only in a planner named for it
+//   smoothing and the taut pulling (MvnOptions::shorten; both checked). Optional accelerations, each only in a planner named for it
 //   (catalog.hpp): the turn-point layer before the search, jumps in it, the voxel-graph split.
 //
 // Neither proves that no path exists: the model is conservative, so a search that exhausts it
