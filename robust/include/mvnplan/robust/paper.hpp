@@ -74,7 +74,11 @@ struct PaperRobustOptions {
   double probability = 0.9;
   Noise noise{};
   /// Step 1's planner and the drawing of the re-planned corridor (their limits are its own).
-  planners::MvnOptions mvn{};
+  planners::MvnOptions mvn = [] {
+    planners::MvnOptions o;
+    o.shorten = false;  // the section 7 path as drawn (the taut pulling is beyond the paper)
+    return o;
+  }();
   /// Time limit and cancellation for the whole query: checked by step 2 at every iteration and
   /// every 256 A* expansions, and handed to step 1 and to the drawing of a re-planned route
   /// unless mvn.limits.stop is set (then step 1 uses that one).

@@ -74,8 +74,14 @@ struct RobustOptions {
   uint64_t profile_runs = 128;
   /// Drives longer than twice this (m) offer a relocalisation candidate every split_spacing.
   double split_spacing = 0.5;
-  /// The plain planner of step 1: turn-points+mvn (the turn-point layer, then the window search).
-  planners::MvnOptions mvn = planners::MvnOptions::with_turn_points();
+  /// The plain planner of step 1: turn-points+mvn (the turn-point layer, then the window search),
+  /// without the taut pulling (MvnOptions::shorten): a taut path grazes the corners it turns
+  /// around, the opposite of what step 2 and the relocalisations need.
+  planners::MvnOptions mvn = [] {
+    planners::MvnOptions o = planners::MvnOptions::with_turn_points();
+    o.shorten = false;
+    return o;
+  }();
 };
 
 /// One piece of the final track check (for the statistics and the picture).
