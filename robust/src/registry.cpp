@@ -364,7 +364,7 @@ nlohmann::ordered_json robust_stats_json(const RobustResult& r) {
 
 void add_planners(planners::Registry& registry) {
   registry.add({"mvn-robust",
-                "extended section 8: tracks checked as in 8.3 plus added relocalisations and waypoints, the whole-path "
+                "extended section 8: tracks checked as in 8.3, then the fewest relocalisations the claim needs, the whole-path "
                 "probability certified by Monte Carlo",
                 [] { return std::make_unique<RobustPlanner>(); }});
   registry.add({"mvn-robust-paper",
