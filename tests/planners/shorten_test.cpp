@@ -21,6 +21,7 @@
 #include "mvnplan/geometry/geometry.hpp"
 #include "mvnplan/planners/planners.hpp"
 #include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/path_file.hpp"
 
 namespace mvnplan::planners {
 namespace {
@@ -93,14 +94,9 @@ bool independent_check(const std::string& map_file, const std::vector<Pose>& pos
   fs::create_directories(dir);
   const fs::path path_file = dir / (tag + ".json");
   {
-    std::ofstream p(path_file);
-    p << R"({"format": "mvnplan-path/1", "status": "solved", "poses": [)";
-    char buf[96];
-    for (size_t k = 0; k < poses.size(); ++k) {
-      std::snprintf(buf, sizeof buf, "[%.17g, %.17g, %.17g]", poses[k].x, poses[k].y, poses[k].theta);
-      p << (k ? ", " : "") << buf;
-    }
-    p << "]}\n";
+    validation::PathDoc doc;
+    doc.poses = poses;
+    std::ofstream(path_file) << validation::path_file_json(doc, true);
   }
   const std::string cmd = std::string(MVNPLAN_CHECKER) + " --map " + map_file + " --robot " + kData +
                           "/wheelchair.json --path " + path_file.string() + " > /dev/null 2>&1";

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <bit>
 #include <limits>
@@ -26,6 +27,29 @@ namespace {
 // (its lower bound is near 0.873), one at 0.92 with 99.6 % (exact binomial). Checking the upper
 // bound against the claim instead would let the 0.887 path pass.
 constexpr double kClaimTolerance = 0.01;
+
+// A constructed scene: boxes in bounds, the 1.0 x 0.7 m rectangular robot (P 0.3 m from its back),
+// a dilation model of 64 sectors at `resolution`, the exact world and the cache.
+struct BoxScene {
+  geometry::Map map;
+  geometry::Robot robot = geometry::Robot::from_footprint("robuter", {{-0.3, -0.35}, {0.7, -0.35}, {0.7, 0.35}, {-0.3, 0.35}});
+  cspace::BuiltModel built;
+  validation::ExactWorld world;
+  planners::ModelCache cache;
+  BoxScene(const std::string& name, geometry::Bounds bounds, const std::vector<std::array<double, 4>>& boxes, double resolution)
+      : map(make_map(name, bounds, boxes)),
+        built(cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = resolution,
+                                                                   .construction = cspace::Construction::Dilation,
+                                                                   .max_log2_side = 12})),
+        world(map, robot),
+        cache(built.model, built.frame) {}
+  static geometry::Map make_map(const std::string& name, geometry::Bounds bounds,
+                                const std::vector<std::array<double, 4>>& boxes) {
+    std::vector<geometry::Polygon> polygons;
+    for (const auto& [x0, y0, x1, y1] : boxes) polygons.push_back({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
+    return geometry::Map::from_polygons(name, bounds, polygons);
+  }
+};
 
 TEST(RobustPlanner, KRules) {
   EXPECT_NEAR(k_for(KRule::Paper, 0.9, 40), std::sqrt(-2 * std::log(0.1)), 1e-9);
@@ -198,21 +222,12 @@ TEST(RobustPlanner, RelocalisationsChosenForTheClaim) {
 // along a tight corridor), the result is `incomplete` with the best certified lower bound, not a
 // path relocalised everywhere.
 TEST(RobustPlanner, UnreachableClaimIsIncomplete) {
-  const auto box = [](double x0, double y0, double x1, double y1) {
-    return geometry::Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  };
-  const auto map = geometry::Map::from_polygons("corridor", {0, 0, 8, 2}, {box(0.0, 0.0, 8.0, 0.6), box(0.0, 1.42, 8.0, 2.0)});
-  const auto robot = geometry::Robot::from_footprint("robuter", {{-0.3, -0.35}, {0.7, -0.35}, {0.7, 0.35}, {-0.3, 0.35}});
-  const auto built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = 0.02,
-                                                                          .construction = cspace::Construction::Dilation,
-                                                                          .max_log2_side = 12});
-  const validation::ExactWorld world(map, robot);
-  const planners::ModelCache cache(built.model, built.frame);
+  const BoxScene scene("corridor", {0, 0, 8, 2}, {{0.0, 0.0, 8.0, 0.6}, {0.0, 1.42, 8.0, 2.0}}, 0.02);
   RobustOptions options;
   options.probability = 0.99;
   options.noise.initial_sigma = {0.02, 0.02, 0.02};
   options.max_rounds = 1;
-  const auto r = plan_robust(cache, world, {1.0, 1.01, 0.0}, {6.0, 1.01, 0.0}, options);
+  const auto r = plan_robust(scene.cache, scene.world, {1.0, 1.01, 0.0}, {6.0, 1.01, 0.0}, options);
   ASSERT_EQ(r.status, planners::PlanStatus::Incomplete) << r.message;
   EXPECT_FALSE(r.certified);
   EXPECT_LT(r.claimed_probability, 0.99);
@@ -242,19 +257,11 @@ TEST(RobustPlanner, UncertifiedClaimsNothing) {
 
 // Case 1 along a block: the intermediate point slides the path away from it (Fig. 14).
 TEST(RobustPlanner, WallFollowingGetsAnIntermediatePoint) {
-  const auto box = [](double x0, double y0, double x1, double y1) {
-    return geometry::Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  };
-  const auto map = geometry::Map::from_polygons("hall", {0, 0, 10, 4}, {box(2.5, 0.0, 7.5, 1.0), box(0.0, 3.4, 10.0, 4.0)});
-  const auto robot = geometry::Robot::from_footprint("robuter", {{-0.3, -0.35}, {0.7, -0.35}, {0.7, 0.35}, {-0.3, 0.35}});
-  const auto built = cspace::build_model(map, robot, cspace::ModelOptions{.sectors = 64, .resolution = 0.05,
-                                                                          .construction = cspace::Construction::Dilation,
-                                                                          .max_log2_side = 12});
-  const validation::ExactWorld world(map, robot);
-  const planners::ModelCache cache(built.model, built.frame);
+  const BoxScene scene("hall", {0, 0, 10, 4}, {{2.5, 0.0, 7.5, 1.0}, {0.0, 3.4, 10.0, 4.0}}, 0.05);
+  const auto& world = scene.world;
   RobustOptions options;
   options.noise.initial_sigma = {0.0047, 0.0047, 0.0175};
-  const auto r = plan_robust(cache, world, {1.0, 1.6, 0.0}, {9.0, 1.6, 0.0}, options);
+  const auto r = plan_robust(scene.cache, world, {1.0, 1.6, 0.0}, {9.0, 1.6, 0.0}, options);
   ASSERT_TRUE(r.solved()) << r.message;
   EXPECT_GE(r.stats.cases[1], 1);
   EXPECT_GE(r.stats.intermediate_points, 1);
