@@ -499,7 +499,6 @@ class Relocaliser {
   struct Choice {
     bool feasible = false;      ///< the estimated success reaches the target
     double estimated = 0;       ///< estimated success of the chosen placement
-    int relocalisations = 0;    ///< besides start and goal
     int one_per_turn = 0;       ///< a simple rule: one at every intermediate turn position
     uint64_t runs_needed = 0;   ///< profile runs a placement of this many segments needs
   };
@@ -655,7 +654,6 @@ class Relocaliser {
     }
     if (nodes[k - 1] + 1 < n) stats_.segments.push_back({index_in_out[nodes[k - 1]], out.poses.size() - 1, std::exp(-last)});
     w = std::move(out);
-    choice.relocalisations = counted_relocalisations(w);
     return choice;
   }
 

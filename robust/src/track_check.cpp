@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mvnplan/geometry/convex.hpp"
 #include "mvnplan/mvn/create.hpp"
 
 namespace mvnplan::robust {
@@ -19,30 +18,6 @@ const char* to_string(TrackCase c) {
       {TrackCase::Free, "free"}, {TrackCase::OneSide, "case 1"}, {TrackCase::BothSides, "case 2"},
       {TrackCase::Inside, "case 3"}};
   return word_of(kWords, c);
-}
-
-bool cell_free_for_headings(const cspace::Model& model, const cspace::GridFrame& frame, int i, int j, double theta_lo,
-                            double theta_hi) {
-  if (i < 0 || j < 0 || i >= frame.side() || j >= frame.side()) return false;
-  const int n = frame.sectors;
-  const double w = frame.sector_width();
-  // Every sector whose closed interval meets [theta_lo, theta_hi] (a boundary heading belongs
-  // to both neighbours; the small slack keeps this a superset).
-  const auto s_lo = static_cast<int64_t>(std::floor((theta_lo + w / 2) / w - 1e-9));
-  const auto s_hi = static_cast<int64_t>(std::floor((theta_hi + w / 2) / w + 1e-9));
-  const auto column = [&](int64_t a, int64_t b) {  // sectors a..b inside [0, n)
-    const auto lo = static_cast<uint32_t>(a), hi = static_cast<uint32_t>(b);
-    const mvn::Box box{{static_cast<uint32_t>(i), static_cast<uint32_t>(j), lo}, {static_cast<uint32_t>(i), static_cast<uint32_t>(j), hi}};
-    uint64_t covered = 0;
-    for (const mvn::Code& q : mvn::create_codes(model.space, box)) {
-      model.tree.for_each_intersecting(q, [&](const mvn::Code& c, mvn::MvnTree::Value) { covered += mvn::intersection(c, q)->cardinality(); });
-    }
-    return covered == static_cast<uint64_t>(hi - lo + 1);
-  };
-  if (s_hi - s_lo + 1 >= n) return column(0, n - 1);
-  const int64_t a = ((s_lo % n) + n) % n, b = a + (s_hi - s_lo);
-  if (b < n) return column(a, b);
-  return column(a, n - 1) && column(0, b - n);
 }
 
 SectorLookup::SectorLookup(const cspace::Model& model, const cspace::GridFrame& frame)
@@ -74,7 +49,8 @@ bool SectorLookup::free_for_headings(int i, int j, double theta_lo, double theta
   if (i < 0 || j < 0 || i >= frame_.side() || j >= frame_.side()) return false;
   const int n = frame_.sectors;
   const double w = frame_.sector_width();
-  // Every sector whose closed interval meets [theta_lo, theta_hi], as cell_free_for_headings.
+  // Every sector whose closed interval meets [theta_lo, theta_hi] (a boundary heading belongs
+  // to both neighbours; the small slack keeps this a superset).
   const auto s_lo = static_cast<int64_t>(std::floor((theta_lo + w / 2) / w - 1e-9));
   const auto s_hi = static_cast<int64_t>(std::floor((theta_hi + w / 2) / w + 1e-9));
   const uint64_t* m = mask(i, j);
@@ -159,6 +135,12 @@ TrackCheck check_track_on_model(SectorLookup& lookup, const std::vector<Vec2>& r
     out.result = TrackCase::Inside;
   }
   return out;
+}
+
+bool cell_free_for_headings(const cspace::Model& model, const cspace::GridFrame& frame, int i, int j, double theta_lo,
+                            double theta_hi) {
+  SectorLookup lookup(model, frame);
+  return lookup.free_for_headings(i, j, theta_lo, theta_hi);
 }
 
 }  // namespace mvnplan::robust

@@ -41,7 +41,6 @@ class SectorLookup {
   [[nodiscard]] bool free_for_headings(int i, int j, double theta_lo, double theta_hi);
   [[nodiscard]] const cspace::Model& model() const { return model_; }
   [[nodiscard]] const cspace::GridFrame& frame() const { return frame_; }
-  [[nodiscard]] std::size_t cells_looked_up() const { return offset_.size(); }
 
  private:
   const uint64_t* mask(int i, int j);
