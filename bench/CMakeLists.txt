@@ -12,7 +12,7 @@ add_executable(mvn_bench
   planner_bench.cpp
 )
 target_link_libraries(mvn_bench PRIVATE mvnplan::mvn mvnplan::planners mvnplan::cspace_geometry mvnplan::baselines
-                                        nlohmann_json::nlohmann_json benchmark::benchmark mvnplan_warnings)
+                                        mvnplan::validation nlohmann_json::nlohmann_json benchmark::benchmark mvnplan_warnings)
 # planner_bench.cpp reads data/generated/ (the apartments of scripts/make_apartment.py).
 target_compile_definitions(mvn_bench PRIVATE MVNPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

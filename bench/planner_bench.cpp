@@ -20,6 +20,8 @@
 #include "mvnplan/geometry/robot.hpp"
 #include "mvnplan/planners/cache.hpp"
 #include "mvnplan/planners/planners.hpp"
+#include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/monte_carlo.hpp"
 
 namespace mvnplan::bench {
 namespace {
@@ -29,6 +31,7 @@ struct MapData {
   std::unique_ptr<cspace::BuiltModel> built;
   std::unique_ptr<planners::ModelCache> cache;
   std::unique_ptr<baselines::BaselineWorld> world;
+  std::unique_ptr<validation::ExactWorld> exact;
 };
 
 struct Query {
@@ -145,6 +148,30 @@ void BM_RrtConnectRs(benchmark::State& state) {
   state.SetLabel(q.map);
 }
 
+// The Monte Carlo of the robust planner's certificate (validation::simulate, the CONTRACT.md
+// noise model with the wheelchair's odometry): 64 executions of the query's plain mvn path,
+// one thread, exact checks with the clearance fast paths. Counters: runs per second and steps.
+void BM_MonteCarlo64(benchmark::State& state) {
+  const Query& q = queries()[static_cast<size_t>(state.range(0))];
+  MapData& m = map_data(q.map, true);
+  if (!m.exact) m.exact = std::make_unique<validation::ExactWorld>(*m.map, robot());
+  const planners::PlanResult plain = planners::plan_mvn(*m.cache, q.start, q.goal);
+  if (!plain.solved()) {
+    state.SkipWithError("the query has no plain path");
+    return;
+  }
+  const validation::NoiseModel& noise = robot().odometry();
+  double success = 0;
+  for (auto _ : state) {
+    const auto r = validation::simulate(*m.exact, plain.poses, {}, noise, 64, 1, 1);
+    success = r.success_rate;
+    benchmark::DoNotOptimize(r.successes);
+  }
+  state.counters["success"] = success;
+  state.counters["runs"] = benchmark::Counter(64.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(q.map);
+}
+
 void all_queries(benchmark::internal::Benchmark* b) {
   for (size_t i = 0; i < queries().size(); ++i) b->Arg(static_cast<int64_t>(i));
 }
@@ -152,6 +179,7 @@ void all_queries(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Mvn)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_MvnCold)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_TurnPointsMvn)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_MonteCarlo64)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_RrtConnectRs)
     ->Apply(all_queries)
     ->Unit(benchmark::kMillisecond)

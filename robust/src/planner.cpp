@@ -469,11 +469,21 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
     if (look > 0 && stop.reached()) break;  // the claim then rests on the runs made
     until = look + 1 == looks ? total : std::min(total, until);
     if (until <= c.runs) continue;
-    const auto r = validation::simulate(world, path, relocalize, model_noise, until - c.runs,
-                                        seed + 7919ULL * static_cast<uint64_t>(look));
-    c.runs += r.runs;
-    c.successes += r.successes;
+    // The look's runs in chunks of n0/2; the last look ends early once even all its remaining
+    // runs succeeding could not certify (it would not, run to its end: the error is unchanged).
+    const uint64_t look_seed = seed + 7919ULL * static_cast<uint64_t>(look), look_start = c.runs;
+    bool futile = false;
+    while (c.runs < until && !futile) {
+      const uint64_t chunk = look + 1 == looks ? std::min(until - c.runs, std::max<uint64_t>(n0 / 2, 16)) : until - c.runs;
+      // Run r of the look is run (c.runs - look_start + r): the chunks make the same runs as one call.
+      const auto r = validation::simulate(world, path, relocalize, model_noise, chunk, look_seed, 0, c.runs - look_start);
+      c.runs += r.runs;
+      c.successes += r.successes;
+      futile = look + 1 == looks && c.runs < until &&
+               lower_bound_on_p(c.successes + (until - c.runs), until, alpha_look) < probability;
+    }
     c.lower_bound = lower_bound_on_p(c.successes, c.runs, alpha_look);
+    if (futile) break;
     if (c.lower_bound >= probability) {
       c.certified = true;
       break;

@@ -34,11 +34,11 @@ const uint64_t* SectorLookup::mask(int i, int j) {
     const mvn::Box column{{ui, uj, 0}, {ui, uj, top}};
     for (const mvn::Code& q : mvn::create_codes(model_.space, column)) {
       model_.tree.for_each_intersecting(q, [&](const mvn::Code& c, mvn::MvnTree::Value) {
+        // Codes are dyadic boxes: the common part holds the cell for the sectors of its
+        // heading range.
         const auto both = mvn::intersection(c, q);
         if (!both) return;
-        for (uint32_t s = 0; s <= top; ++s) {
-          if (both->contains({ui, uj, s})) m[s / 64] |= uint64_t{1} << (s % 64);
-        }
+        for (uint32_t s = both->min(2); s <= std::min(both->max(2), top); ++s) m[s / 64] |= uint64_t{1} << (s % 64);
       });
     }
   }

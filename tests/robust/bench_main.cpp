@@ -5,7 +5,7 @@
 //
 //   build/tests/robust/robust_bench [--maps apartment,flat0,flat1,flat2,flat3,tb3,depot,8room,arena2]
 //                                   [--queries N] [--seed S]
-//                                   [--max-distance M] [--runs R]
+//                                   [--max-distance M] [--runs R] [--no-paper]
 //
 // Queries: random start and goal poses inside CONFIG with 0.1 m / 0.1 rad of room around them
 // (a pose touching a wall fails under any initial error), 2 m to --max-distance apart (the
@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   double max_distance = 12.0;
   uint64_t runs = 1000;
+  bool paper = true;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool more = a + 1 < argc;
@@ -69,8 +70,10 @@ int main(int argc, char** argv) {
       max_distance = std::atof(argv[++a]);
     } else if (arg == "--runs" && more) {
       runs = static_cast<uint64_t>(std::atoll(argv[++a]));
+    } else if (arg == "--no-paper") {
+      paper = false;  // the extended planner alone (for profiling it)
     } else {
-      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R]\n");
+      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--no-paper]\n");
       return 2;
     }
   }
@@ -132,7 +135,7 @@ int main(int argc, char** argv) {
       const auto plain = planners::plan_mvn(cache, s, g);
       if (!plain.solved()) continue;
       ++made;
-      {
+      if (paper) {
         robust::PaperRobustOptions po;
         po.noise = options.noise;
         const auto pr = robust::plan_robust_paper(cache, s, g, po);

@@ -197,25 +197,33 @@ TEST(RobustPlanner, SegmentProfileMatchesTheSubPathMonteCarlo) {
   }
 }
 
-// The README query: the certified path needs fewer relocalisations than the simple rule (one at
-// every turn position), its claim holds in an independent Monte Carlo, and its paths pass the
-// exact check.
+// The README query, planned with six seeds: every path is certified, its claim holds in an
+// independent Monte Carlo and its path passes the exact check; the placements need no more
+// relocalisations than the simple rule (one at every turn position) and fewer in all.
 TEST(RobustPlanner, RelocalisationsChosenForTheClaim) {
   const Apartment a;
-  RobustOptions options;
-  const auto r = plan_robust(a.cache, a.world, {1.5, 3.5, 0.0}, {10.5, 4.5, std::numbers::pi / 2}, options);
-  ASSERT_TRUE(r.solved()) << r.message;
-  ASSERT_TRUE(r.certified);
-  EXPECT_LT(r.stats.relocalisations, r.stats.relocalisations_one_per_turn);
-  EXPECT_GE(r.stats.estimated_success, 0.9);
-  EXPECT_GE(r.stats.tests, 1);
-  EXPECT_LE(r.stats.tests, 1 + options.max_rounds);
-  EXPECT_DOUBLE_EQ(r.stats.certificate.alpha, kCertificateError / (1 + options.max_rounds));
-  EXPECT_TRUE(validation::check_path(a.world, r.poses).valid);
-  const auto mc = validation::simulate(a.world, r.poses, r.relocalize, options.noise, 2000, 4242);
-  EXPECT_GE(mc.wilson95[0], r.claimed_probability - kClaimTolerance) << mc.successes << "/2000";
-  std::printf("relocalisations %d (one per turn: %d), estimated %.3f, MC %.3f, claim %.3f\n", r.stats.relocalisations,
-              r.stats.relocalisations_one_per_turn, r.stats.estimated_success, mc.success_rate, r.claimed_probability);
+  int chosen = 0, rule = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    RobustOptions options;
+    options.seed = seed;
+    const auto r = plan_robust(a.cache, a.world, {1.5, 3.5, 0.0}, {10.5, 4.5, std::numbers::pi / 2}, options);
+    ASSERT_TRUE(r.solved()) << "seed " << seed << ": " << r.message;
+    ASSERT_TRUE(r.certified) << "seed " << seed;
+    EXPECT_LE(r.stats.relocalisations, r.stats.relocalisations_one_per_turn) << "seed " << seed;
+    chosen += r.stats.relocalisations;
+    rule += r.stats.relocalisations_one_per_turn;
+    EXPECT_GE(r.stats.estimated_success, 0.9) << "seed " << seed;
+    EXPECT_GE(r.stats.tests, 1);
+    EXPECT_LE(r.stats.tests, 1 + options.max_rounds);
+    EXPECT_DOUBLE_EQ(r.stats.certificate.alpha, kCertificateError / (1 + options.max_rounds));
+    EXPECT_TRUE(validation::check_path(a.world, r.poses).valid) << "seed " << seed;
+    const auto mc = validation::simulate(a.world, r.poses, r.relocalize, options.noise, 2000, 4242 + seed);
+    EXPECT_GE(mc.wilson95[0], r.claimed_probability - kClaimTolerance) << "seed " << seed << ": " << mc.successes << "/2000";
+    std::printf("seed %d: relocalisations %d (one per turn: %d), estimated %.3f, MC %.3f, claim %.3f\n",
+                static_cast<int>(seed), r.stats.relocalisations, r.stats.relocalisations_one_per_turn,
+                r.stats.estimated_success, mc.success_rate, r.claimed_probability);
+  }
+  EXPECT_LT(chosen, rule);
 }
 
 // When no placement can reach the claim (the start error alone fails more often than allowed

@@ -115,6 +115,10 @@ struct ExactWorld::Impl {
   std::vector<Vec2> disc_centres;
   double disc_radius = 0;
   double box_x0 = 0, box_x1 = 0, box_y0 = 0, box_y1 = 0;  // the footprint's box (robot frame)
+  // Mitre vectors of the footprint (robot frame): vertex i + g mitre[i] is the vertex of the
+  // footprint's edges each moved outward by g, a convex polygon holding every point within g of
+  // the footprint. Empty when the footprint has no area.
+  std::vector<Vec2> mitre;
 
   Impl(const geometry::Map& map, const geometry::Robot& robot, WorldOptions opts) : options(opts) {
     footprint = robot.footprint();
@@ -165,6 +169,32 @@ struct ExactWorld::Impl {
     }
     build_clearance();
     build_discs();
+    build_mitres();
+  }
+
+  void build_mitres() {
+    const std::size_t n = footprint.size();
+    double area2 = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 &p = footprint[i], &q = footprint[(i + 1) % n];
+      area2 += p.x * q.y - q.x * p.y;
+    }
+    if (n < 3 || std::abs(area2) < 1e-12) return;
+    const double side = area2 > 0 ? 1.0 : -1.0;  // outward normal of edge e: side * (e.y, -e.x)
+    const auto normal = [&](const Vec2& from, const Vec2& to) {
+      const double ex = to.x - from.x, ey = to.y - from.y, len = std::hypot(ex, ey);
+      return len > 0 ? Vec2{side * ey / len, -side * ex / len} : Vec2{0, 0};
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 n1 = normal(footprint[(i + n - 1) % n], footprint[i]), n2 = normal(footprint[i], footprint[(i + 1) % n]);
+      const double c = 1 + n1.x * n2.x + n1.y * n2.y;
+      if ((n1.x == 0 && n1.y == 0) || (n2.x == 0 && n2.y == 0) || c < 1e-3) {
+        mitre.clear();
+        return;
+      }
+      // Relative 1e-9 longer: rounding cannot pull the moved edges inward.
+      mitre.push_back({(n1.x + n2.x) / c * (1 + 1e-9), (n1.y + n2.y) / c * (1 + 1e-9)});
+    }
   }
 
   void build_discs() {
@@ -451,6 +481,12 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
     const double a = lo + (hi - lo) * k / n, b = lo + (hi - lo) * (k + 1) / n;
     if (w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) continue;
     if (w.grown_box_free({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) continue;
+    // The enclosure of the whole coarse piece (the same construction over [a, b]) holds each
+    // fine piece's enclosure: when it is free, so is every fine piece.
+    std::vector<Vec2> pts;
+    w.enclose_rotation(a, b, pts);
+    Impl::translate(pts, 0, x, y);
+    if (w.region_free(pts)) continue;
     if (!fine(a, b - a)) return false;
   }
   return true;
@@ -487,7 +523,24 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
     // two copies of a convex set is its sweep along the segment), so inside the covering discs
     // grown by that much.
     if (impl_->discs_clear(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) return true;
-    if (impl_->grown_box_free(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) return true;
+    // Tighter still: the enclosed sweep lies within `grow` of the translation sweep of the
+    // footprint at a.theta from a to b, so inside the hull of that footprint, its edges moved
+    // outward by grow, at a and at b.
+    if (!impl_->mitre.empty()) {
+      const std::vector<Vec2>& f = impl_->footprint;
+      std::vector<Vec2> pts;
+      pts.reserve(2 * f.size());
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const double u = f[i].x + (grow + kTolerance * impl_->scale) * impl_->mitre[i].x;
+        const double v = f[i].y + (grow + kTolerance * impl_->scale) * impl_->mitre[i].y;
+        const double vx = c * u - s * v, vy = s * u + c * v;
+        pts.push_back({a.x + vx, a.y + vy});
+        pts.push_back({b.x + vx, b.y + vy});
+      }
+      if (impl_->region_free(pts)) return true;
+    } else if (impl_->grown_box_free(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) {
+      return true;
+    }
   }
   return impl_->for_pieces(a.theta, turn, [&](double lo, double hi) {
     std::vector<Vec2> pts;
@@ -501,6 +554,25 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
     return impl_->region_free(pts);
   });
 }
+
+double ExactWorld::step_margin(const Pose& pose) const {
+  const Impl& w = *impl_;
+  if (!w.options.clearance_fast_path) return 0.0;
+  // step_free's exact region for a step a -> b lies within |b - a| + R |turn| + push of the
+  // footprint at a (its `grow`), and the footprint at a within the chain's earlier moves of the
+  // one at `pose`: all inside the discs at `pose` grown by the chain's sum plus push.
+  const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  double least = 1e300;
+  for (const Vec2& d : w.disc_centres) {
+    least = std::min(least, w.distance_at(pose.x + c * d.x - s * d.y, pose.y + s * d.x + c * d.y));
+  }
+  // Strictly inside (discs_clear asks distance > need): a relative hair below.
+  const double margin = (least - w.disc_radius - kTolerance * w.scale - push) * (1 - 1e-9) - kPushAbsolute;
+  return std::max(0.0, margin);
+}
+
+double ExactWorld::footprint_radius() const { return impl_->max_radius; }
 
 bool ExactWorld::box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const {
   return region_free({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, theta0, theta1);

@@ -1,6 +1,8 @@
 #include "mvnplan/core/random.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
+#include <boost/random/normal_distribution.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
@@ -64,9 +66,11 @@ struct Executor {
   std::vector<uint8_t> reset;
   const NoiseModel& noise;
   double step;
+  double radius;  // the footprint's largest distance from P
 
   Executor(const ExactWorld& w, const std::vector<Pose>& p, const std::vector<int>& relocalize, const NoiseModel& n)
-      : world(w), poses(p), prims(primitives(p)), reset(p.size(), 0), noise(n), step(std::clamp(n.step, 1e-4, 0.05)) {
+      : world(w), poses(p), prims(primitives(p)), reset(p.size(), 0), noise(n), step(std::clamp(n.step, 1e-4, 0.05)),
+        radius(w.footprint_radius()) {
     for (int i : relocalize) {
       if (i > 0 && static_cast<size_t>(i) < poses.size()) reset[static_cast<size_t>(i)] = 1;
     }
@@ -77,7 +81,7 @@ struct Executor {
 
   size_t run(uint64_t seed, uint64_t r, size_t first, size_t start_pose, size_t stop_pose) const {
     std::mt19937_64 rng(mix(seed ^ mix(r)));
-    std::normal_distribution<double> gauss(0.0, 1.0);
+    boost::random::normal_distribution<double> gauss(0.0, 1.0);  // ziggurat
     const auto draw_around = [&](const Pose& p) {
       return Pose{p.x + noise.initial_sigma[0] * gauss(rng), p.y + noise.initial_sigma[1] * gauss(rng),
                   p.theta + noise.initial_sigma[2] * gauss(rng)};
@@ -98,13 +102,20 @@ struct Executor {
       // A drive of d in n steps of d/n <= step: each adds N(0, sigma_d^2 d/n) to the distance
       // and N(0, sigma_drift^2 d/n) to the heading; the position advances along the mid-step
       // heading (x_n = x_{n-1} + dD cos(theta_{n-1} + dtheta/2)).
+      // Steps are checked one by one only beyond the free margin around the last checked pose
+      // (ExactWorld::step_margin: within it step_free would say free; same outcomes).
       const int n = std::max(1, static_cast<int>(std::ceil(m.amount / step - 1e-12)));
       const double piece = m.amount / n;
+      double margin = world.step_margin(at), moved = 0;
       for (int s = 0; s < n; ++s) {
         const double dd = piece + noise.sigma_d * std::sqrt(piece) * gauss(rng);
         const double dt = noise.sigma_drift * std::sqrt(piece) * gauss(rng);
         const Pose next{at.x + dd * std::cos(at.theta + dt / 2), at.y + dd * std::sin(at.theta + dt / 2), at.theta + dt};
-        if (!world.step_free(at, next)) return k;
+        moved += (std::abs(dd) + radius * std::abs(dt)) * (1 + 1e-9);
+        if (moved >= margin) {
+          if (!world.step_free(at, next)) return k;
+          margin = world.step_margin(next), moved = 0;
+        }
         at = next;
       }
     }
@@ -120,11 +131,11 @@ unsigned thread_count(unsigned threads, uint64_t runs) {
 }  // namespace
 
 MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
-                          const NoiseModel& noise, uint64_t runs, uint64_t seed, unsigned threads) {
+                          const NoiseModel& noise, uint64_t runs, uint64_t seed, unsigned threads, uint64_t first_run) {
   const Executor exec(world, poses, relocalize, noise);
   const std::vector<Primitive>& prims = exec.prims;
   const auto one_run = [&](uint64_t r) -> size_t {
-    const size_t o = exec.run(seed, r, 0, 0, SIZE_MAX);
+    const size_t o = exec.run(seed, first_run + r, 0, 0, SIZE_MAX);
     if (o == Executor::kStartBlocked) return prims.empty() ? SIZE_MAX : 0;
     return o;
   };

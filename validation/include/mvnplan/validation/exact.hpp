@@ -56,6 +56,15 @@ class ExactWorld {
   /// Every configuration with P anywhere in the convex polygon `positions` and heading in
   /// [theta0, theta1] (a track of section 8.2 with its heading spread).
   [[nodiscard]] bool region_free(const std::vector<geometry::Vec2>& positions, double theta0, double theta1) const;
+  /// How far every point of the footprint at `pose` may move, less what step_free adds to a
+  /// step, and still surely be free: a lower bound (from the clearance grid, over the discs
+  /// covering the footprint) of its distance to every obstacle and to the outside of the bounds,
+  /// less step_free's margins. A chain of steps from `pose` whose summed |b - a| + R |turn| (R:
+  /// footprint_radius()) stays within it is free, and step_free would call each step free. 0
+  /// when the fast path is off or nothing is known.
+  [[nodiscard]] double step_margin(const geometry::Pose& pose) const;
+  /// The footprint's largest distance from P.
+  [[nodiscard]] double footprint_radius() const;
   /// How many region tests needed the exact kernel so far (the rest were decided in double).
   [[nodiscard]] uint64_t exact_fallbacks() const;
 

@@ -29,10 +29,11 @@ struct MonteCarloReport {
 
 /// Runs `runs` executions; run r draws from its own generator seeded by (seed, r), so the
 /// result does not depend on the number of threads. At a pose index listed in `relocalize`
-/// the pose error is drawn afresh from initial_sigma around the nominal pose.
+/// the pose error is drawn afresh from initial_sigma around the nominal pose. The runs are those
+/// numbered first_run .. first_run + runs - 1 (runs of one test made in several calls).
 [[nodiscard]] MonteCarloReport simulate(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
                                         const std::vector<int>& relocalize, const NoiseModel& noise, uint64_t runs,
-                                        uint64_t seed, unsigned threads = 0);
+                                        uint64_t seed, unsigned threads = 0, uint64_t first_run = 0);
 
 /// Executions from a fresh start at poses[from] (the pose error drawn from initial_sigma around
 /// it), with no relocalisation on the way: the failure counts of the segments from -> j that a
