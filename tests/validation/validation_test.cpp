@@ -1,6 +1,7 @@
 // The exact oracles: they find nothing wrong with correct models and paths, and they do find
 // what is wrong with corrupted ones.
 #include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/monte_carlo.hpp"
 
 #include <gtest/gtest.h>
 
@@ -150,6 +151,87 @@ TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
     EXPECT_GT(free_count, checked / 10) << map.name();
     EXPECT_LT(free_count, checked * 9 / 10) << map.name();
   }
+}
+
+// step_margin: any chain of small motions from a pose whose summed |b - a| + R |turn| stays
+// within its margin is free by the separating-axis tests alone (the fast path off), and the margin
+// is often positive, so the Monte Carlo skips checks with it.
+TEST(ExactWorld, StepMarginChainsAreFree) {
+  const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  const ExactWorld fast(map, wheelchair);
+  WorldOptions slow_options;
+  slow_options.clearance_fast_path = false;
+  const ExactWorld slow(map, wheelchair, slow_options);
+  EXPECT_EQ(slow.step_margin({5, 5, 0}), 0.0);
+  const double r = fast.footprint_radius();
+  const auto& b = map.bounds();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-kPi, kPi), unit(-1.0, 1.0);
+  int positive = 0, chains = 0;
+  for (int i = 0; i < 3000 && chains < 300; ++i) {
+    Pose at{ux(rng), uy(rng), ut(rng)};
+    const double margin = fast.step_margin(at);
+    if (margin <= 0) continue;
+    ++positive;
+    ASSERT_TRUE(slow.pose_free(at)) << "pose " << i;
+    // Steps of about a tenth of the margin, the last ones spending it almost wholly.
+    double used = 0;
+    for (int k = 0; k < 12; ++k) {
+      const double turn = 0.1 * margin / r * unit(rng) * 0.5, len = 0.05 * margin * (1 + unit(rng));
+      const double cost = std::abs(len) + r * std::abs(turn);
+      if (used + cost >= margin) break;
+      used += cost;
+      const Pose next{at.x + len * std::cos(at.theta + turn / 2), at.y + len * std::sin(at.theta + turn / 2),
+                      at.theta + turn};
+      ASSERT_TRUE(slow.step_free(at, next)) << "chain " << i << " step " << k << " margin " << margin;
+      at = next;
+    }
+    ++chains;
+  }
+  EXPECT_GE(chains, 100);
+  EXPECT_GT(positive, 100);
+}
+
+// The Monte Carlo makes the same executions with and without the fast paths (the same first
+// collision in every run), on random drive-and-turn paths of the wheelchair in the apartment.
+TEST(MonteCarlo, SameOutcomesWithoutTheFastPaths) {
+  const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  const ExactWorld fast(map, wheelchair);
+  WorldOptions slow_options;
+  slow_options.clearance_fast_path = false;
+  const ExactWorld slow(map, wheelchair, slow_options);
+  const auto& b = map.bounds();
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-kPi, kPi), ud(0.2, 1.5);
+  int paths = 0, some_fail = 0, some_pass = 0;
+  for (int i = 0; i < 500 && paths < 12; ++i) {
+    std::vector<Pose> poses{{ux(rng), uy(rng), ut(rng)}};
+    if (!slow.pose_free(poses[0])) continue;
+    // Nominally free: each drive and turn drawn again until the exact check passes it.
+    for (int k = 0, tries = 0; k < 4 && tries < 200; ++tries) {
+      const Pose a = poses.back();
+      const double d = ud(rng), turn = 0.5 * ut(rng);
+      const Pose c{a.x + d * std::cos(a.theta), a.y + d * std::sin(a.theta), a.theta};
+      if (!slow.drive_free(a, c) || !slow.rotation_free(c.x, c.y, c.theta, turn)) continue;
+      poses.push_back(c);
+      poses.push_back({c.x, c.y, c.theta + turn});
+      ++k;
+    }
+    if (poses.size() < 9) continue;
+    const auto noise = wheelchair.odometry();
+    const auto f = validation::simulate(fast, poses, {2, 5}, noise, 64, 100 + static_cast<uint64_t>(i));
+    const auto w = validation::simulate(slow, poses, {2, 5}, noise, 64, 100 + static_cast<uint64_t>(i));
+    ASSERT_EQ(f.successes, w.successes) << "path " << i;
+    ASSERT_EQ(f.first_collision_at, w.first_collision_at) << "path " << i;
+    some_fail += f.successes < f.runs;
+    some_pass += f.successes > 0;
+    ++paths;
+  }
+  EXPECT_EQ(paths, 12);
+  EXPECT_GT(some_fail, 2);
+  EXPECT_GT(some_pass, 2);
 }
 
 TEST(CheckPath, FollowsTheMotionRules) {
