@@ -156,9 +156,13 @@ TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
 // step_margin: any chain of small motions from a pose whose summed |b - a| + R |turn| stays
 // within its margin is free by the separating-axis tests alone (the fast path off), and the margin
 // is often positive, so the Monte Carlo skips checks with it.
-TEST(ExactWorld, StepMarginChainsAreFree) {
+// On the apartment (a fine clearance grid) and on 8room_000 at 1.6 m cells (819 m wide: a
+// coarse grid, the margin then from the obstacle pieces near the footprint).
+class StepMargin : public ::testing::TestWithParam<std::pair<const char*, double>> {};
+
+TEST_P(StepMargin, ChainsWithinItAreFree) {
   const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
-  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + GetParam().first, {.cell_size = GetParam().second});
   const ExactWorld fast(map, wheelchair);
   WorldOptions slow_options;
   slow_options.clearance_fast_path = false;
@@ -169,7 +173,7 @@ TEST(ExactWorld, StepMarginChainsAreFree) {
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-kPi, kPi), unit(-1.0, 1.0);
   int positive = 0, chains = 0;
-  for (int i = 0; i < 3000 && chains < 300; ++i) {
+  for (int i = 0; i < 20000 && chains < 300; ++i) {
     Pose at{ux(rng), uy(rng), ut(rng)};
     const double margin = fast.step_margin(at);
     if (margin <= 0) continue;
@@ -192,6 +196,9 @@ TEST(ExactWorld, StepMarginChainsAreFree) {
   EXPECT_GE(chains, 100);
   EXPECT_GT(positive, 100);
 }
+INSTANTIATE_TEST_SUITE_P(ExactWorld, StepMargin,
+                         ::testing::Values(std::pair{"/data/apartment.json", 1.0},
+                                           std::pair{"/data/maps/movingai/8room_000.map", 1.6}));
 
 // The Monte Carlo makes the same executions with and without the fast paths (the same first
 // collision in every run), on random drive-and-turn paths of the wheelchair in the apartment.

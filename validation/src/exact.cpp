@@ -219,6 +219,37 @@ struct ExactWorld::Impl {
                           static_cast<size_t>(clear_cell_x(x))];
   }
 
+  // A lower bound of the distance from (x, y) to every obstacle piece and to the outside of the
+  // bounds, from the pieces themselves (point to convex polygon), capped at `cap`: finer than the
+  // clearance grid where its cells are coarse. 0 inside a piece or outside the bounds.
+  double distance_near(double x, double y, double cap) const {
+    double best = std::min({cap, x - bounds.xmin, bounds.xmax - x, y - bounds.ymin, bounds.ymax - y});
+    if (best <= 0) return 0;
+    for (int j = bucket_y(y - best); j <= bucket_y(y + best); ++j) {
+      for (int i = bucket_x(x - best); i <= bucket_x(x + best); ++i) {
+        for (uint32_t id : bucket[static_cast<size_t>(j * buckets + i)]) {
+          const Piece& p = pieces[id];
+          if (p.x0 >= x + best || p.x1 <= x - best || p.y0 >= y + best || p.y1 <= y - best) continue;
+          bool inside = true;
+          double d2 = 1e300;
+          const std::size_t n = p.vertices.size();
+          for (std::size_t k = 0; k < n; ++k) {
+            const Vec2 a = p.vertices[k], b = p.vertices[(k + 1) % n];
+            const double ex = b.x - a.x, ey = b.y - a.y, px = x - a.x, py = y - a.y;
+            if (ex * py - ey * px < 0) inside = false;  // right of a counter-clockwise edge
+            const double len2 = ex * ex + ey * ey;
+            const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+            d2 = std::min(d2, (px - t * ex) * (px - t * ex) + (py - t * ey) * (py - t * ey));
+          }
+          if (inside) return 0;
+          best = std::min(best, std::sqrt(d2));
+        }
+      }
+    }
+    // Rounding of the double arithmetic, far below the tolerance.
+    return std::max(0.0, best - kTolerance * scale);
+  }
+
   // True only when every point within `grow` of the footprint at `pose` is clear of every
   // obstacle and inside the bounds (each covering disc, grown, clear). False: undecided.
   bool discs_clear(const Pose& pose, double grow) const {
@@ -564,8 +595,13 @@ double ExactWorld::step_margin(const Pose& pose) const {
   const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double least = 1e300;
+  // Where the clearance grid's cells are coarse (large maps), the distance from the pieces near
+  // each disc centre, up to a metre beyond the grid's bound.
+  const bool coarse = w.clear_h > 0.02;
   for (const Vec2& d : w.disc_centres) {
-    least = std::min(least, w.distance_at(pose.x + c * d.x - s * d.y, pose.y + s * d.x + c * d.y));
+    const double x = pose.x + c * d.x - s * d.y, y = pose.y + s * d.x + c * d.y;
+    const double grid = w.distance_at(x, y);
+    least = std::min(least, coarse ? std::max(grid, w.distance_near(x, y, grid + 1.0)) : grid);
   }
   // Strictly inside (discs_clear asks distance > need): a relative hair below.
   const double margin = (least - w.disc_radius - kTolerance * w.scale - push) * (1 - 1e-9) - kPushAbsolute;
