@@ -584,8 +584,15 @@ class Relocaliser {
     // allowance shrinks until the segments' sum fits the budget.
     RelocalisationChoice best;
     bool hopeless = false;
+    // The first pass's allowance: the whole budget; on a placement again with more runs, the
+    // budget spread over one more segment than the last placement had (its passes need not be
+    // made again).
     double allowance = budget - last;
-    for (int pass = 0; pass < 12 && allowance > 1.5 * floor_weight && !o_.mvn.limits.stop.reached(); ++pass) {
+    if (last_count_ >= 0) {
+      allowance = std::min(allowance, std::max((budget - last) / (last_count_ + 2), 2 * floor_weight));
+      max_failures = allowed_failures(runs, allowance);
+    }
+    for (int pass = 0; pass < 12 && !o_.mvn.limits.stop.reached(); ++pass) {
       RelocalisationChoice g;
       g.count = 0;
       g.total = 0;
@@ -618,8 +625,12 @@ class Relocaliser {
       if (g.feasible) break;
       // Spread the budget over one more segment than this pass used; new profiles then stop
       // once the allowance is spent.
-      allowance = std::min(allowance * 0.7, (budget - last) / (g.count + 2));
-      max_failures = static_cast<uint64_t>(std::ceil(static_cast<double>(runs) * -std::expm1(-allowance)));
+      // Not below twice the estimates' floor (segments with no failure seen): one pass there,
+      // the last.
+      const double next = std::min(allowance * 0.7, (budget - last) / (g.count + 2));
+      if (next < 2 * floor_weight && allowance <= 2 * floor_weight * (1 + 1e-9)) break;
+      allowance = std::max(next, 2 * floor_weight);
+      max_failures = allowed_failures(runs, allowance);
     }
     // Then the exact optimum over the nodes profiled so far (fewest, then least weight).
     const RelocalisationChoice dp = fewest_relocalisations(
@@ -640,6 +651,7 @@ class Relocaliser {
         hopeless ? 0 : static_cast<uint64_t>(std::ceil(static_cast<double>(std::max(best.count, 0) + 2) / (budget - last)));
     choice.estimated = best.count >= 0 && std::isfinite(best.total + last) ? std::exp(-(best.total + last)) : 0.0;
     if (best.count < 0) return choice;  // no placement reaches the goal at all
+    last_count_ = best.count;
     for (std::size_t b : best.nodes) cand.reloc[nodes[b]] = 1;
     if (goal > 0) cand.reloc[goal] = 1;
     // Back to the path: the chosen splits kept, the others dropped.
@@ -670,8 +682,16 @@ class Relocaliser {
  private:
   const validation::ExactWorld& world_;
   const RobustOptions& o_;
+  // The failures after which a profile's runs stop at `allowance` per segment: the allowance's
+  // share of the runs, and at least 3 (a segment a pass stands on must be measured through the
+  // next candidates, not cut at its first failures).
+  static uint64_t allowed_failures(uint64_t runs, double allowance) {
+    return std::max<uint64_t>(3, static_cast<uint64_t>(std::ceil(static_cast<double>(runs) * -std::expm1(-allowance))));
+  }
+
   RobustStats& stats_;
   bool stopped_ = false;
+  int last_count_ = -1;  // intermediate relocalisations of the last placement
 };
 
 }  // namespace

@@ -229,7 +229,8 @@ struct ExactWorld::Impl {
       for (int i = bucket_x(x - best); i <= bucket_x(x + best); ++i) {
         for (uint32_t id : bucket[static_cast<size_t>(j * buckets + i)]) {
           const Piece& p = pieces[id];
-          if (p.x0 >= x + best || p.x1 <= x - best || p.y0 >= y + best || p.y1 <= y - best) continue;
+          const double bx0 = std::max({p.x0 - x, 0.0, x - p.x1}), by0 = std::max({p.y0 - y, 0.0, y - p.y1});
+          if (bx0 * bx0 + by0 * by0 >= best * best) continue;  // its box is no nearer
           bool inside = true;
           double d2 = 1e300;
           const std::size_t n = p.vertices.size();
