@@ -9,6 +9,7 @@
 #include <CGAL/partition_2.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -596,13 +597,29 @@ double ExactWorld::step_margin(const Pose& pose) const {
   const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double least = 1e300;
-  // Where the clearance grid's cells are coarse (large maps), the distance from the pieces near
-  // each disc centre, up to a metre beyond the grid's bound.
-  const bool coarse = w.clear_h > 0.02;
-  for (const Vec2& d : w.disc_centres) {
+  struct Centre {
+    double grid, x, y;
+  };
+  std::array<Centre, 8> centres{};  // build_discs makes at most 8
+  if (w.disc_centres.size() > centres.size()) return 0.0;
+  const std::size_t n = w.disc_centres.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& d = w.disc_centres[i];
     const double x = pose.x + c * d.x - s * d.y, y = pose.y + s * d.x + c * d.y;
-    const double grid = w.distance_at(x, y);
-    least = std::min(least, coarse ? std::max(grid, w.distance_near(x, y, grid + 1.0)) : grid);
+    centres[i] = {w.distance_at(x, y), x, y};
+    least = std::min(least, centres[i].grid);
+  }
+  // Where the clearance grid's cells are coarse (large maps), the distance from the pieces near
+  // each disc centre, up to a metre beyond the grid's bound: nearest-bound discs first, none whose
+  // grid bound already reaches the least distance found (its true distance is at least that).
+  if (w.clear_h > 0.02) {
+    std::sort(centres.begin(), centres.begin() + static_cast<std::ptrdiff_t>(n),
+              [](const Centre& a, const Centre& b) { return a.grid < b.grid; });
+    least = 1e300;
+    for (std::size_t i = 0; i < n && centres[i].grid < least; ++i) {
+      const Centre& k = centres[i];
+      least = std::min(least, std::max(k.grid, w.distance_near(k.x, k.y, std::min(k.grid + 1.0, least))));
+    }
   }
   // Strictly inside (discs_clear asks distance > need): a relative hair below.
   const double margin = (least - w.disc_radius - kTolerance * w.scale - push) * (1 - 1e-9) - kPushAbsolute;
