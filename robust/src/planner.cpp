@@ -592,7 +592,10 @@ class Relocaliser {
       allowance = std::min(allowance, std::max((budget - last) / (last_count_ + 2), 2 * floor_weight));
       max_failures = allowed_failures(runs, allowance);
     }
-    for (int pass = 0; pass < 12 && !o_.mvn.limits.stop.reached(); ++pass) {
+    // (No pass when even the first allowance is below twice the floor: the goal's own rotation
+    // then leaves no budget a segment could fit.)
+    for (int pass = 0; pass < 12 && allowance >= 2 * floor_weight * (1 - 1e-9) && !o_.mvn.limits.stop.reached();
+         ++pass) {
       RelocalisationChoice g;
       g.count = 0;
       g.total = 0;
