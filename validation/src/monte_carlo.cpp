@@ -106,10 +106,11 @@ struct Executor {
       // (ExactWorld::step_margin: within it step_free would say free; same outcomes).
       const int n = std::max(1, static_cast<int>(std::ceil(m.amount / step - 1e-12)));
       const double piece = m.amount / n;
+      const double sigma_piece = noise.sigma_d * std::sqrt(piece), drift_piece = noise.sigma_drift * std::sqrt(piece);
       double margin = world.step_margin(at), moved = 0;
       for (int s = 0; s < n; ++s) {
-        const double dd = piece + noise.sigma_d * std::sqrt(piece) * gauss(rng);
-        const double dt = noise.sigma_drift * std::sqrt(piece) * gauss(rng);
+        const double dd = piece + sigma_piece * gauss(rng);
+        const double dt = drift_piece * gauss(rng);
         const Pose next{at.x + dd * std::cos(at.theta + dt / 2), at.y + dd * std::sin(at.theta + dt / 2), at.theta + dt};
         moved += (std::abs(dd) + radius * std::abs(dt)) * (1 + 1e-9);
         if (moved >= margin) {
