@@ -16,6 +16,14 @@ namespace mvnplan::validation {
 namespace {
 
 using geometry::Pose;
+
+// The separating-axis tests alone: what the fast paths must agree with.
+WorldOptions without_fast_paths() {
+  WorldOptions o;
+  o.clearance_fast_path = false;
+  return o;
+}
+
 constexpr double kPi = std::numbers::pi;
 
 geometry::Map room_map() {
@@ -126,9 +134,7 @@ TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
         std::pair{geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json"), small_robot()},
         std::pair{geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json"), wheelchair}}) {
     const ExactWorld fast(map, robot);
-    WorldOptions slow_options;
-    slow_options.clearance_fast_path = false;
-    const ExactWorld slow(map, robot, slow_options);
+    const ExactWorld slow(map, robot, without_fast_paths());
     const auto& b = map.bounds();
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> ux(b.xmin - 0.2, b.xmax + 0.2), uy(b.ymin - 0.2, b.ymax + 0.2), ut(-kPi, kPi),
@@ -164,9 +170,7 @@ TEST_P(StepMargin, ChainsWithinItAreFree) {
   const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
   const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + GetParam().first, {.cell_size = GetParam().second});
   const ExactWorld fast(map, wheelchair);
-  WorldOptions slow_options;
-  slow_options.clearance_fast_path = false;
-  const ExactWorld slow(map, wheelchair, slow_options);
+  const ExactWorld slow(map, wheelchair, without_fast_paths());
   EXPECT_EQ(slow.step_margin({5, 5, 0}), 0.0);
   const double r = fast.footprint_radius();
   const auto& b = map.bounds();
@@ -206,9 +210,7 @@ TEST(MonteCarlo, SameOutcomesWithoutTheFastPaths) {
   const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
   const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
   const ExactWorld fast(map, wheelchair);
-  WorldOptions slow_options;
-  slow_options.clearance_fast_path = false;
-  const ExactWorld slow(map, wheelchair, slow_options);
+  const ExactWorld slow(map, wheelchair, without_fast_paths());
   const auto& b = map.bounds();
   std::mt19937 rng(29);
   std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-kPi, kPi), ud(0.2, 1.5);
