@@ -1,11 +1,14 @@
 // The exact oracles: they find nothing wrong with correct models and paths, and they do find
 // what is wrong with corrupted ones.
+#include "mvnplan/core/random.hpp"
 #include "mvnplan/validation/exact.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <random>
 #include <string>
@@ -203,6 +206,25 @@ TEST_P(StepMargin, ChainsWithinItAreFree) {
 INSTANTIATE_TEST_SUITE_P(ExactWorld, StepMargin,
                          ::testing::Values(std::pair{"/data/apartment.json", 1.0},
                                            std::pair{"/data/maps/movingai/8room_000.map", 1.6}));
+
+// The Monte Carlo's generator is splitmix64 as published (Vigna's reference splitmix64.c from
+// state 0), and its bits look uniform: each of the 64 bits set in about half the draws.
+TEST(MonteCarlo, SplitMix64IsTheReferenceGenerator) {
+  SplitMix64 g(0);
+  EXPECT_EQ(g(), 0xE220A8397B1DCDAFULL);
+  EXPECT_EQ(g(), 0x6E789E6AA1B965F4ULL);
+  EXPECT_EQ(g(), 0x06C45D188009454FULL);
+  SplitMix64 h(12345);
+  std::array<int, 64> ones{};
+  constexpr int kDraws = 20000;
+  for (int i = 0; i < kDraws; ++i) {
+    const uint64_t v = h();
+    for (int b = 0; b < 64; ++b) ones[static_cast<size_t>(b)] += static_cast<int>((v >> b) & 1U);
+  }
+  for (int b = 0; b < 64; ++b) {
+    EXPECT_NEAR(ones[static_cast<size_t>(b)], kDraws / 2, 5 * std::sqrt(kDraws / 4.0)) << "bit " << b;
+  }
+}
 
 // The Monte Carlo makes the same executions with and without the fast paths (the same first
 // collision in every run), on random drive-and-turn paths of the wheelchair in the apartment.

@@ -120,6 +120,21 @@ struct ExactWorld::Impl {
   // footprint's edges each moved outward by g, a convex polygon holding every point within g of
   // the footprint. Empty when the footprint has no area.
   std::vector<Vec2> mitre;
+  bool ccw = true;  // the footprint's vertices counter-clockwise (set with the mitres)
+  // Where the clearance grid is coarse (clear_h > kFineAbove): lower bounds of the distance on
+  // cells kFinePerCell times finer, each made when first asked (distance_near at the fine cell's
+  // centre, less its half-diagonal), in tiles of kFineTile x kFineTile cells allocated on demand.
+  // The Monte Carlo's runs pass the same places again and again: each fine cell is measured once.
+  // Safe to fill from several threads (a value is made again at worst, always the same one).
+  static constexpr double kFineAbove = 0.02;
+  static constexpr int kFinePerCell = 8, kFineTile = 32;
+  double fine_h = 0;
+  int fine_nx = 0, fine_ny = 0, fine_tiles_x = 0;
+  mutable std::vector<std::atomic<std::atomic<float>*>> fine_tiles;
+
+  ~Impl() {
+    for (auto& t : fine_tiles) delete[] t.load(std::memory_order_relaxed);
+  }
 
   Impl(const geometry::Map& map, const geometry::Robot& robot, WorldOptions opts) : options(opts) {
     footprint = robot.footprint();
@@ -173,6 +188,28 @@ struct ExactWorld::Impl {
     build_mitres();
   }
 
+  // The hull of the convex polygon q (the footprint's vertex order) and q + (tx, ty), in linear
+  // time: q's vertices counter-clockwise, those of its edges facing away from t kept, those of
+  // the edges facing t moved by t (both copies of a vertex where the two chains meet).
+  void sweep_polygon(const std::vector<Vec2>& q, double tx, double ty, std::vector<Vec2>& out) const {
+    const std::size_t n = q.size();
+    const auto at = [&](std::size_t k) -> const Vec2& { return q[ccw ? k % n : n - 1 - k % n]; };
+    const auto faces_t = [&](std::size_t k) {  // edge k -> k + 1, its outward normal (ey, -ex)
+      const Vec2 &a = at(k), &b = at(k + 1);
+      return (b.y - a.y) * tx - (b.x - a.x) * ty > 0;
+    };
+    out.clear();
+    bool in = faces_t(n - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      const bool next = faces_t(k);
+      const Vec2& v = at(k);
+      if (in != next && !in) out.push_back(v);
+      out.push_back(in || next ? Vec2{v.x + tx, v.y + ty} : v);
+      if (in != next && in) out.push_back(v);
+      in = next;
+    }
+  }
+
   void build_mitres() {
     const std::size_t n = footprint.size();
     double area2 = 0;
@@ -182,6 +219,7 @@ struct ExactWorld::Impl {
     }
     if (n < 3 || std::abs(area2) < 1e-12) return;
     const double side = area2 > 0 ? 1.0 : -1.0;  // outward normal of edge e: side * (e.y, -e.x)
+    ccw = area2 > 0;
     const auto normal = [&](const Vec2& from, const Vec2& to) {
       const double ex = to.x - from.x, ey = to.y - from.y, len = std::hypot(ex, ey);
       return len > 0 ? Vec2{side * ey / len, -side * ex / len} : Vec2{0, 0};
@@ -250,6 +288,39 @@ struct ExactWorld::Impl {
     }
     // Rounding of the double arithmetic, far below the tolerance.
     return std::max(0.0, best - kTolerance * scale);
+  }
+
+  // A lower bound of the distance from (x, y) to every obstacle piece and to the outside of the
+  // bounds: the clearance grid's, raised where the fine cells' (above) say more.
+  double fine_distance(double x, double y) const {
+    const double grid = distance_at(x, y);
+    const double fx = std::floor((x - clear_x0) / fine_h), fy = std::floor((y - clear_y0) / fine_h);
+    if (!(fx >= 0 && fy >= 0 && fx < fine_nx && fy < fine_ny)) return grid;
+    const int i = static_cast<int>(fx), j = static_cast<int>(fy);
+    std::atomic<std::atomic<float>*>& slot =
+        fine_tiles[static_cast<size_t>(j / kFineTile) * static_cast<size_t>(fine_tiles_x) + static_cast<size_t>(i / kFineTile)];
+    std::atomic<float>* tile = slot.load(std::memory_order_acquire);
+    if (!tile) {
+      auto* made = new std::atomic<float>[kFineTile * kFineTile];
+      for (int k = 0; k < kFineTile * kFineTile; ++k) made[k].store(-1.0F, std::memory_order_relaxed);
+      if (slot.compare_exchange_strong(tile, made, std::memory_order_acq_rel)) {
+        tile = made;
+      } else {
+        delete[] made;  // another thread's tile is in place (tile now points to it)
+      }
+    }
+    std::atomic<float>& cell = tile[(j % kFineTile) * kFineTile + i % kFineTile];
+    float v = cell.load(std::memory_order_relaxed);
+    if (v < 0) {
+      const double cx = clear_x0 + (fx + 0.5) * fine_h, cy = clear_y0 + (fy + 0.5) * fine_h;
+      // Every point of the cell lies within the half-diagonal of its centre (distances are
+      // 1-Lipschitz); rounded down to float.
+      const double lb = (distance_near(cx, cy, distance_at(cx, cy) + 1.0) - fine_h * std::numbers::sqrt2 / 2) * (1 - 1e-9);
+      v = lb > 0 ? static_cast<float>(lb) : 0.0F;
+      if (v > lb) v = std::nextafter(v, 0.0F);
+      cell.store(v, std::memory_order_relaxed);
+    }
+    return std::max(grid, static_cast<double>(v));
   }
 
   // True only when every point within `grow` of the footprint at `pose` is clear of every
@@ -362,6 +433,13 @@ struct ExactWorld::Impl {
       }
     }
     build_distance(touched);
+    if (clear_h > kFineAbove) {
+      fine_h = clear_h / kFinePerCell;
+      fine_nx = clear_nx * kFinePerCell, fine_ny = clear_ny * kFinePerCell;
+      fine_tiles_x = (fine_nx + kFineTile - 1) / kFineTile;
+      fine_tiles = std::vector<std::atomic<std::atomic<float>*>>(
+          static_cast<size_t>(fine_tiles_x) * static_cast<size_t>((fine_ny + kFineTile - 1) / kFineTile));
+    }
     touched_sum.assign((nx + 1) * (ny + 1), 0);
     for (size_t j = 0; j < ny; ++j) {
       for (size_t i = 0; i < nx; ++i) {
@@ -423,7 +501,14 @@ struct ExactWorld::Impl {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const Vec2& v : points) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
     if (options.clearance_fast_path && surely_clear(x0, y0, x1, y1)) return true;
-    const std::vector<Vec2> k = geometry::convex_hull(points);
+    return convex_region_free(geometry::convex_hull(points));
+  }
+
+  // region_free for a convex polygon given counter-clockwise (collinear vertices allowed).
+  bool convex_region_free(const std::vector<Vec2>& k) const {
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const Vec2& v : k) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    if (options.clearance_fast_path && surely_clear(x0, y0, x1, y1)) return true;
     const double tol = kTolerance * scale;
     std::optional<gd::ExactPolygon> exact;
     const auto exact_region = [&]() -> const gd::ExactPolygon& {
@@ -561,16 +646,15 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
     // outward by grow, at a and at b.
     if (!impl_->mitre.empty()) {
       const std::vector<Vec2>& f = impl_->footprint;
-      std::vector<Vec2> pts;
-      pts.reserve(2 * f.size());
+      std::vector<Vec2> grown(f.size()), pts;
+      pts.reserve(2 * f.size() + 2);
       for (std::size_t i = 0; i < f.size(); ++i) {
         const double u = f[i].x + (grow + kTolerance * impl_->scale) * impl_->mitre[i].x;
         const double v = f[i].y + (grow + kTolerance * impl_->scale) * impl_->mitre[i].y;
-        const double vx = c * u - s * v, vy = s * u + c * v;
-        pts.push_back({a.x + vx, a.y + vy});
-        pts.push_back({b.x + vx, b.y + vy});
+        grown[i] = {a.x + c * u - s * v, a.y + s * u + c * v};
       }
-      if (impl_->region_free(pts)) return true;
+      impl_->sweep_polygon(grown, b.x - a.x, b.y - a.y, pts);
+      if (impl_->convex_region_free(pts)) return true;
     } else if (impl_->grown_box_free(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) {
       return true;
     }
@@ -609,16 +693,15 @@ double ExactWorld::step_margin(const Pose& pose) const {
     centres[i] = {w.distance_at(x, y), x, y};
     least = std::min(least, centres[i].grid);
   }
-  // Where the clearance grid's cells are coarse (large maps), the distance from the pieces near
-  // each disc centre, up to a metre beyond the grid's bound: nearest-bound discs first, none whose
-  // grid bound already reaches the least distance found (its true distance is at least that).
-  if (w.clear_h > 0.02) {
+  // Where the clearance grid's cells are coarse (large maps), the fine cells' bound from the
+  // pieces near each disc centre (up to a metre beyond the grid's bound): nearest-bound discs
+  // first, none whose grid bound already reaches the least distance found.
+  if (w.clear_h > Impl::kFineAbove) {
     std::sort(centres.begin(), centres.begin() + static_cast<std::ptrdiff_t>(n),
               [](const Centre& a, const Centre& b) { return a.grid < b.grid; });
     least = 1e300;
     for (std::size_t i = 0; i < n && centres[i].grid < least; ++i) {
-      const Centre& k = centres[i];
-      least = std::min(least, std::max(k.grid, w.distance_near(k.x, k.y, std::min(k.grid + 1.0, least))));
+      least = std::min(least, w.fine_distance(centres[i].x, centres[i].y));
     }
   }
   // Strictly inside (discs_clear asks distance > need): a relative hair below.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 #include <thread>
+#include <utility>
 
 #include "mvnplan/core/angle.hpp"
 
@@ -40,6 +41,14 @@ std::vector<Primitive> primitives(const std::vector<Pose>& poses) {
 }
 
 uint64_t mix(uint64_t x) { return splitmix64(x); }
+
+// cos and sin of a small angle by their series (|h| < 0.01: the first omitted terms are below
+// 1e-18 of the result), else by the library.
+std::pair<double, double> cos_sin(double h) {
+  if (std::abs(h) >= 0.01) return {std::cos(h), std::sin(h)};
+  const double h2 = h * h;
+  return {1 - h2 / 2 * (1 - h2 / 12 * (1 - h2 / 30)), h * (1 - h2 / 6 * (1 - h2 / 20))};
+}
 
 }  // namespace
 
@@ -80,7 +89,7 @@ struct Executor {
   static constexpr size_t kStartBlocked = SIZE_MAX - 2;
 
   size_t run(uint64_t seed, uint64_t r, size_t first, size_t start_pose, size_t stop_pose) const {
-    std::mt19937_64 rng(mix(seed ^ mix(r)));
+    SplitMix64 rng(mix(seed ^ mix(r)));
     boost::random::normal_distribution<double> gauss(0.0, 1.0);  // ziggurat
     const auto draw_around = [&](const Pose& p) {
       return Pose{p.x + noise.initial_sigma[0] * gauss(rng), p.y + noise.initial_sigma[1] * gauss(rng),
@@ -107,11 +116,17 @@ struct Executor {
       const int n = std::max(1, static_cast<int>(std::ceil(m.amount / step - 1e-12)));
       const double piece = m.amount / n;
       const double sigma_piece = noise.sigma_d * std::sqrt(piece), drift_piece = noise.sigma_drift * std::sqrt(piece);
+      // The heading's cosine and sine carried from step to step by the half-step turns (one
+      // sin/cos at the drive's start, not one per step).
       double margin = world.step_margin(at), moved = 0;
+      double cos_at = std::cos(at.theta), sin_at = std::sin(at.theta);
       for (int s = 0; s < n; ++s) {
         const double dd = piece + sigma_piece * gauss(rng);
         const double dt = drift_piece * gauss(rng);
-        const Pose next{at.x + dd * std::cos(at.theta + dt / 2), at.y + dd * std::sin(at.theta + dt / 2), at.theta + dt};
+        const auto [ch, sh] = cos_sin(dt / 2);
+        const double cos_mid = cos_at * ch - sin_at * sh, sin_mid = sin_at * ch + cos_at * sh;
+        const Pose next{at.x + dd * cos_mid, at.y + dd * sin_mid, at.theta + dt};
+        cos_at = cos_mid * ch - sin_mid * sh, sin_at = sin_mid * ch + cos_mid * sh;
         moved += (std::abs(dd) + radius * std::abs(dt)) * (1 + 1e-9);
         if (moved >= margin) {
           if (!world.step_free(at, next)) return k;
