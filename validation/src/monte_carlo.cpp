@@ -1,11 +1,18 @@
 #include "mvnplan/core/random.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <boost/random/normal_distribution.hpp>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <latch>
+#include <mutex>
 #include <cmath>
 #include <random>
 #include <thread>
@@ -144,6 +151,62 @@ unsigned thread_count(unsigned threads, uint64_t runs) {
   return static_cast<unsigned>(std::max<uint64_t>(1, std::min<uint64_t>(n, runs)));
 }
 
+// work(0), ..., work(n - 1) at once: work(0) on the caller, the others on the workers of one
+// pool kept for the process (starting and joining a thread costs about 60 us here, and a query
+// calls the Monte Carlo of a short path dozens of times). A pool made before a fork has no
+// threads in the child, which makes its own; while the pool serves another caller, threads of
+// their own.
+void on_threads(unsigned n, const std::function<void(unsigned)>& work) {
+  if (n <= 1) {
+    work(0);
+    return;
+  }
+  struct Pool {
+    explicit Pool(unsigned workers) : pid(::getpid()), threads(workers) {}
+    pid_t pid;
+    boost::asio::thread_pool threads;
+    std::mutex busy;
+  };
+  static std::mutex made;
+  static Pool* pool = nullptr;  // never destroyed: at exit its workers simply end with the process
+  Pool* p = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(made);
+    if (!pool || pool->pid != ::getpid()) {
+      pool = new Pool(std::clamp(std::thread::hardware_concurrency(), 2U, 16U) - 1);
+    }
+    p = pool;
+  }
+  std::unique_lock<std::mutex> mine(p->busy, std::try_to_lock);
+  std::exception_ptr failed;
+  std::mutex failed_lock;
+  const auto guarded = [&](unsigned t) {
+    try {
+      work(t);
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failed_lock);
+      if (!failed) failed = std::current_exception();
+    }
+  };
+  if (mine.owns_lock()) {
+    std::latch done(static_cast<std::ptrdiff_t>(n - 1));
+    for (unsigned t = 1; t < n; ++t) {
+      boost::asio::post(p->threads, [&, t] {
+        guarded(t);
+        done.count_down();
+      });
+    }
+    guarded(0);
+    done.wait();
+  } else {
+    std::vector<std::thread> own;
+    for (unsigned t = 1; t < n; ++t) own.emplace_back(guarded, t);
+    guarded(0);
+    for (auto& t : own) t.join();
+  }
+  if (failed) std::rethrow_exception(failed);
+}
+
 }  // namespace
 
 MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
@@ -160,14 +223,9 @@ MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& pose
   report.first_collision_at.assign(prims.size(), 0);
   std::vector<size_t> outcome(runs);
   std::atomic<uint64_t> next{0};
-  const auto work = [&] {
+  on_threads(thread_count(threads, runs), [&](unsigned) {
     for (uint64_t r = next++; r < runs; r = next++) outcome[r] = one_run(r);
-  };
-  const unsigned n = thread_count(threads, runs);
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  });
   for (size_t o : outcome) {
     if (o == prims.size()) {
       ++report.successes;
@@ -226,10 +284,7 @@ SegmentProfile profile_from(const ExactWorld& world, const std::vector<Pose>& po
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
+  on_threads(n, work);
   std::vector<uint64_t> failed_at(poses.size(), 0);
   for (const Local& l : local) {
     out.valid_until = std::min(out.valid_until, l.cutoff);
