@@ -429,7 +429,6 @@ int counted_relocalisations(const Work& w) {
 }
 
 constexpr int kLooks = 5;
-constexpr uint64_t kMaxProfileRuns = 4096;
 
 // Clopper-Pearson (exact) one-sided bounds of a success probability at error alpha.
 double lower_bound_on_p(uint64_t successes, uint64_t runs, double alpha) {
@@ -870,9 +869,10 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       const auto t2 = std::chrono::steady_clock::now();
       auto choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
       // Not feasible with this few runs per profile: again with as many as the placement needs
-      // (no test is spent on it), up to kMaxProfileRuns.
-      while (!choice.feasible && choice.runs_needed > runs && runs < kMaxProfileRuns && !stop.reached()) {
-        runs = std::min(kMaxProfileRuns, std::max(2 * runs, choice.runs_needed));
+      // (no test is spent on it), up to max_profile_runs.
+      const uint64_t most = std::max(options.max_profile_runs, options.profile_runs);
+      while (!choice.feasible && choice.runs_needed > runs && runs < most && !stop.reached()) {
+        runs = std::min(most, std::max(2 * runs, choice.runs_needed));
         w = shifted;
         choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1) + runs);
       }

@@ -104,6 +104,9 @@ class RobustPlanner final : public planners::Planner {
     ps.add_int("profile_runs", "Monte Carlo runs per segment profile of the relocalisation step (first round)", 16, 100000,
                [this] { return static_cast<double>(options_.profile_runs); },
                [this](double v) { options_.profile_runs = static_cast<uint64_t>(v); });
+    ps.add_int("max_profile_runs", "a placement short of its target is made again with up to this many runs per profile", 16, 1000000,
+               [this] { return static_cast<double>(options_.max_profile_runs); },
+               [this](double v) { options_.max_profile_runs = static_cast<uint64_t>(v); });
     ps.add_double("step2_horizon", "step 2 checks tracks with the error of at most this much travel (m)", 0.5, 1e6,
                   [this] { return options_.step2_horizon; }, [this](double v) { options_.step2_horizon = v; });
     ps.add_double("split_spacing", "drives longer than twice this (m) offer a relocalisation every split_spacing", 0.2, 1000,

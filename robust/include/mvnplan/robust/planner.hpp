@@ -72,6 +72,9 @@ struct RobustOptions {
   int max_rounds = 3;
   /// Monte Carlo runs per segment profile of the relocalisation step (first round).
   uint64_t profile_runs = 128;
+  /// A placement whose estimate falls short with profile_runs is made again with the runs its
+  /// segments need, up to this many per profile (beyond it the certificate decides alone).
+  uint64_t max_profile_runs = 2048;
   /// Drives longer than twice this (m) offer a relocalisation candidate every split_spacing.
   double split_spacing = 0.5;
   /// The plain planner of step 1: turn-points+mvn (the turn-point layer, then the window search),
@@ -133,7 +136,7 @@ struct RobustStats {
   int tests = 0;            ///< certificates made (the quick one of the plain path included)
   double test_error = 0;    ///< the error of each test (kCertificateError / (1 + max_rounds))
   int profiles = 0;         ///< segment profiles of the relocalisation step
-  uint64_t profile_runs = 0;  ///< runs per profile of the last placement (raised where needed, at most 4096)
+  uint64_t profile_runs = 0;  ///< runs per profile of the last placement (raised where needed, up to max_profile_runs)
   /// The relocalisation step's estimate of the chosen placement's success.
   double estimated_success = 0;
   std::vector<SegmentEstimate> segments;  ///< of the last placement made
