@@ -11,6 +11,7 @@
 #include <numbers>
 #include <limits>
 #include <optional>
+#include <span>
 #include <tuple>
 #include <stdexcept>
 
@@ -407,6 +408,141 @@ class Step2 {
   std::vector<RiskNode>& risk_;
   double k_ = 1;
   bool replans_ = true;
+};
+
+// Positions moved away from obstacles (an extension, RobustOptions::centre_positions; section
+// 8's purpose, before any relocalisation is placed): each rotation position of the path whose
+// neighbouring positions are rotation positions too (so every drive can keep heading along its
+// line) moves by a pattern search (8 directions, steps halved from 0.32 m to 0.02 m) to where its
+// two drives and the three rotations they meet keep the most clearance (ExactWorld::step_margin:
+// first the least, then the mean, over poses every 0.1 m of the drives and every 0.1 rad of the
+// rotations). A move is kept only when the changed motions pass the model check (so the exact
+// checks too), and only at positions whose clearance is below `below` m.
+class Centring {
+ public:
+  Centring(const validation::ExactWorld& world, const cspace::Model& model, const cspace::GridFrame& frame)
+      : world_(world), model_(model), frame_(frame) {}
+
+  // Returns the positions moved.
+  int run(Work& w, double below, const planners::StopCondition& stop) {
+    std::vector<std::pair<std::size_t, std::size_t>> g;  // [first, last] pose of each position
+    for (std::size_t i = 0; i < w.poses.size(); ++i) {
+      if (i > 0 && is_rotation(w.poses[i - 1], w.poses[i])) {
+        g.back().second = i;
+      } else {
+        g.emplace_back(i, i);
+      }
+    }
+    std::vector<uint8_t> moved(g.size(), 0);
+    for (double step = 0.32; step >= 0.02 - 1e-12; step /= 2) {
+      for (int sweep = 0; sweep < 3; ++sweep) {
+        bool any = false;
+        for (std::size_t k = 1; k + 1 < g.size(); ++k) {
+          if (stop.reached()) return count(moved);
+          // A rotation position between rotation positions (the start's and the goal's count
+          // when they turn): its drives can turn with it.
+          if (g[k].second == g[k].first || g[k - 1].second == g[k - 1].first || g[k + 1].second == g[k + 1].first) continue;
+          const Score now = score(w, g, k);
+          if (now.least >= below) continue;
+          const Vec2 from{w.poses[g[k].first].x, w.poses[g[k].first].y};
+          const std::vector<Pose> saved(w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first),
+                                        w.poses.begin() + static_cast<std::ptrdiff_t>(g[k + 1].second) + 1);
+          const auto restore = [&] {
+            std::copy(saved.begin(), saved.end(), w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first));
+          };
+          // The 8 moves scored, then model-checked best first: the first that passes is made.
+          std::vector<std::pair<Score, Vec2>> tries;
+          for (int d = 0; d < 8; ++d) {
+            const double a = d * std::numbers::pi / 4;
+            const Vec2 at{from.x + step * std::cos(a), from.y + step * std::sin(a)};
+            place(w, g, k, at);
+            const Score s = score(w, g, k);
+            if (s.better_than(now)) tries.emplace_back(s, at);
+            restore();
+          }
+          std::sort(tries.begin(), tries.end(), [](const auto& a, const auto& b) { return a.first.better_than(b.first); });
+          for (const auto& [s, at] : tries) {
+            place(w, g, k, at);
+            if (local_check(w, g, k)) {
+              moved[k] = 1;
+              any = true;
+              break;
+            }
+            restore();
+          }
+        }
+        if (!any) break;
+      }
+    }
+    return count(moved);
+  }
+
+ private:
+  struct Score {
+    double least = 1e300, mean = 0;
+    [[nodiscard]] bool better_than(const Score& o) const {
+      return least > o.least + 1e-4 || (least >= o.least - 1e-12 && mean > o.mean + 1e-4);
+    }
+  };
+
+  static int count(const std::vector<uint8_t>& moved) {
+    return static_cast<int>(std::count(moved.begin(), moved.end(), uint8_t{1}));
+  }
+
+  // Position k at `at`: its poses there, the headings of the drives into and out of it (the
+  // neighbours' exit and entry headings with them), each the nearest turn of the old heading.
+  static void place(Work& w, const std::vector<std::pair<std::size_t, std::size_t>>& g, std::size_t k, Vec2 at) {
+    for (std::size_t i = g[k].first; i <= g[k].second; ++i) w.poses[i].x = at.x, w.poses[i].y = at.y;
+    const auto aim = [&](std::size_t i, std::size_t j) {  // the drive poses[i] -> poses[j]
+      const double h = std::atan2(w.poses[j].y - w.poses[i].y, w.poses[j].x - w.poses[i].x);
+      w.poses[i].theta += wrap_angle(h - w.poses[i].theta);
+      w.poses[j].theta = w.poses[i].theta;
+    };
+    aim(g[k - 1].second, g[k].first);
+    aim(g[k].second, g[k + 1].first);
+  }
+
+  Score score(const Work& w, const std::vector<std::pair<std::size_t, std::size_t>>& g, std::size_t k) const {
+    Score s;
+    int n = 0;
+    const auto add = [&](const Pose& p) {
+      const double m = world_.step_margin(p);
+      s.least = std::min(s.least, m);
+      s.mean += m;
+      ++n;
+    };
+    const auto drive = [&](const Pose& a, const Pose& b) {
+      const double d = std::hypot(b.x - a.x, b.y - a.y);
+      const int steps = std::max(1, static_cast<int>(std::ceil(d / 0.1)));
+      for (int i = 0; i <= steps; ++i) {
+        const double t = static_cast<double>(i) / steps;
+        add({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta});
+      }
+    };
+    const auto rotations = [&](std::size_t first, std::size_t last) {
+      for (std::size_t i = first; i < last; ++i) {
+        const double turn = wrap_angle(w.poses[i + 1].theta - w.poses[i].theta);
+        const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / 0.1)));
+        for (int j = 0; j <= steps; ++j) add({w.poses[i].x, w.poses[i].y, w.poses[i].theta + turn * j / steps});
+      }
+    };
+    rotations(g[k - 1].first, g[k - 1].second);
+    drive(w.poses[g[k - 1].second], w.poses[g[k].first]);
+    rotations(g[k].first, g[k].second);
+    drive(w.poses[g[k].second], w.poses[g[k + 1].first]);
+    rotations(g[k + 1].first, g[k + 1].second);
+    s.mean /= std::max(1, n);
+    return s;
+  }
+
+  bool local_check(const Work& w, const std::vector<std::pair<std::size_t, std::size_t>>& g, std::size_t k) const {
+    const std::span<const Pose> part(w.poses.data() + g[k - 1].first, g[k + 1].second - g[k - 1].first + 1);
+    return static_cast<bool>(planners::check_path_on_model(model_, frame_, part));
+  }
+
+  const validation::ExactWorld& world_;
+  const cspace::Model& model_;
+  const cspace::GridFrame& frame_;
 };
 
 std::vector<int> reloc_indices(const Work& w) {
@@ -858,6 +994,13 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     };
     // (Uncertified, nothing decides between the two: the re-plans at once.)
     Work shifted = shift(!options.certify);
+    const auto centre = [&](Work& x) {
+      if (!options.centre_positions) return;
+      const auto t3 = std::chrono::steady_clock::now();
+      st.positions_moved = Centring(world, cache.model(), cache.frame()).run(x, options.centre_below, stop);
+      st.centring_ms += ms_since(t3);
+    };
+    centre(shifted);
     bool replanned = !options.certify || options.max_replans == 0;
     // The relocalisations, rounds of: place (estimated success at least the target), test.
     Relocaliser relocaliser(world, options, st);
@@ -886,6 +1029,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       if (!replanned) {  // the next round on the path the re-plans change
         replanned = true;
         shifted = shift(true);
+        centre(shifted);
         continue;
       }
       // Not certified. When even the estimate stays below p, more runs will not find a placement

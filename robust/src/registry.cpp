@@ -107,6 +107,10 @@ class RobustPlanner final : public planners::Planner {
     ps.add_int("max_profile_runs", "a placement short of its target is made again with up to this many runs per profile", 16, 1000000,
                [this] { return static_cast<double>(options_.max_profile_runs); },
                [this](double v) { options_.max_profile_runs = static_cast<uint64_t>(v); });
+    ps.add_bool("centre_positions", "1: move rotation positions with little clearance away from obstacles before placing relocalisations (an extension); 0: off",
+                [this] { return options_.centre_positions; }, [this](bool v) { options_.centre_positions = v; });
+    ps.add_double("centre_below", "centre_positions moves only positions whose motions keep less clearance than this (m)", 0, 100,
+                  [this] { return options_.centre_below; }, [this](double v) { options_.centre_below = v; });
     ps.add_double("step2_horizon", "step 2 checks tracks with the error of at most this much travel (m)", 0.5, 1e6,
                   [this] { return options_.step2_horizon; }, [this](double v) { options_.step2_horizon = v; });
     ps.add_double("split_spacing", "drives longer than twice this (m) offer a relocalisation every split_spacing", 0.2, 1000,
@@ -328,6 +332,8 @@ nlohmann::ordered_json robust_stats_json(const RobustResult& r) {
   j["relocalisations_added_at"] = reloc_at;
   j["poses_added_at"] = added_at;
   j["drive_splits"] = s.drive_splits;
+  j["positions_moved"] = s.positions_moved;
+  j["centring_ms"] = s.centring_ms;
   j["unresolved_tracks"] = s.unresolved_tracks;
   j["limits_hit"] = {{"step2_iterations", s.limits_hit.step2_iterations},
                      {"replans_skipped_by_size", s.limits_hit.replans_skipped_by_size}};

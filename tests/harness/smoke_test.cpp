@@ -100,7 +100,9 @@ TEST_F(Smoke, EveryPlannerHasRowsAndMvnPathsAreExact) {
       EXPECT_GT(r.certificate_runs, 0u);
       EXPECT_EQ(r.mc_runs, meta.mc_runs);
       EXPECT_TRUE(std::isfinite(r.plain_length_m));
-      EXPECT_GE(r.length_m, r.plain_length_m - 1e-6);
+      // (Not at least the plain length: centre_positions may move turn positions so that the
+      // path gets shorter; the grid lower bound below still holds.)
+      EXPECT_GT(r.length_m, 0);
     }
     if (r.success && !r.reference) {
       // No path is shorter than the grid lower bound of its query where the bound is proven.

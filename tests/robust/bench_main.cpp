@@ -5,7 +5,7 @@
 //
 //   build/tests/robust/robust_bench [--maps apartment,flat0,flat1,flat2,flat3,tb3,depot,8room,arena2]
 //                                   [--queries N] [--seed S]
-//                                   [--max-distance M] [--runs R] [--no-paper]
+//                                   [--max-distance M] [--runs R] [--no-paper] [--no-centring]
 //
 // Queries: random start and goal poses inside CONFIG with 0.1 m / 0.1 rad of room around them
 // (a pose touching a wall fails under any initial error), 2 m to --max-distance apart (the
@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   double max_distance = 12.0;
   uint64_t runs = 1000;
   bool paper = true;
+  bool centring = true;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool more = a + 1 < argc;
@@ -72,8 +73,10 @@ int main(int argc, char** argv) {
       runs = static_cast<uint64_t>(std::atoll(argv[++a]));
     } else if (arg == "--no-paper") {
       paper = false;  // the extended planner alone (for profiling it)
+    } else if (arg == "--no-centring") {
+      centring = false;  // the extension centre_positions off: its own rows
     } else {
-      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--no-paper]\n");
+      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--no-paper] [--no-centring]\n");
       return 2;
     }
   }
@@ -91,9 +94,9 @@ int main(int argc, char** argv) {
       {"arena2", dir + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
   std::vector<std::string> paper_rows;
   std::printf("| map | robot | queries | solved (certified) | not certified: incomplete / timeout | plain ms (median) | "
-              "robust ms (median) | ratio (median) | step 2 ms | relocalisation ms | certificate ms | plain MC | robust MC | "
+              "robust ms (median) | ratio (median) | step 2 ms | centring ms | relocalisation ms | certificate ms | plain MC | robust MC | "
               "claim confirmed | relocalisations | one-per-turn rule | waypoints added | intermediate | length overhead |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& spec : specs) {
     if (("," + maps + ",").find("," + spec.name + ",") == std::string::npos) continue;
     const auto map = geometry::Map::load(spec.file, {.cell_size = spec.cell_size});
@@ -122,8 +125,10 @@ int main(int argc, char** argv) {
     robust::RobustOptions options;
     const auto& odo = robot.odometry();
     options.noise = odo;
+    options.centre_positions = centring;
+    const std::string label = spec.name + (centring ? "" : " (centre_positions 0)");
     const validation::NoiseModel& noise = odo;
-    std::vector<double> plain_ms, robust_ms, ratio, step2_ms, reloc_ms, cert_ms, plain_mc, robust_mc, added, relocs, rule,
+    std::vector<double> plain_ms, robust_ms, ratio, step2_ms, centring_ms, reloc_ms, cert_ms, plain_mc, robust_mc, added, relocs, rule,
         inter, overhead;
     int solved = 0, certified = 0, confirmed = 0, made = 0, incomplete = 0, timeouts = 0;
     int paper_status[7] = {0, 0, 0, 0, 0, 0, 0};
@@ -169,6 +174,7 @@ int main(int argc, char** argv) {
       robust_ms.push_back(r.stats.time_ms);
       ratio.push_back(r.stats.time_ms / std::max(r.stats.plain_ms, 1e-3));
       step2_ms.push_back(r.stats.robust_ms);
+      centring_ms.push_back(r.stats.centring_ms);
       reloc_ms.push_back(r.stats.relocalisation_ms);
       cert_ms.push_back(r.stats.certificate_ms);
       const auto mc_plain = validation::simulate(world, r.plain.poses, {}, noise, runs, seed + 1000);
@@ -190,10 +196,10 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "%s: claim confirmed (Monte Carlo lower 95 %% bound >= claim - 0.01) on %d of %d\n",
                  spec.name.c_str(), confirmed, solved);
-    std::printf("| %s | %s | %d | %d (%d) | %d / %d | %.1f | %.1f | %.1fx | %.1f | %.1f | %.1f | %.3f | %.3f | %d/%d | %.1f | %.1f | "
+    std::printf("| %s | %s | %d | %d (%d) | %d / %d | %.1f | %.1f | %.1fx | %.1f | %.1f | %.1f | %.1f | %.3f | %.3f | %d/%d | %.1f | %.1f | "
                 "%.1f | %.1f | %.1f %% |\n",
-                spec.name.c_str(), spec.robot_note.c_str(), made, solved, certified, incomplete, timeouts, median(plain_ms),
-                median(robust_ms), median(ratio), mean(step2_ms), mean(reloc_ms), mean(cert_ms), mean(plain_mc),
+                label.c_str(), spec.robot_note.c_str(), made, solved, certified, incomplete, timeouts, median(plain_ms),
+                median(robust_ms), median(ratio), mean(step2_ms), mean(centring_ms), mean(reloc_ms), mean(cert_ms), mean(plain_mc),
                 mean(robust_mc), confirmed, solved, mean(relocs), mean(rule), mean(added), mean(inter), 100 * mean(overhead));
     std::fflush(stdout);
     char row[512];

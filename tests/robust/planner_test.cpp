@@ -127,6 +127,61 @@ TEST(RobustPlanner, ClaimHoldsOnGeneratedQueries) {
   std::printf("%d of %zu plain paths below 0.9\n", plain_below, qs.size());
 }
 
+// The least clearance (ExactWorld::step_margin) over a path's motions: drives every 0.1 m,
+// rotations every 0.1 rad, as centre_positions scores them.
+double least_margin(const validation::ExactWorld& world, const std::vector<planners::Pose>& poses) {
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
+    const auto& a = poses[i];
+    const auto& b = poses[i + 1];
+    const double d = std::hypot(b.x - a.x, b.y - a.y);
+    const double turn = std::remainder(b.theta - a.theta, 2 * std::numbers::pi);
+    const int steps = std::max(1, static_cast<int>(std::ceil(d > 1e-9 ? d / 0.1 : std::abs(turn) / 0.1)));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      least = std::min(least, world.step_margin(d > 1e-9 ? planners::Pose{a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta}
+                                                         : planners::Pose{a.x, a.y, a.theta + t * turn}));
+    }
+  }
+  return least;
+}
+
+// centre_positions (an extension): on generated queries it moves positions, the paths still
+// pass the model check and the exact check, and where both variants certify in one round
+// (the same step 2 path before it) the least clearance over the path never falls.
+TEST(RobustPlanner, CentringMovesPositionsAwayFromWalls) {
+  const Apartment a;
+  RobustOptions on;
+  on.noise = Noise{a.robot.odometry().sigma_d, a.robot.odometry().sigma_drift, a.robot.odometry().sigma_rot,
+                   a.robot.odometry().initial_sigma, 0.05};
+  RobustOptions off = on;
+  off.centre_positions = false;
+  const auto qs = queries(a, 6, 11);
+  ASSERT_EQ(qs.size(), 6U);
+  int moved = 0, compared = 0, raised = 0;
+  for (std::size_t q = 0; q < qs.size(); ++q) {
+    const auto r = plan_robust(a.cache, a.world, qs[q].first, qs[q].second, on);
+    const auto r0 = plan_robust(a.cache, a.world, qs[q].first, qs[q].second, off);
+    EXPECT_EQ(r0.stats.positions_moved, 0);
+    if (r.poses.empty()) continue;
+    moved += r.stats.positions_moved;
+    EXPECT_EQ(r.poses.front(), qs[q].first);
+    EXPECT_EQ(r.poses.back(), qs[q].second);
+    EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses)) << "query " << q;
+    const auto exact = validation::check_path(a.world, r.poses);
+    EXPECT_TRUE(exact.valid) << "query " << q << ": " << exact.problem;
+    if (r.solved() && r0.solved() && r.stats.rounds == 1 && r0.stats.rounds == 1) {
+      ++compared;
+      const double with = least_margin(a.world, r.poses), without = least_margin(a.world, r0.poses);
+      EXPECT_GE(with, without - 1e-9) << "query " << q;
+      raised += with > without + 1e-6;
+    }
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_GT(compared, 0);
+  std::printf("%d positions moved; least clearance raised on %d of %d compared paths\n", moved, raised, compared);
+}
+
 // The relocalisation step's optimisation against brute force: on random segment weights
 // (growing along the path from each node, infinite beyond a reach), every subset of the
 // intermediate nodes is tried; the optimisation finds the fewest nodes that fit the budget, and

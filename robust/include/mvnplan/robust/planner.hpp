@@ -77,6 +77,11 @@ struct RobustOptions {
   uint64_t max_profile_runs = 2048;
   /// Drives longer than twice this (m) offer a relocalisation candidate every split_spacing.
   double split_spacing = 0.5;
+  /// An extension before the relocalisation step: rotation positions whose motions keep less
+  /// than centre_below m of clearance (ExactWorld::step_margin) move to where they keep more,
+  /// each move checked on the model. Off: the path of step 2 as it is.
+  bool centre_positions = true;
+  double centre_below = 0.3;
   /// The plain planner of step 1: turn-points+mvn (the turn-point layer, then the window search),
   /// without the taut pulling (MvnOptions::shorten): a taut path grazes the corners it turns
   /// around, the opposite of what step 2 and the relocalisations need.
@@ -132,6 +137,8 @@ struct RobustStats {
   int replans = 0;
   int relocalisations = 0;  ///< besides start and goal
   int drive_splits = 0;     ///< poses inserted in drives for a relocalisation there
+  int positions_moved = 0;  ///< rotation positions moved away from obstacles (centre_positions)
+  double centring_ms = 0;   ///< time of centre_positions
   int rounds = 0;           ///< rounds of the relocalisation step
   int tests = 0;            ///< certificates made (the quick one of the plain path included)
   double test_error = 0;    ///< the error of each test (kCertificateError / (1 + max_rounds))
