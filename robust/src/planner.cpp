@@ -413,11 +413,12 @@ class Step2 {
 // Positions moved away from obstacles (an extension, RobustOptions::centre_positions; section
 // 8's purpose, before any relocalisation is placed): each rotation position of the path whose
 // neighbouring positions are rotation positions too (so every drive can keep heading along its
-// line) moves by a pattern search (8 directions, steps halved from 0.32 m to 0.02 m) to where its
-// two drives and the three rotations they meet keep the most clearance (ExactWorld::step_margin:
-// first the least, then the mean, over poses every 0.1 m of the drives and every 0.1 rad of the
-// rotations). A move is kept only when the changed motions pass the model check (so the exact
-// checks too), and only at positions whose clearance is below `below` m.
+// line) moves by a pattern search (8 directions, the smallest step from 2 cm to 0.32 m that helps) to where its
+// two drives and the three rotations they meet keep the most clearance (ExactWorld::step_margin
+// counted up to `below` m: first the least, then the mean, over poses every 0.1 m of the drives
+// and every 0.1 rad of the rotations; then the shorter). A move is kept only when the changed
+// motions pass the model check (so the exact checks too), and only at positions whose least
+// clearance is below `below`.
 class Centring {
  public:
   Centring(const validation::ExactWorld& world, const cspace::Model& model, const cspace::GridFrame& frame)
@@ -425,6 +426,7 @@ class Centring {
 
   // Returns the positions moved.
   int run(Work& w, double below, const planners::StopCondition& stop) {
+    below_ = below;
     std::vector<std::pair<std::size_t, std::size_t>> g;  // [first, last] pose of each position
     for (std::size_t i = 0; i < w.poses.size(); ++i) {
       if (i > 0 && is_rotation(w.poses[i - 1], w.poses[i])) {
@@ -434,22 +436,25 @@ class Centring {
       }
     }
     std::vector<uint8_t> moved(g.size(), 0);
-    for (double step = 0.32; step >= 0.02 - 1e-12; step /= 2) {
-      for (int sweep = 0; sweep < 3; ++sweep) {
-        bool any = false;
-        for (std::size_t k = 1; k + 1 < g.size(); ++k) {
-          if (stop.reached()) return count(moved);
-          // A rotation position between rotation positions (the start's and the goal's count
-          // when they turn): its drives can turn with it.
-          if (g[k].second == g[k].first || g[k - 1].second == g[k - 1].first || g[k + 1].second == g[k + 1].first) continue;
-          const Score now = score(w, g, k);
-          if (now.least >= below) continue;
-          const Vec2 from{w.poses[g[k].first].x, w.poses[g[k].first].y};
-          const std::vector<Pose> saved(w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first),
-                                        w.poses.begin() + static_cast<std::ptrdiff_t>(g[k + 1].second) + 1);
-          const auto restore = [&] {
-            std::copy(saved.begin(), saved.end(), w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first));
-          };
+    // Sweeps over the positions; each position makes the smallest step (2 cm, doubled up to
+    // 0.32 m while none helps) that improves its score: moves as short as will do.
+    for (int sweep = 0; sweep < 16; ++sweep) {
+      bool any = false;
+      for (std::size_t k = 1; k + 1 < g.size(); ++k) {
+        if (stop.reached()) return count(moved);
+        // A rotation position between rotation positions (the start's and the goal's count
+        // when they turn): its drives can turn with it.
+        if (g[k].second == g[k].first || g[k - 1].second == g[k - 1].first || g[k + 1].second == g[k + 1].first) continue;
+        const Score now = score(w, g, k);
+        if (now.least >= below) continue;
+        const Vec2 from{w.poses[g[k].first].x, w.poses[g[k].first].y};
+        const std::vector<Pose> saved(w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first),
+                                      w.poses.begin() + static_cast<std::ptrdiff_t>(g[k + 1].second) + 1);
+        const auto restore = [&] {
+          std::copy(saved.begin(), saved.end(), w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first));
+        };
+        bool made = false;
+        for (double step = 0.02; step <= 0.32 + 1e-12 && !made; step *= 2) {
           // The 8 moves scored, then model-checked best first: the first that passes is made.
           std::vector<std::pair<Score, Vec2>> tries;
           for (int d = 0; d < 8; ++d) {
@@ -464,24 +469,30 @@ class Centring {
           for (const auto& [s, at] : tries) {
             place(w, g, k, at);
             if (local_check(w, g, k)) {
-              moved[k] = 1;
-              any = true;
+              made = true;
               break;
             }
             restore();
           }
         }
-        if (!any) break;
+        if (made) moved[k] = 1, any = true;
       }
+      if (!any) break;
     }
     return count(moved);
   }
 
  private:
+  // Clearances counted up to `below` only (more room is of no use, and longer). Better: a
+  // larger least clearance, else (the same least) a larger mean, else a shorter pair of drives.
   struct Score {
-    double least = 1e300, mean = 0;
+    double least = 1e300, mean = 0, length = 0;
     [[nodiscard]] bool better_than(const Score& o) const {
-      return least > o.least + 1e-4 || (least >= o.least - 1e-12 && mean > o.mean + 1e-4);
+      if (least > o.least + 1e-4) return true;
+      if (least < o.least - 1e-12) return false;
+      if (mean > o.mean + 1e-4) return true;
+      if (mean < o.mean - 1e-12) return false;
+      return length < o.length - 1e-4;
     }
   };
 
@@ -506,13 +517,14 @@ class Centring {
     Score s;
     int n = 0;
     const auto add = [&](const Pose& p) {
-      const double m = world_.step_margin(p);
+      const double m = std::min(world_.step_margin(p), below_);
       s.least = std::min(s.least, m);
       s.mean += m;
       ++n;
     };
     const auto drive = [&](const Pose& a, const Pose& b) {
       const double d = std::hypot(b.x - a.x, b.y - a.y);
+      s.length += d;
       const int steps = std::max(1, static_cast<int>(std::ceil(d / 0.1)));
       for (int i = 0; i <= steps; ++i) {
         const double t = static_cast<double>(i) / steps;
@@ -543,6 +555,7 @@ class Centring {
   const validation::ExactWorld& world_;
   const cspace::Model& model_;
   const cspace::GridFrame& frame_;
+  double below_ = 0;
 };
 
 std::vector<int> reloc_indices(const Work& w) {
@@ -891,6 +904,17 @@ RelocalisationChoice fewest_relocalisations(std::size_t n, const std::function<d
   return out;
 }
 
+int centre_positions(const validation::ExactWorld& world, const cspace::Model& model, const cspace::GridFrame& frame,
+                     std::vector<Pose>& poses, double below, const planners::StopCondition& stop) {
+  Work w;
+  w.poses = std::move(poses);
+  w.reloc.assign(w.poses.size(), 0);
+  w.intermediate.assign(w.poses.size(), 0);
+  const int moved = Centring(world, model, frame).run(w, below, stop);
+  poses = std::move(w.poses);
+  return moved;
+}
+
 Certificate certify_path(const validation::ExactWorld& world, const std::vector<Pose>& poses,
                          const std::vector<int>& relocalize, const Noise& noise, double probability, uint64_t runs,
                          uint64_t seed, const planners::StopCondition& stop) {
@@ -1000,7 +1024,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.positions_moved = Centring(world, cache.model(), cache.frame()).run(x, options.centre_below, stop);
       st.centring_ms += ms_since(t3);
     };
-    centre(shifted);
+    bool centred = false;
     bool replanned = !options.certify || options.max_replans == 0;
     // The relocalisations, rounds of: place (estimated success at least the target), test.
     Relocaliser relocaliser(world, options, st);
@@ -1010,7 +1034,16 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       ++st.rounds;
       w = shifted;
       const auto t2 = std::chrono::steady_clock::now();
+      const double centring_before = st.centring_ms;
       auto choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+      // Centring, once, when the path as step 2 left it has no placement that reaches the target
+      // with these runs; then placed again.
+      if (!choice.feasible && options.centre_positions && !centred && !stop.reached()) {
+        centred = true;
+        centre(shifted);
+        w = shifted;
+        choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+      }
       // Not feasible with this few runs per profile: again with as many as the placement needs
       // (no test is spent on it), up to max_profile_runs.
       const uint64_t most = std::max(options.max_profile_runs, options.profile_runs);
@@ -1020,7 +1053,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
         choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1) + runs);
       }
       st.profile_runs = runs;
-      st.relocalisation_ms += ms_since(t2);
+      st.relocalisation_ms += ms_since(t2) - (st.centring_ms - centring_before);  // centring apart
       st.estimated_success = choice.estimated;
       st.relocalisations_one_per_turn = choice.one_per_turn;
       if (!options.certify || stop.reached()) break;
@@ -1029,7 +1062,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       if (!replanned) {  // the next round on the path the re-plans change
         replanned = true;
         shifted = shift(true);
-        centre(shifted);
+        if (centred) centre(shifted);
         continue;
       }
       // Not certified. When even the estimate stays below p, more runs will not find a placement

@@ -146,40 +146,37 @@ double least_margin(const validation::ExactWorld& world, const std::vector<plann
   return least;
 }
 
-// centre_positions (an extension): on generated queries it moves positions, the paths still
-// pass the model check and the exact check, and where both variants certify in one round
-// (the same step 2 path before it) the least clearance over the path never falls.
+// centre_positions (an extension) on the plain paths of generated queries: the paths keep their
+// start and goal, pass the model check and the exact check, and the least clearance over the path
+// (as centring scores it) never falls; on some it rises. And plan_robust with it off moves nothing.
 TEST(RobustPlanner, CentringMovesPositionsAwayFromWalls) {
   const Apartment a;
-  RobustOptions on;
-  on.noise = Noise{a.robot.odometry().sigma_d, a.robot.odometry().sigma_drift, a.robot.odometry().sigma_rot,
-                   a.robot.odometry().initial_sigma, 0.05};
-  RobustOptions off = on;
-  off.centre_positions = false;
-  const auto qs = queries(a, 6, 11);
-  ASSERT_EQ(qs.size(), 6U);
-  int moved = 0, compared = 0, raised = 0;
+  const auto qs = queries(a, 8, 11);
+  ASSERT_EQ(qs.size(), 8U);
+  int moved = 0, raised = 0;
   for (std::size_t q = 0; q < qs.size(); ++q) {
-    const auto r = plan_robust(a.cache, a.world, qs[q].first, qs[q].second, on);
-    const auto r0 = plan_robust(a.cache, a.world, qs[q].first, qs[q].second, off);
-    EXPECT_EQ(r0.stats.positions_moved, 0);
-    if (r.poses.empty()) continue;
-    moved += r.stats.positions_moved;
-    EXPECT_EQ(r.poses.front(), qs[q].first);
-    EXPECT_EQ(r.poses.back(), qs[q].second);
-    EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses)) << "query " << q;
-    const auto exact = validation::check_path(a.world, r.poses);
+    const auto plain = planners::plan_mvn(a.cache, qs[q].first, qs[q].second, RobustOptions{}.mvn);
+    ASSERT_TRUE(plain.solved());
+    std::vector<planners::Pose> poses = planners::without_repeats(plain.poses);
+    const double before = least_margin(a.world, poses);
+    moved += centre_positions(a.world, a.built.model, a.built.frame, poses, 0.3);
+    EXPECT_EQ(poses.front(), qs[q].first);
+    EXPECT_EQ(poses.back(), qs[q].second);
+    EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, poses)) << "query " << q;
+    const auto exact = validation::check_path(a.world, poses);
     EXPECT_TRUE(exact.valid) << "query " << q << ": " << exact.problem;
-    if (r.solved() && r0.solved() && r.stats.rounds == 1 && r0.stats.rounds == 1) {
-      ++compared;
-      const double with = least_margin(a.world, r.poses), without = least_margin(a.world, r0.poses);
-      EXPECT_GE(with, without - 1e-9) << "query " << q;
-      raised += with > without + 1e-6;
-    }
+    const double after = least_margin(a.world, poses);
+    EXPECT_GE(after, before - 1e-9) << "query " << q;
+    raised += after > before + 1e-6;
   }
   EXPECT_GT(moved, 0);
-  EXPECT_GT(compared, 0);
-  std::printf("%d positions moved; least clearance raised on %d of %d compared paths\n", moved, raised, compared);
+  EXPECT_GT(raised, 0);
+  std::printf("%d positions moved; least clearance raised on %d of %zu paths\n", moved, raised, qs.size());
+  RobustOptions off;
+  off.noise = Noise{a.robot.odometry().sigma_d, a.robot.odometry().sigma_drift, a.robot.odometry().sigma_rot,
+                    a.robot.odometry().initial_sigma, 0.05};
+  off.centre_positions = false;
+  for (const auto& [s, g] : qs) EXPECT_EQ(plan_robust(a.cache, a.world, s, g, off).stats.positions_moved, 0);
 }
 
 // The relocalisation step's optimisation against brute force: on random segment weights

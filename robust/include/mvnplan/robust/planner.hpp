@@ -199,6 +199,13 @@ struct RelocalisationChoice {
                                                           const std::function<double(std::size_t, std::size_t)>& weight,
                                                           double budget);
 
+/// plan_robust's centring (RobustOptions::centre_positions, an extension): rotation positions of
+/// `poses` whose motions keep less than `below` m of clearance (ExactWorld::step_margin) move to
+/// where they keep more; every move passes the model check. Returns the positions moved.
+int centre_positions(const validation::ExactWorld& world, const cspace::Model& model, const cspace::GridFrame& frame,
+                     std::vector<planners::Pose>& poses, double below,
+                     const planners::StopCondition& stop = planners::StopCondition{});
+
 /// k for the rule (n_tracks: the tracks of the path, for the union bound).
 [[nodiscard]] double k_for(KRule rule, double probability, std::size_t n_tracks);
 
