@@ -131,6 +131,9 @@ struct ExactWorld::Impl {
   double fine_h = 0;
   int fine_nx = 0, fine_ny = 0, fine_tiles_x = 0;
   mutable std::vector<std::atomic<std::atomic<float>*>> fine_tiles;
+  // At most this many tiles (4 KiB each: 64 MiB); beyond, the bound is measured without caching.
+  static constexpr int kMaxFineTiles = 16384;
+  mutable std::atomic<int> fine_tiles_made{0};
 
   ~Impl() {
     for (auto& t : fine_tiles) delete[] t.load(std::memory_order_relaxed);
@@ -300,11 +303,15 @@ struct ExactWorld::Impl {
     std::atomic<std::atomic<float>*>& slot =
         fine_tiles[static_cast<size_t>(j / kFineTile) * static_cast<size_t>(fine_tiles_x) + static_cast<size_t>(i / kFineTile)];
     std::atomic<float>* tile = slot.load(std::memory_order_acquire);
+    if (!tile && fine_tiles_made.load(std::memory_order_relaxed) >= kMaxFineTiles) {
+      return std::max(grid, distance_near(x, y, grid + 1.0));  // the budget spent: measured here
+    }
     if (!tile) {
       auto* made = new std::atomic<float>[kFineTile * kFineTile];
       for (int k = 0; k < kFineTile * kFineTile; ++k) made[k].store(-1.0F, std::memory_order_relaxed);
       if (slot.compare_exchange_strong(tile, made, std::memory_order_acq_rel)) {
         tile = made;
+        fine_tiles_made.fetch_add(1, std::memory_order_relaxed);
       } else {
         delete[] made;  // another thread's tile is in place (tile now points to it)
       }
