@@ -465,7 +465,8 @@ class Centring {
             if (s.better_than(now)) tries.emplace_back(s, at);
             restore();
           }
-          std::sort(tries.begin(), tries.end(), [](const auto& a, const auto& b) { return a.first.better_than(b.first); });
+          // Best first by the exact order (better_than's tolerances are not a strict weak order).
+          std::sort(tries.begin(), tries.end(), [](const auto& a, const auto& b) { return a.first.key() > b.first.key(); });
           for (const auto& [s, at] : tries) {
             place(w, g, k, at);
             if (local_check(w, g, k)) {
@@ -494,6 +495,7 @@ class Centring {
       if (mean < o.mean - 1e-12) return false;
       return length < o.length - 1e-4;
     }
+    [[nodiscard]] std::tuple<double, double, double> key() const { return {least, mean, -length}; }
   };
 
   static int count(const std::vector<uint8_t>& moved) {
@@ -1019,7 +1021,6 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     // (Uncertified, nothing decides between the two: the re-plans at once.)
     Work shifted = shift(!options.certify);
     const auto centre = [&](Work& x) {
-      if (!options.centre_positions) return;
       const auto t3 = std::chrono::steady_clock::now();
       st.positions_moved = Centring(world, cache.model(), cache.frame()).run(x, options.centre_below, stop);
       st.centring_ms += ms_since(t3);

@@ -14,7 +14,6 @@
 #include <latch>
 #include <mutex>
 #include <cmath>
-#include <random>
 #include <thread>
 #include <utility>
 
