@@ -2,14 +2,15 @@
 """Writes generated apartments (mvnplan-map/1 polygon maps) and start/goal queries for them.
 
     make_apartment.py OUT_DIR [--seed S] [--maps N] [--queries Q] [--robot data/wheelchair.json]
+                      [--doors LO,HI] [--name PREFIX]
 
 Each apartment, reproducible from the seed: outer walls around a flat of 9-12 m x 7-9 m, split
 into 4-5 rooms by interior walls 0.12 m thick; every interior wall has one door of random width
-0.95-1.30 m (so every room is reachable), placed at least 0.35 m from the walls it meets; one or
+0.95-1.30 m (`--doors LO,HI` sets the range; so every room is reachable), placed at least 0.35 m from the walls it meets; one or
 two furniture blocks per room against a wall, kept 1.2 m away from the doors. Queries: start and
 goal poses in two different rooms, the robot's footprint 0.10 m clear of every obstacle and of
 the bounds (a conservative test: the obstacles are grown by squares of the margin), random
-headings. Writes OUT_DIR/apartment_NN.json and OUT_DIR/queries.json ({"map name": [[start, goal],
+headings. Writes OUT_DIR/PREFIX_NN.json (PREFIX: `--name`, default apartment) and OUT_DIR/queries.json ({"map name": [[start, goal],
 ...]}, poses [x, y, theta]). Needs python3-numpy.
 """
 import argparse
@@ -30,9 +31,12 @@ def rect(x0, y0, x1, y1):
             [round(x0, 4), round(y1, 4)]]
 
 
+DOORS = (0.95, 1.30)
+
+
 def wall_with_door(rng, vertical, at, lo, hi, doors):
     """Wall pieces along [lo, hi] at x = at (vertical) or y = at, with one door."""
-    width = float(rng.uniform(0.95, 1.30))
+    width = float(rng.uniform(*DOORS))
     a = float(rng.uniform(lo + 0.35, hi - 0.35 - width))
     b = a + width
     doors.append((at, 0.5 * (a + b)) if vertical else (0.5 * (a + b), at))
@@ -43,7 +47,7 @@ def wall_with_door(rng, vertical, at, lo, hi, doors):
     return pieces
 
 
-def make_map(rng, index):
+def make_map(rng, index, prefix="apartment"):
     w = float(np.round(rng.uniform(9.0, 12.0), 2))
     h = float(np.round(rng.uniform(7.0, 9.0), 2))
     obstacles = [rect(0, 0, w, OUTER), rect(0, h - OUTER, w, h), rect(0, OUTER, OUTER, h - OUTER),
@@ -88,7 +92,7 @@ def make_map(rng, index):
                     continue
                 obstacles.append(rect(*box))
                 break
-    name = "apartment_%02d" % index
+    name = "%s_%02d" % (prefix, index)
     return {"format": "mvnplan-map/1", "name": name, "bounds": [0, 0, w, h], "obstacles": obstacles}, rooms
 
 
@@ -126,14 +130,24 @@ def main():
     ap.add_argument("--maps", type=int, default=4)
     ap.add_argument("--queries", type=int, default=5)
     ap.add_argument("--robot", default=os.path.join(os.path.dirname(__file__), "..", "data", "wheelchair.json"))
+    ap.add_argument("--doors", default="0.95,1.30", help="door widths LO,HI in metres")
+    ap.add_argument("--name", default="apartment", help="map name prefix")
     args = ap.parse_args()
+    global DOORS
+    try:
+        lo, hi = (float(v) for v in args.doors.split(","))
+    except ValueError:
+        sys.exit("make_apartment.py: --doors must be LO,HI in metres, got %r" % args.doors)
+    if not 0 < lo <= hi:
+        sys.exit("make_apartment.py: --doors needs 0 < LO <= HI, got %r" % args.doors)
+    DOORS = (lo, hi)
     rng = np.random.default_rng(args.seed)
     with open(args.robot) as f:
         fp = json.load(f)["footprint"]
     os.makedirs(args.out, exist_ok=True)
     queries = {}
     for m in range(args.maps):
-        doc, rooms = make_map(rng, m)
+        doc, rooms = make_map(rng, m, args.name)
         qs = []
         tries = 0
         while len(qs) < args.queries:

@@ -308,6 +308,39 @@ uint32_t CacheData::component(int64_t i, int64_t j, int s) const {
   return kNoComponent;
 }
 
+std::vector<CacheData::ComponentSummary> CacheData::component_summaries() const {
+  std::call_once(components_once_, [this] { build_components(); });
+  std::vector<ComponentSummary> by_root(runs_.size());
+  std::vector<int> best_run(runs_.size(), -1);
+  std::vector<size_t> last_cell(runs_.size(), SIZE_MAX);
+  const size_t cells = static_cast<size_t>(side_) * static_cast<size_t>(side_);
+  for (size_t c = 0; c < cells; ++c) {
+    for (uint32_t r = run_begin_[c]; r < run_begin_[c + 1]; ++r) {
+      const Run& run = runs_[r];
+      ComponentSummary& sum = by_root[run.component];
+      const int len = run.hi - run.lo + 1;
+      sum.voxels += static_cast<size_t>(len);
+      if (last_cell[run.component] != c) ++sum.cells, last_cell[run.component] = c;
+      if (len > best_run[run.component]) {
+        best_run[run.component] = len;
+        sum.i = static_cast<int64_t>(c % static_cast<size_t>(side_));
+        sum.j = static_cast<int64_t>(c / static_cast<size_t>(side_));
+        sum.sector = (run.lo + run.hi) / 2;
+      }
+    }
+  }
+  std::vector<ComponentSummary> out;
+  for (uint32_t r = 0; r < runs_.size(); ++r) {
+    if (by_root[r].voxels == 0) continue;
+    by_root[r].id = r;
+    out.push_back(by_root[r]);
+  }
+  std::sort(out.begin(), out.end(), [](const ComponentSummary& a, const ComponentSummary& b) {
+    return a.voxels != b.voxels ? a.voxels > b.voxels : a.id < b.id;
+  });
+  return out;
+}
+
 void CacheData::build_blocks() const {
   const int b = field_block(), n = field_side();
   block_free_.assign(static_cast<size_t>(n) * static_cast<size_t>(n), 0);

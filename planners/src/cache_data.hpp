@@ -82,6 +82,16 @@ class CacheData {
   /// The S component of voxel (i, j, s), or kNoComponent when it is not free.
   static constexpr uint32_t kNoComponent = 0xFFFFFFFFu;
   [[nodiscard]] uint32_t component(int64_t i, int64_t j, int s) const;
+  /// Every S component: its voxels, its cells (reference-point cells holding some of its
+  /// voxels) and a voxel of it where the most sectors are free in a row (the middle of the
+  /// longest run of free sectors in one cell: a pose of it that turns the most), largest first.
+  struct ComponentSummary {
+    uint32_t id = 0;
+    size_t voxels = 0, cells = 0;
+    int64_t i = 0, j = 0;
+    int sector = 0;
+  };
+  [[nodiscard]] std::vector<ComponentSummary> component_summaries() const;
 
   /// Blocks of field_block() x field_block() cells (1 up to 1024 x 1024 cells, then coarser so
   /// that at most 1024 x 1024 blocks) with some cell free in some sector (the reference point's

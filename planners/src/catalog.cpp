@@ -77,6 +77,10 @@ void declare_catalog(ParamSet& ps, PlannerKind kind, PlannerSettings& s) {
     ps.add_int("refine_levels", "finest refinement level near tight spots", 1, 4,
                [&s] { return static_cast<double>(s.refine.levels); },
                [&s](double v) { s.refine.levels = static_cast<int>(v); });
+    ps.add_bool("prepare",
+                "1: the guide model and window models at the tight spots joining the base model's components made "
+                "with the model, for every query (an acceleration; docs/narrow_passages.md)",
+                [&s] { return s.refine.prepare; }, [&s](bool v) { s.refine.prepare = v; });
   }
 }
 
@@ -117,7 +121,7 @@ RefinedPlan run_planner(PlannerKind kind, const PlannerSettings& settings, const
         throw std::invalid_argument(std::string("planners: ") + planner_name(kind) + " needs the map, the robot and the model");
       }
       out = plan_refined(*inputs.map, *inputs.robot, *inputs.built, inputs.model_options, *inputs.cache, start, goal,
-                         options, settings.refine);
+                         options, settings.refine, settings.refine.prepare ? inputs.prepared : nullptr);
     } else {
       out.result = plan_mvn(*inputs.cache, start, goal, options);
     }
@@ -165,6 +169,7 @@ nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& 
                          {"sectors", w.sectors},
                          {"codes", w.codes},
                          {"build_ms", w.build_ms},
+                         {"prepared", w.prepared},
                          {"entry", {w.entry.x, w.entry.y, w.entry.theta}},
                          {"exit", {w.exit.x, w.exit.y, w.exit.theta}}});
     }
@@ -197,10 +202,20 @@ class CatalogPlanner final : public Planner {
   [[nodiscard]] Result solve(Workspace& workspace, const Query& query, const StopCondition& stop) const override {
     const cspace::BuiltModel& built = workspace.model();
     const ModelCache& cache = workspace.cache();
+    // The prepared refinement: made once per workspace, with the model (outside the query's
+    // time; its time is added to the model's), by the first refining planner that runs on it.
+    const PreparedRefinement* prepared = nullptr;
+    if (refines(kind_) && settings_.refine.levels > 0 && settings_.refine.prepare) {
+      prepared = &workspace.attached<PreparedRefinement>([&] {
+        return std::make_unique<PreparedRefinement>(prepare_refinement(
+            workspace.map(), workspace.robot(), built, workspace.model_options(), cache, settings_.mvn, settings_.refine));
+      });
+    }
+    const double model_ms = workspace.model_ms() + (prepared != nullptr ? prepared->prepare_ms : 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     RefinedPlan refined = run_planner(kind_, settings_,
                                       {.cache = &cache, .map = &workspace.map(), .robot = &workspace.robot(),
-                                       .built = &built, .model_options = workspace.model_options()},
+                                       .built = &built, .model_options = workspace.model_options(), .prepared = prepared},
                                       query.start, query.goal, stop);
     PlanResult& result = refined.result;
     double shortcut_ms = 0;
@@ -213,8 +228,17 @@ class CatalogPlanner final : public Planner {
     Result out;
     out.time_total_s = ms_since(t0) / 1000;
     out.status = result.status;
-    out.model_ms = workspace.model_ms();
-    out.stats = stats_json(refined, result, built, workspace.model_ms(), shortcut_, shortcut_ms);
+    out.model_ms = model_ms;
+    out.stats = stats_json(refined, result, built, model_ms, shortcut_, shortcut_ms);
+    if (prepared != nullptr) {
+      nlohmann::ordered_json p = {{"prepare_ms", prepared->prepare_ms},
+                                  {"guide_ms", prepared->guide_ms},
+                                  {"components", prepared->components},
+                                  {"guides", prepared->guides},
+                                  {"windows", prepared->windows.size()}};
+      if (!prepared->message.empty()) p["message"] = prepared->message;
+      out.stats["refinement_prepared"] = p;
+    }
     out.poses = result.poses;
     // The reason a person reads: the refinement's when it ran, else the search's.
     out.detail = !refined.message.empty() ? refined.message

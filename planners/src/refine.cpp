@@ -124,12 +124,17 @@ class Refiner {
  public:
   Refiner(const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& base,
           const cspace::ModelOptions& base_options, const ModelCache& base_cache, const MvnOptions& options,
-          const RefineOptions& refine)
+          const RefineOptions& refine, const PreparedRefinement* prepared = nullptr)
       : map_(map), robot_(robot), base_options_(base_options), cache_(base_cache), options_(options),
-        refine_(refine), data_(base_cache.data()), frame_(base.frame) {
+        refine_(refine), data_(base_cache.data()), frame_(base.frame),
+        prepared_(prepared != nullptr && prepared->guide ? prepared : nullptr) {
     for (const auto& v : robot.footprint()) reach_m_ = std::max(reach_m_, std::hypot(v.x, v.y));
     window_options_ = options;
     window_options_.limits.max_expansions = std::min<std::size_t>(options.limits.max_expansions, 200'000);
+    // In a prepared window (a search that fails there is followed by a window built for the
+    // query): fewer expansions.
+    prepared_options_ = window_options_;
+    prepared_options_.limits.max_expansions = std::min<std::size_t>(options.limits.max_expansions, kPreparedExpansions);
   }
 
   RefinedPlan run(const Pose& start, const Pose& goal) {
@@ -156,37 +161,25 @@ class Refiner {
       return out;
     };
 
-    // Step 1: an optimistic model. A configuration (P, theta) free in the map has its voxel
-    // (the cell holding P, the sector holding theta) free in a model of the footprint eroded by
-    // d > 2 sqrt(2) r + 2 reach sin(w / 2) (r: cell side, w: sector width): a blocked cell within
-    // the voxel's mask holds an obstacle point within sqrt(2) r of a point of the eroded robot
-    // at some P' of the cell (|P - P'| <= sqrt(2) r) and some heading of the sector (a point
-    // moves at most 2 reach sin(w / 2) turning through it), so that obstacle point would lie
-    // inside the whole robot at (P, theta). d = 3 r + 2 reach sin(w / 2) also covers the hull's
-    // arc enclosure and leaves slack, so every configuration near a free one is in the model.
-    const double required = 3 * frame_.resolution + 2 * reach_m_ * std::sin(frame_.sector_width() / 2);
-    std::optional<std::vector<geometry::Vec2>> small;
-    for (double d = required; d > frame_.resolution / 4 && !small; d /= 2) {
-      small = shrunk(robot_.footprint(), d);
-      shrink_m_ = d;
-    }
-    if (!small) return give_up("incomplete: refinement: the footprint is too small to erode for a guide model");
-    const bool optimistic_model = shrink_m_ == required;  // else the guide model proves nothing
-    std::optional<cspace::BuiltModel> optimistic;
-    try {
-      const auto tg = Clock::now();
-      optimistic.emplace(cspace::build_model(
-          map_, geometry::Robot::from_footprint(robot_.name() + " (guide)", *small), base_options_));
-      learn_build_rate(ms_since(tg), optimistic->frame.side(), optimistic->frame.sectors);
-    } catch (const std::exception& e) {
-      return give_up(std::string("incomplete: refinement: no guide model: ") + e.what());
+    // Step 1: the optimistic model (made once per model when prepared).
+    std::shared_ptr<const cspace::BuiltModel> guide_built;
+    std::shared_ptr<const ModelCache> guide_cache0;
+    bool optimistic_model = false;
+    if (prepared_ != nullptr) {
+      guide_built = prepared_->guide;
+      guide_cache0 = prepared_->guide_cache;
+      shrink_m_ = prepared_->shrink_m;
+      optimistic_model = prepared_->optimistic;
+    } else {
+      std::string why;
+      if (!make_guide(guide_built, optimistic_model, why)) return give_up(why);
+      guide_cache0 = std::make_shared<const ModelCache>(guide_built->model, guide_built->frame);
     }
     // The proof: start and goal in different components of the optimistic model's voxel graph
     // (6-connected; the slack above lets a free path avoid crossing cell edges and corners), so
     // no collision-free path joins them.
     if (optimistic_model) {
-      const ModelCache guide_cache(optimistic->model, optimistic->frame);
-      const detail::Engine engine(guide_cache.data(), start, goal, options_.check);
+      const detail::Engine engine(guide_cache0->data(), start, goal, options_.check);
       const auto a = engine.components_holding(start), b = engine.components_holding(goal);
       std::vector<uint32_t> common;
       std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
@@ -205,12 +198,14 @@ class Refiner {
     // by no window, that corridor is closed in the guide model (its reference points there are
     // removed) and the next guide path takes another corridor, until one is crossed all along,
     // the guide model has no path left, or a limit ends it.
-    cspace::Model guide_model = std::move(optimistic->model);
-    const cspace::GridFrame guide_frame = optimistic->frame;
+    // The guide model with the corridors closed so far (a copy, made at the first closing).
+    const cspace::GridFrame guide_frame = guide_built->frame;
+    std::optional<cspace::Model> closed;
+    std::optional<ModelCache> closed_cache;
     std::vector<std::string> blocked_spots;
     for (int attempt = 0;; ++attempt) {
       if (window_options_.limits.stop.reached()) return timed_out("refinement: the time limit ended it", blocked_spots);
-      const ModelCache guide_cache(guide_model, guide_frame);
+      const ModelCache& guide_cache = closed_cache ? *closed_cache : *guide_cache0;
       const PlanResult guide = plan_mvn(guide_cache, start, goal, window_options_);
       ++out.guides;
       if (guide.status == PlanStatus::Timeout) return timed_out("refinement: the time limit ended a guide search", blocked_spots);
@@ -239,11 +234,18 @@ class Refiner {
       Pose at = start;
       out.windows.clear();
       for (const auto& [first, last] : stretches) {
+        // The prepared windows first; then built ones, the coarser level first at both entry
+        // distances (a finer window model costs about 2^(3 level) times as much to build), and
+        // entered a robot's reach before the spot first (more room to turn than 2 cells).
         bool crossed = false;
-        for (const double backoff : {2 * frame_.resolution, reach_m_}) {
+        for (const bool use_prepared : {true, false}) {
+          if (use_prepared && prepared_ == nullptr) continue;
           for (int level = 1; level <= refine_.levels && !crossed; ++level) {
-            if (window_options_.limits.stop.reached()) return timed_out("refinement: the time limit ended it", blocked_spots);
-            crossed = cross(samples, first, last, backoff, level, at, path, total, out);
+            for (const double backoff : {reach_m_, 2 * frame_.resolution}) {
+              if (window_options_.limits.stop.reached()) return timed_out("refinement: the time limit ended it", blocked_spots);
+              crossed = cross(samples, first, last, backoff, level, use_prepared, at, path, total, out);
+              if (crossed) break;
+            }
           }
           if (crossed) break;
         }
@@ -286,7 +288,10 @@ class Refiner {
         return give_up("incomplete: max_guides (" + std::to_string(refine_.max_guides) +
                        ") corridors tried; each is blocked at a tight spot no window crossed: " + join(blocked_spots));
       }
-      close_corridor(guide_model, guide_frame, samples, failed->first, failed->second);
+      closed_cache.reset();  // it refers to the model about to change
+      if (!closed) closed = guide_built->model;
+      close_corridor(*closed, guide_frame, samples, failed->first, failed->second);
+      closed_cache.emplace(*closed, guide_frame);
     }
   }
 
@@ -379,29 +384,62 @@ class Refiner {
     return out;
   }
 
-  /// A window around samples[first..last], entered `backoff` metres of guide path before it
-  /// and left as far after it, at `level`: on success appends the base piece from `at` to the
-  /// entry and the fine piece across, and moves `at` to the exit.
-  bool cross(const std::vector<Sample>& samples, size_t first, size_t last, double backoff, int level, Pose& at,
-             std::vector<Pose>& path, PlanStats& total, RefinedPlan& out) {
+  /// Step 1's optimistic model: the footprint eroded by d > 2 sqrt(2) r + 2 reach sin(w / 2)
+  /// (r: cell side, w: sector width). A configuration (P, theta) free in the map has its voxel
+  /// (the cell holding P, the sector holding theta) free in it: a blocked cell within the
+  /// voxel's mask holds an obstacle point within sqrt(2) r of a point of the eroded robot at
+  /// some P' of the cell (|P - P'| <= sqrt(2) r) and some heading of the sector (a point moves
+  /// at most 2 reach sin(w / 2) turning through it), so that obstacle point would lie inside the
+  /// whole robot at (P, theta). d = 3 r + 2 reach sin(w / 2) also covers the hull's arc
+  /// enclosure and leaves slack, so every configuration near a free one is in the model. A
+  /// footprint too small for that is eroded by less (`optimistic` false: nothing is proven).
+  bool make_guide(std::shared_ptr<const cspace::BuiltModel>& guide, bool& optimistic, std::string& why) {
+    const double required = 3 * frame_.resolution + 2 * reach_m_ * std::sin(frame_.sector_width() / 2);
+    std::optional<std::vector<geometry::Vec2>> small;
+    for (double d = required; d > frame_.resolution / 4 && !small; d /= 2) {
+      small = shrunk(robot_.footprint(), d);
+      shrink_m_ = d;
+    }
+    if (!small) {
+      why = "incomplete: refinement: the footprint is too small to erode for a guide model";
+      return false;
+    }
+    optimistic = shrink_m_ == required;
+    try {
+      const auto tg = Clock::now();
+      guide = std::make_shared<const cspace::BuiltModel>(cspace::build_model(
+          map_, geometry::Robot::from_footprint(robot_.name() + " (guide)", *small), base_options_));
+      learn_build_rate(ms_since(tg), guide->frame.side(), guide->frame.sectors);
+    } catch (const std::exception& e) {
+      why = std::string("incomplete: refinement: no guide model: ") + e.what();
+      return false;
+    }
+    return true;
+  }
+
+  /// Where a window around samples[first..last] is entered and left (`backoff` metres of guide
+  /// path before and after it) and its bounds: the samples between and the robot's reach plus
+  /// margin_m (plus `extra`) around them, in base cells, within the map.
+  struct Span {
+    size_t in = 0, ex = 0;
+    geometry::Bounds bounds;
+  };
+  [[nodiscard]] std::optional<Span> window_around(const std::vector<Sample>& samples, size_t first, size_t last,
+                                                  double backoff, double extra = 0) const {
     size_t in = first, ex = last;
     while (in > 0 && samples[in - 1].free && samples[first].along - samples[in - 1].along <= backoff) --in;
     while (ex + 1 < samples.size() && samples[ex + 1].free && samples[ex + 1].along - samples[last].along <= backoff) {
       ++ex;
     }
-    if (in == first || ex == last) return false;  // the guide leaves the base model right at the start or goal
-    const Pose entry = samples[in].pose;
-    const Pose exit = samples[ex].pose;
-
-    // The window: the samples from entry to exit and the robot's reach around them, in base cells.
-    double xmin = entry.x, xmax = entry.x, ymin = entry.y, ymax = entry.y;
+    if (in == first || ex == last) return std::nullopt;  // the guide leaves the base model right at the start or goal
+    double xmin = samples[in].pose.x, xmax = xmin, ymin = samples[in].pose.y, ymax = ymin;
     for (size_t k = in; k <= ex; ++k) {
       xmin = std::min(xmin, samples[k].pose.x);
       xmax = std::max(xmax, samples[k].pose.x);
       ymin = std::min(ymin, samples[k].pose.y);
       ymax = std::max(ymax, samples[k].pose.y);
     }
-    const double pad = reach_m_ + refine_.margin_m;
+    const double pad = reach_m_ + refine_.margin_m + extra;
     const int64_t side = frame_.side();
     const int64_t ci0 = std::clamp<int64_t>(frame_.cell_x(xmin - pad), 0, side - 1);
     const int64_t cj0 = std::clamp<int64_t>(frame_.cell_y(ymin - pad), 0, side - 1);
@@ -411,15 +449,25 @@ class Refiner {
     const geometry::Bounds window{frame_.x_of(static_cast<double>(ci0)), frame_.y_of(static_cast<double>(cj0)),
                                   std::min(mb.xmax, frame_.x_of(static_cast<double>(ci1))),
                                   std::min(mb.ymax, frame_.y_of(static_cast<double>(cj1)))};
-    if (!(window.xmax > window.xmin && window.ymax > window.ymin)) return false;
+    if (!(window.xmax > window.xmin && window.ymax > window.ymin)) return std::nullopt;
+    return Span{in, ex, window};
+  }
 
-    // Cells 2^-level as wide and 2^level times the sectors, in the window only.
+  static bool holds(const geometry::Bounds& outer, const geometry::Bounds& inner) {
+    constexpr double eps = 1e-9;
+    return outer.xmin <= inner.xmin + eps && outer.ymin <= inner.ymin + eps && inner.xmax <= outer.xmax + eps &&
+           inner.ymax <= outer.ymax + eps;
+  }
+
+  /// The window model at `level` over `window`: cells 2^-level as wide and 2^level times the
+  /// sectors, in the window only. Null when the time left cannot hold its build (as predicted
+  /// from the builds so far: time per voxel, the grid a power of two of the cells) or it cannot
+  /// be built (e.g. the grid would exceed the side limit).
+  std::shared_ptr<const cspace::BuiltModel> build_window(const geometry::Bounds& window, int level, double& build_ms) {
     cspace::ModelOptions fine_options = base_options_;
     fine_options.resolution = frame_.resolution / static_cast<double>(1 << level);
     fine_options.sectors = std::min(geometry::kMaxSectors, frame_.sectors << level);
     fine_options.window = window;
-    // A model build cannot be stopped halfway: build it only when the time left holds it, as
-    // predicted from the builds so far (time per voxel, the grid a power of two of the cells).
     const auto& stop = window_options_.limits.stop;
     if (stop.limited() && ms_per_voxel_ > 0) {
       const double cells = std::max(window.width(), window.height()) / *fine_options.resolution;
@@ -428,22 +476,50 @@ class Refiner {
       if (Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(predicted_ms)) >
           stop.deadline) {
         no_time_for_window_ = true;
-        return false;
+        return nullptr;
       }
     }
     const auto t0 = Clock::now();
-    std::optional<cspace::BuiltModel> fine;
     try {
-      fine.emplace(cspace::build_model(map_, robot_, fine_options));
+      auto fine = std::make_shared<const cspace::BuiltModel>(cspace::build_model(map_, robot_, fine_options));
+      build_ms = ms_since(t0);
+      learn_build_rate(build_ms, fine->frame.side(), fine->frame.sectors);
+      return fine;
     } catch (const std::exception&) {
-      return false;  // e.g. the window's grid would exceed the side limit
+      return nullptr;
     }
-    const ModelCache fine_cache(fine->model, fine->frame);
-    ++out.windows_tried;
-    const double build_ms = ms_since(t0);
-    learn_build_rate(build_ms, fine->frame.side(), fine->frame.sectors);
+  }
 
-    const PlanResult across = plan_mvn(fine_cache, entry, exit, window_options_);
+  /// A window around samples[first..last], entered `backoff` metres of guide path before it
+  /// and left as far after it, at `level`: a prepared window holding it (`use_prepared`) or one
+  /// built now. On success appends the base piece from `at` to the entry and the fine piece
+  /// across, and moves `at` to the exit.
+  bool cross(const std::vector<Sample>& samples, size_t first, size_t last, double backoff, int level,
+             bool use_prepared, Pose& at, std::vector<Pose>& path, PlanStats& total, RefinedPlan& out) {
+    const std::optional<Span> span = window_around(samples, first, last, backoff);
+    if (!span) return false;
+    const Pose entry = samples[span->in].pose;
+    const Pose exit = samples[span->ex].pose;
+    std::shared_ptr<const cspace::BuiltModel> fine;
+    std::shared_ptr<const ModelCache> fine_cache;
+    double build_ms = 0;
+    geometry::Bounds window = span->bounds;
+    if (use_prepared) {
+      for (const PreparedWindow& w : prepared_->windows) {
+        if (w.level == level && holds(w.bounds, span->bounds)) {
+          fine = w.built, fine_cache = w.cache, window = w.bounds;
+          break;
+        }
+      }
+      if (!fine) return false;
+    } else {
+      fine = build_window(span->bounds, level, build_ms);
+      if (!fine) return false;
+      fine_cache = std::make_shared<const ModelCache>(fine->model, fine->frame);
+      ++out.windows_tried;
+    }
+    const PlanResult across = plan_mvn(*fine_cache, entry, exit, use_prepared ? prepared_options_ : window_options_);
+    if (use_prepared && across.stats.expansions_cut) ++out.prepared_searches_cut;
     if (!across.solved()) return false;
     const PlanResult before = plan_mvn(cache_, at, entry, options_);
     if (!before.solved()) return false;
@@ -453,19 +529,121 @@ class Refiner {
     add_counts(total, across.stats);
     at = exit;
     out.windows.push_back({window, fine->frame.resolution, fine->frame.sectors, level, fine->model.codes.size(),
-                           build_ms, entry, exit});
+                           build_ms, use_prepared, entry, exit});
     return true;
   }
 
+ public:
+  /// prepare_refinement (refine.hpp).
+  PreparedRefinement prepare() {
+    const auto t0 = Clock::now();
+    PreparedRefinement out;
+    out.levels = refine_.levels;
+    const auto finish = [&] {
+      out.prepare_ms = ms_since(t0);
+      return std::move(out);
+    };
+    if (refine_.levels <= 0) return finish();
+    // The components of the base model worth joining.
+    const double cell_m2 = frame_.resolution * frame_.resolution;
+    std::vector<detail::CacheData::ComponentSummary> parts;
+    for (const auto& c : data_.component_summaries()) {
+      if (static_cast<double>(c.cells) * cell_m2 >= PreparedRefinement::min_component_m2) parts.push_back(c);
+    }
+    out.components = parts.size();
+    if (parts.size() < 2) return finish();
+    std::shared_ptr<const cspace::BuiltModel> guide;
+    std::string why;
+    const auto tg = Clock::now();
+    if (!make_guide(guide, out.optimistic, why)) {
+      out.message = why;
+      return finish();
+    }
+    out.guide = guide;
+    out.guide_cache = std::make_shared<const ModelCache>(guide->model, guide->frame);
+    out.shrink_m = shrink_m_;
+    out.guide_ms = ms_since(tg);
+    const detail::CacheData& guide_data = out.guide_cache->data();
+    const auto pose_of = [&](const detail::CacheData::ComponentSummary& c) {
+      return Pose{frame_.x_of(static_cast<double>(c.i) + 0.5), frame_.y_of(static_cast<double>(c.j) + 0.5),
+                  wrap_angle(c.sector * frame_.sector_width())};
+    };
+    const auto guide_component = [&](const Pose& p) {
+      return guide_data.component(frame_.cell_x(p.x), frame_.cell_y(p.y), frame_.sector_of(p.theta));
+    };
+    const Pose hub = pose_of(parts[0]);
+    const uint32_t hub_part = guide_component(hub);
+    for (size_t k = 1; k < parts.size(); ++k) {
+      const Pose to = pose_of(parts[k]);
+      if (guide_component(to) != hub_part) continue;  // the guide model does not join them either
+      const PlanResult g = plan_mvn(*out.guide_cache, hub, to, window_options_);
+      ++out.guides;
+      if (!g.solved()) continue;
+      const auto samples = sample(g.poses);
+      const auto stretches = tight_stretches(samples);
+      for (size_t q = 0; q < stretches.size() && static_cast<int>(q) < refine_.max_links; ++q) {
+        const auto [first, last] = stretches[q];
+        for (int level = 1; level <= refine_.levels; ++level) {
+          const double backoffs[] = {reach_m_, 2 * frame_.resolution};
+          std::optional<Span> span, grown;
+          double used_backoff = 0;
+          for (const double b : backoffs) {
+            span = window_around(samples, first, last, b);
+            if (span) {
+              used_backoff = b;
+              break;
+            }
+          }
+          if (!span) break;
+          // Grown by as much of kPreparedMargin as the side limit allows (none: not prepared).
+          const double most = PreparedRefinement::max_side_cells * frame_.resolution * (1 + 1e-9);
+          for (const double f : {1.0, 0.5, 0.0}) {
+            grown = window_around(samples, first, last, used_backoff, f * PreparedRefinement::kPreparedMargin);
+            if (grown && std::max(grown->bounds.width(), grown->bounds.height()) <= most) break;
+            grown.reset();
+          }
+          if (!grown) break;
+          const PreparedWindow* have = nullptr;
+          for (const PreparedWindow& w : out.windows) {
+            if (w.level == level && holds(w.bounds, span->bounds)) have = &w;
+          }
+          if (have != nullptr) {
+            if (have->crossed) break;
+            continue;
+          }
+          if (static_cast<int>(out.windows.size()) >= refine_.max_prepared) {
+            out.message = "max_prepared (" + std::to_string(refine_.max_prepared) + ") window models prepared; " +
+                          "other tight spots are refined when a query needs them";
+            return finish();
+          }
+          PreparedWindow w;
+          w.bounds = grown->bounds;
+          w.level = level;
+          w.built = build_window(grown->bounds, level, w.build_ms);
+          if (!w.built) break;
+          w.cache = std::make_shared<const ModelCache>(w.built->model, w.built->frame);
+          w.crossed = plan_mvn(*w.cache, samples[grown->in].pose, samples[grown->ex].pose, prepared_options_).solved();
+          out.windows.push_back(std::move(w));
+          if (out.windows.back().crossed) break;
+        }
+      }
+    }
+    return finish();
+  }
+
+ private:
   const geometry::Map& map_;
   const geometry::Robot& robot_;
   const cspace::ModelOptions& base_options_;
   const ModelCache& cache_;
   const MvnOptions& options_;
   MvnOptions window_options_;
+  MvnOptions prepared_options_;
+  static constexpr std::size_t kPreparedExpansions = 10'000;
   const RefineOptions& refine_;
   const CacheData& data_;
   const cspace::GridFrame& frame_;
+  const PreparedRefinement* prepared_ = nullptr;
   double reach_m_ = 0;
   double shrink_m_ = 0;  ///< what the guide footprint was shrunk by, metres
   double ms_per_voxel_ = 0;  ///< the slowest model build so far, per voxel (predicts the next)
@@ -481,9 +659,18 @@ class Refiner {
 
 RefinedPlan plan_refined(const geometry::Map& map, const geometry::Robot& robot, const cspace::BuiltModel& base,
                          const cspace::ModelOptions& base_options, const ModelCache& base_cache, const Pose& start,
-                         const Pose& goal, const MvnOptions& options, const RefineOptions& refine) {
-  Refiner refiner(map, robot, base, base_options, base_cache, options, refine);
+                         const Pose& goal, const MvnOptions& options, const RefineOptions& refine,
+                         const PreparedRefinement* prepared) {
+  Refiner refiner(map, robot, base, base_options, base_cache, options, refine, prepared);
   return refiner.run(start, goal);
+}
+
+PreparedRefinement prepare_refinement(const geometry::Map& map, const geometry::Robot& robot,
+                                      const cspace::BuiltModel& base, const cspace::ModelOptions& base_options,
+                                      const ModelCache& base_cache, const MvnOptions& options,
+                                      const RefineOptions& refine) {
+  Refiner refiner(map, robot, base, base_options, base_cache, options, refine);
+  return refiner.prepare();
 }
 
 }  // namespace mvnplan::planners

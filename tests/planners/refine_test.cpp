@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -105,14 +106,16 @@ bool independent_check(const geometry::Map& map, const std::vector<planners::Pos
 
 /// Plans with the defaults (0.05 m cells, 64 sectors, refinement to level 2) and checks the
 /// path exactly and independently.
+/// With `prepared`, made by prepare_refinement for that map, the robot and the default options.
 Outcome plan_and_check(const geometry::Map& map, const planners::Pose& start, const planners::Pose& goal,
-                       const std::string& tag, bool run_independent = true) {
+                       const std::string& tag, bool run_independent = true,
+                       const planners::PreparedRefinement* prepared = nullptr) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
   const cspace::ModelOptions options;
   const cspace::BuiltModel base = cspace::build_model(map, robot, options);
   const planners::ModelCache cache(base.model, base.frame);
   Outcome out;
-  out.plan = planners::plan_refined(map, robot, base, options, cache, start, goal);
+  out.plan = planners::plan_refined(map, robot, base, options, cache, start, goal, {}, {}, prepared);
   if (!out.plan.result.solved()) return out;
   const std::vector<geometry::Pose>& poses = out.plan.result.poses;
   const validation::ExactWorld world(map, robot);
@@ -147,8 +150,10 @@ TEST(planners_refine, DoorsWithSixCentimetresEachSidePassWithTheDefaults) {
       EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
       EXPECT_TRUE(o.independent) << tag << ": " << o.independent_output;
       for (const auto& win : o.plan.windows) {
-        // Local: every window is a fraction of the map, finer than the base model.
-        EXPECT_LT(win.bounds.width() * win.bounds.height(), 0.75 * 6.4 * 4.0) << tag;
+        // Local: every window is a fraction of the map (entered a robot's reach before the door,
+        // with the reach and 0.3 m around: on this small map up to 4/5 of it), finer than the
+        // base model.
+        EXPECT_LT(win.bounds.width() * win.bounds.height(), 0.85 * 6.4 * 4.0) << tag;
         EXPECT_LT(win.resolution, 0.05) << tag;
         EXPECT_GT(win.sectors, 64) << tag;
       }
@@ -194,6 +199,60 @@ TEST(planners_refine, TwoTightDoorsInARow) {
   expect_exact_ends(o.plan.result.poses, s, g);
   EXPECT_TRUE(o.exact.valid) << o.exact.problem;
   EXPECT_TRUE(o.independent) << o.independent_output;
+}
+
+TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
+  // Three rooms joined by two doors of 0.78 m (6 cm each side): three components of the base
+  // model, a window prepared at each door; queries through them use those models (no window
+  // built), and their paths pass the exact check and the independent checker.
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 5.0, 1.4, 0.78);
+  wall_with_door(obstacles, 6.5, 5.0, 3.6, 0.78);
+  const geometry::Map map = geometry::Map::from_polygons("doors", {0, 0, 9.6, 5.0}, obstacles);
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const cspace::ModelOptions options;
+  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(base.model, base.frame);
+  const planners::PreparedRefinement prepared = planners::prepare_refinement(map, robot, base, options, cache);
+  ASSERT_NE(prepared.guide, nullptr) << prepared.message;
+  EXPECT_GE(prepared.components, 3U);
+  EXPECT_GE(prepared.windows.size(), 2U) << prepared.message;
+  for (const auto& w : prepared.windows) {
+    EXPECT_EQ(w.built->frame.resolution, 0.05 / (1 << w.level));
+    EXPECT_LE(std::max(w.bounds.width(), w.bounds.height()), planners::PreparedRefinement::max_side_cells * 0.05 + 1e-9);
+  }
+  const std::vector<std::pair<planners::Pose, planners::Pose>> queries = {
+      {{1.0, 1.4, 0.0}, {8.6, 3.6, 0.0}}, {{8.6, 3.6, 3.1}, {1.0, 1.4, 0.0}}, {{1.2, 4.0, -1.0}, {5.0, 1.0, 0.5}}};
+  size_t prepared_used = 0;
+  for (size_t q = 0; q < queries.size(); ++q) {
+    const auto& [s, g] = queries[q];
+    const std::string tag = "prepared_" + std::to_string(q);
+    const Outcome o = plan_and_check(map, s, g, tag, true, &prepared);
+    ASSERT_TRUE(o.plan.result.solved()) << tag << ": " << o.plan.message;
+    expect_exact_ends(o.plan.result.poses, s, g);
+    EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
+    EXPECT_TRUE(o.independent) << tag << ": " << o.independent_output;
+    for (const auto& w : o.plan.windows) prepared_used += w.prepared ? 1 : 0;
+  }
+  EXPECT_GE(prepared_used, 2U);
+}
+
+TEST(planners_refine, NothingIsPreparedWhenTheBaseModelIsOneComponent) {
+  std::vector<Polygon> obstacles;
+  wall_with_door(obstacles, 3.0, 4.0, 2.0, 1.0);
+  const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const cspace::ModelOptions options;
+  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(base.model, base.frame);
+  const planners::PreparedRefinement prepared = planners::prepare_refinement(map, robot, base, options, cache);
+  EXPECT_EQ(prepared.components, 1U);
+  EXPECT_EQ(prepared.guide, nullptr);
+  EXPECT_TRUE(prepared.windows.empty());
+  // And a query runs as without it.
+  const Outcome o = plan_and_check(map, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "one", false, &prepared);
+  ASSERT_TRUE(o.plan.result.solved());
+  EXPECT_TRUE(o.plan.windows.empty());
 }
 
 TEST(planners_refine, GeneratedFlatsWithTightDoors) {

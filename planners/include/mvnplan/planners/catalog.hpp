@@ -56,6 +56,8 @@ struct PlannerInputs {
   const geometry::Robot* robot = nullptr;
   const cspace::BuiltModel* built = nullptr;
   cspace::ModelOptions model_options{};
+  /// The refinement prepared for this model (optional; RefineOptions::prepare).
+  const PreparedRefinement* prepared = nullptr;
 };
 
 /// Runs `kind` with `settings` under `stop` (replacing the settings' stop condition). The
