@@ -1,6 +1,7 @@
 // The plan verb without its outputs (core.hpp): the model, the planner with its parameters,
 // the path file's contents. `mvnplan plan` (cmd_plan.cpp, plan_robust.cpp) writes and draws
 // what this returns; the Python module returns it.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -110,6 +111,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   workspace.use_model(run.built, given ? given->cache : nullptr, run.model_ms);
   const planners::StopCondition stop = planners::StopCondition::after_seconds(o.time_limit_s);  // the query's
   planners::Result r = planner->solve(workspace, {.start = start, .goal = goal}, stop);
+  run.model_ms = std::max(run.model_ms, r.model_ms);  // with what the planner made with the model
   if (r.status == planners::PlanStatus::InvalidStart) throw not_free("--start", start);
   if (r.status == planners::PlanStatus::InvalidGoal) throw not_free("--goal", goal);
   if (!r.contract_path) {

@@ -2,6 +2,7 @@
 // adapter, and the per-map context they run on.
 #include "mvnplan/harness/registry.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -130,7 +131,8 @@ class RegistryPlanner final : public BenchPlanner {
     out.turned_rad = r.turned_rad;
     out.cost = r.cost;
     out.ompl_status = r.ompl_status.value_or(-1);
-    out.model_ms = ws.model_ms();
+    // The workspace's model, and what the planner made with it (the prepared refinement).
+    out.model_ms = std::max(ws.model_ms(), r.model_ms);
     return out;
   }
 

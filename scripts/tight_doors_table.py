@@ -1,0 +1,65 @@
+#!/usr/bin/python3
+"""Prints the tight-door table of docs/narrow_passages.md from a results folder of
+harness/suites/tight_doors.json: per query, each planner's time to its first solution
+(median over its runs, RRTConnect's over its solved runs), then the medians over the queries
+every planner solved, per door class (6-10 cm and 4 cm each side).
+
+    tight_doors_table.py RESULTS_DIR
+"""
+import collections
+import json
+import statistics
+import sys
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: tight_doors_table.py RESULTS_DIR")
+    try:
+        runs = [json.loads(line) for line in open(sys.argv[1] + "/runs.jsonl")]
+    except (OSError, ValueError) as e:
+        sys.exit("tight_doors_table.py: %s/runs.jsonl: %s" % (sys.argv[1], e))
+    planners = []
+    for r in runs:
+        if not r.get("reference") and r["planner"] not in planners:
+            planners.append(r["planner"])
+    by = collections.defaultdict(lambda: collections.defaultdict(list))
+    for r in runs:
+        if r["planner"] in planners:
+            by[(r["map"], r["query"])][r["planner"]].append(r)
+    print("| map | query | " + " | ".join("%s ms (solved)" % p for p in planners) + " |")
+    print("|---|---|" + "---|" * len(planners))
+    classes = collections.defaultdict(lambda: collections.defaultdict(list))
+    model = collections.defaultdict(dict)  # planner -> map -> model (and preparation) ms
+    for key in sorted(by):
+        cells, times = [], {}
+        for p in planners:
+            rs = by[key].get(p, [])
+            ok = [r["time_first_s"] * 1000 for r in rs if r["status"] == "solved"]
+            if ok:
+                times[p] = statistics.median(ok)
+                cells.append("%.1f (%d/%d)" % (times[p], len(ok), len(rs)))
+            else:
+                cells.append("- (0/%d)" % len(rs))
+        print("| %s | %d | %s |" % (key[0], key[1], " | ".join(cells)))
+        for p in planners:
+            for r in by[key].get(p, []):
+                if r.get("model_ms") is not None and r.get("kind") != "ompl":
+                    model[p][key[0]] = max(model[p].get(key[0], 0.0), r["model_ms"])
+        if len(times) == len(planners):
+            door = "4 cm" if key[0].startswith("tight4cm") else "6-10 cm"
+            for p in planners:
+                classes[door][p].append(times[p])
+    print()
+    print("| doors (each side) | queries solved by all | " + " | ".join("%s median ms" % p for p in planners) + " |")
+    print("|---|---|" + "---|" * len(planners))
+    for door in sorted(classes):
+        n = len(classes[door][planners[0]])
+        print("| %s | %d | %s |" % (door, n, " | ".join("%.1f" % statistics.median(classes[door][p]) for p in planners)))
+    print()
+    print("Model build (with the preparation where made), median over the maps: " +
+          ", ".join("%s %.0f ms" % (p, statistics.median(model[p].values())) for p in planners if model[p]) + ".")
+
+
+if __name__ == "__main__":
+    main()
