@@ -176,6 +176,7 @@ nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& 
     st["refinement"] = {{"windows", windows},
                         {"windows_built", refined.windows_tried},
                         {"links", refined.links},
+                        {"prepared_links", refined.links_used},
                         {"guides", refined.guides}};
     if (!refined.spots.empty()) {
       nlohmann::ordered_json spots = nlohmann::ordered_json::array();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <numbers>
 #include <optional>
 #include <utility>
 
@@ -218,6 +219,14 @@ class Refiner {
                        " corridor(s) closed at tight spots no window crossed (at refinement level " +
                        std::to_string(refine_.levels) + "): " + join(blocked_spots));
       }
+      // The prepared crossings, when they join the start's component to the goal's by a path
+      // at most kLinkedLength times the guide path's length.
+      if (attempt == 0 && prepared_ != nullptr && !prepared_->links.empty()) {
+        if (auto joined = join_by_links(start, goal, t0, kLinkedLength * guide.stats.length_m)) {
+          joined->guides = out.guides;
+          return std::move(*joined);
+        }
+      }
       const auto samples = sample(guide.poses);
       const auto stretches = tight_stretches(samples);
       out.links = stretches.size();
@@ -349,6 +358,99 @@ class Refiner {
     std::string s;
     for (const auto& p : parts) s += (s.empty() ? "" : ", ") + p;
     return s;
+  }
+
+  [[nodiscard]] uint32_t base_component(const Pose& p) const {
+    return data_.component(frame_.cell_x(p.x), frame_.cell_y(p.y), frame_.sector_of(p.theta));
+  }
+
+  void add_link(PreparedRefinement& out, size_t window, const Pose& a, const Pose& b, const std::vector<Pose>& poses) const {
+    const uint32_t ca = base_component(a), cb = base_component(b);
+    if (ca == detail::CacheData::kNoComponent || cb == detail::CacheData::kNoComponent || ca == cb) return;
+    out.links.push_back({ca, cb, a, b, poses, window});
+  }
+
+  /// The prepared crossings joining the start's base component to the goal's: the chain of
+  /// least length counted along straight lines between them (Dijkstra over the crossings),
+  /// with base pieces between them; nullopt when they do not join them, a base piece is not
+  /// found or the path is longer than `max_length` (the guide path then refines as without
+  /// them).
+  std::optional<RefinedPlan> join_by_links(const Pose& start, const Pose& goal, std::chrono::steady_clock::time_point t0,
+                                           double max_length) {
+    const uint32_t cs = base_component(start), cg = base_component(goal);
+    if (cs == detail::CacheData::kNoComponent || cg == detail::CacheData::kNoComponent || cs == cg) return std::nullopt;
+    const auto& links = prepared_->links;
+    const auto gap = [](const Pose& p, const Pose& q) { return std::hypot(q.x - p.x, q.y - p.y); };
+    const auto own = [&](const PreparedLink& l) {
+      double d = 0;
+      for (size_t k = 1; k < l.poses.size(); ++k) d += gap(l.poses[k - 1], l.poses[k]);
+      return d;
+    };
+    // Node l: arrived at links[l].to; dist: the straight-line length so far.
+    const size_t n = links.size();
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<double> dist(n, kInf);
+    std::vector<size_t> parent(n, SIZE_MAX);
+    std::vector<uint8_t> done(n, 0);
+    for (size_t l = 0; l < n; ++l) {
+      if (links[l].from_component == cs) dist[l] = gap(start, links[l].from) + own(links[l]);
+    }
+    double best = kInf;
+    size_t last = SIZE_MAX;
+    for (;;) {
+      size_t u = SIZE_MAX;
+      for (size_t l = 0; l < n; ++l) {
+        if (!done[l] && dist[l] < kInf && (u == SIZE_MAX || dist[l] < dist[u])) u = l;
+      }
+      if (u == SIZE_MAX || dist[u] >= best) break;
+      done[u] = 1;
+      if (links[u].to_component == cg && dist[u] + gap(links[u].to, goal) < best) {
+        best = dist[u] + gap(links[u].to, goal);
+        last = u;
+      }
+      for (size_t l = 0; l < n; ++l) {
+        if (done[l] || links[l].from_component != links[u].to_component) continue;
+        const double d = dist[u] + gap(links[u].to, links[l].from) + own(links[l]);
+        if (d < dist[l]) dist[l] = d, parent[l] = u;
+      }
+    }
+    if (last == SIZE_MAX || best > max_length) return std::nullopt;
+    std::vector<size_t> chain;
+    for (size_t l = last; l != SIZE_MAX; l = parent[l]) chain.push_back(l);
+    std::reverse(chain.begin(), chain.end());
+    RefinedPlan out;
+    std::vector<Pose> path;
+    PlanStats total;
+    Pose at = start;
+    for (const size_t l : chain) {
+      const PreparedLink& link = links[l];
+      const PlanResult before = plan_mvn(cache_, at, link.from, options_);
+      if (!before.solved()) return std::nullopt;
+      append_piece(path, before.poses);
+      add_counts(total, before.stats);
+      append_piece(path, link.poses);
+      at = link.to;
+      const PreparedWindow& w = prepared_->windows[link.window];
+      out.windows.push_back({w.bounds, w.built->frame.resolution, w.built->frame.sectors, w.level,
+                             w.built->model.codes.size(), 0.0, true, link.from, link.to});
+    }
+    const PlanResult final_piece = plan_mvn(cache_, at, goal, options_);
+    if (!final_piece.solved()) return std::nullopt;
+    append_piece(path, final_piece.poses);
+    add_counts(total, final_piece.stats);
+    out.links_used = chain.size();
+    out.result.status = PlanStatus::Solved;
+    out.result.poses = std::move(path);
+    out.result.poses.front() = start;
+    out.result.poses.back() = goal;
+    out.result.stats = total;
+    out.result.stats.planner = options_.turn_points ? "turn-points+mvn+refine" : "mvn+refine";
+    out.result.stats.method = "refine(";
+    out.result.stats.method.append(total.method).append("+prepared)");
+    measure_path(out.result.poses, out.result.stats);
+    if (out.result.stats.length_m > max_length) return std::nullopt;
+    out.result.stats.time_ms = ms_since(t0);
+    return out;
   }
 
   /// Metres with two decimals, no trailing dot.
@@ -571,12 +673,23 @@ class Refiner {
     const auto guide_component = [&](const Pose& p) {
       return guide_data.component(frame_.cell_x(p.x), frame_.cell_y(p.y), frame_.sector_of(p.theta));
     };
-    const Pose hub = pose_of(parts[0]);
-    const uint32_t hub_part = guide_component(hub);
-    for (size_t k = 1; k < parts.size(); ++k) {
-      const Pose to = pose_of(parts[k]);
-      if (guide_component(to) != hub_part) continue;  // the guide model does not join them either
-      const PlanResult g = plan_mvn(*out.guide_cache, hub, to, window_options_);
+    // Pairs of components, the nearest first (their poses' distance), that the guide model
+    // joins: a guide path from the larger one's pose to the other's.
+    std::vector<std::pair<double, std::pair<size_t, size_t>>> pairs;
+    std::vector<Pose> poses;
+    std::vector<uint32_t> in_guide;
+    for (const auto& c : parts) poses.push_back(pose_of(c)), in_guide.push_back(guide_component(poses.back()));
+    for (size_t a = 0; a < parts.size(); ++a) {
+      for (size_t b = a + 1; b < parts.size(); ++b) {
+        if (in_guide[a] != in_guide[b] || in_guide[a] == detail::CacheData::kNoComponent) continue;
+        pairs.push_back({std::hypot(poses[b].x - poses[a].x, poses[b].y - poses[a].y), {a, b}});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    if (pairs.size() > kPreparedGuides) pairs.resize(kPreparedGuides);
+    for (const auto& [d, ab] : pairs) {
+      const Pose from = poses[ab.first], to = poses[ab.second];
+      const PlanResult g = plan_mvn(*out.guide_cache, from, to, window_options_);
       ++out.guides;
       if (!g.solved()) continue;
       const auto samples = sample(g.poses);
@@ -622,7 +735,18 @@ class Refiner {
           w.built = build_window(grown->bounds, level, w.build_ms);
           if (!w.built) break;
           w.cache = std::make_shared<const ModelCache>(w.built->model, w.built->frame);
-          w.crossed = plan_mvn(*w.cache, samples[grown->in].pose, samples[grown->ex].pose, prepared_options_).solved();
+          const Pose a = samples[grown->in].pose, b = samples[grown->ex].pose;
+          const PlanResult across = plan_mvn(*w.cache, a, b, prepared_options_);
+          w.crossed = across.solved();
+          if (w.crossed) {
+            add_link(out, out.windows.size(), a, b, across.poses);
+            // The other way: from the exit turned round to the entry turned round.
+            const Pose ra{b.x, b.y, wrap_angle(b.theta + std::numbers::pi)}, rb{a.x, a.y, wrap_angle(a.theta + std::numbers::pi)};
+            if (base_free(ra) && base_free(rb)) {
+              const PlanResult back = plan_mvn(*w.cache, ra, rb, prepared_options_);
+              if (back.solved()) add_link(out, out.windows.size(), ra, rb, back.poses);
+            }
+          }
           out.windows.push_back(std::move(w));
           if (out.windows.back().crossed) break;
         }
@@ -640,6 +764,10 @@ class Refiner {
   MvnOptions window_options_;
   MvnOptions prepared_options_;
   static constexpr std::size_t kPreparedExpansions = 10'000;
+  /// A path through prepared crossings is taken when at most this times the guide path's length.
+  static constexpr double kLinkedLength = 1.05;
+  /// Guide paths planned at most by the preparation (between the nearest pairs of components).
+  static constexpr std::size_t kPreparedGuides = 48;
   const RefineOptions& refine_;
   const CacheData& data_;
   const cspace::GridFrame& frame_;

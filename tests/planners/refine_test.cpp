@@ -203,8 +203,8 @@ TEST(planners_refine, TwoTightDoorsInARow) {
 
 TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
   // Three rooms joined by two doors of 0.78 m (6 cm each side): three components of the base
-  // model, a window prepared at each door; queries through them use those models (no window
-  // built), and their paths pass the exact check and the independent checker.
+  // model, a window prepared at each door with its crossings; queries through them use those
+  // models (no window built), and their paths pass the exact check and the independent checker.
   std::vector<Polygon> obstacles;
   wall_with_door(obstacles, 3.0, 5.0, 1.4, 0.78);
   wall_with_door(obstacles, 6.5, 5.0, 3.6, 0.78);
@@ -221,6 +221,17 @@ TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
     EXPECT_EQ(w.built->frame.resolution, 0.05 / (1 << w.level));
     EXPECT_LE(std::max(w.bounds.width(), w.bounds.height()), planners::PreparedRefinement::max_side_cells * 0.05 + 1e-9);
   }
+  // The prepared crossings join different components and are exact-free.
+  ASSERT_FALSE(prepared.links.empty());
+  const validation::ExactWorld world(map, robot);
+  for (const auto& link : prepared.links) {
+    EXPECT_NE(link.from_component, link.to_component);
+    ASSERT_GE(link.poses.size(), 2U);
+    EXPECT_EQ(link.poses.front(), link.from);
+    EXPECT_EQ(link.poses.back(), link.to);
+    const validation::PathReport r = validation::check_path(world, link.poses);
+    EXPECT_TRUE(r.valid) << "step " << r.first_bad_step << " " << r.problem;
+  }
   const std::vector<std::pair<planners::Pose, planners::Pose>> queries = {
       {{1.0, 1.4, 0.0}, {8.6, 3.6, 0.0}}, {{8.6, 3.6, 3.1}, {1.0, 1.4, 0.0}}, {{1.2, 4.0, -1.0}, {5.0, 1.0, 0.5}}};
   size_t prepared_used = 0;
@@ -233,6 +244,7 @@ TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
     EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
     EXPECT_TRUE(o.independent) << tag << ": " << o.independent_output;
     for (const auto& w : o.plan.windows) prepared_used += w.prepared ? 1 : 0;
+    EXPECT_EQ(o.plan.windows_tried, 0U) << tag;
   }
   EXPECT_GE(prepared_used, 2U);
 }

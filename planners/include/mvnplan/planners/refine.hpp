@@ -70,6 +70,8 @@ struct RefinedPlan {
   /// Searches across a prepared window ended by their expansion limit (10,000; a window is then
   /// built for the query as without preparation).
   std::size_t prepared_searches_cut = 0;
+  /// Prepared crossings the path uses (0 when it was refined along a guide path).
+  std::size_t links_used = 0;
   /// The first guide search ended with the optimistic model's open list exhausted: no path in
   /// the optimistic model (the footprint shrunk by the base model's cell and sector losses).
   bool proven_no_path = false;
@@ -86,6 +88,15 @@ struct PreparedWindow {
   bool crossed = false;  ///< the guide path that found it crossed it in this model
 };
 
+/// A crossing prepared in a window model: from a pose of one base component to a pose of
+/// another (both free in the base model), the path between them planned in the window.
+struct PreparedLink {
+  uint32_t from_component = 0, to_component = 0;  ///< base model components (its voxel graph)
+  Pose from, to;
+  std::vector<Pose> poses;  ///< from .. to, checked on the window's model
+  std::size_t window = 0;   ///< index into PreparedRefinement::windows
+};
+
 /// What the refinement can make once per model, for every query: the guide model (the
 /// optimistic one of step 1, with its cache) and window models at the tight spots that join
 /// the base model's components. The tight spots are found by step 2 itself, along guide paths
@@ -93,8 +104,10 @@ struct PreparedWindow {
 /// pose of each other component holding at least `min_component_m2` of reference points; each
 /// spot gets a window as a query would (entered a robot's reach before it) grown by up to
 /// `kPreparedMargin` (at most max_side_cells base cells wide), at level 1, and at the next levels while the guide path does not cross
-/// it. A query whose window lies inside a prepared one of its level uses that model instead of
-/// building one (RefineWindow::prepared); others are built as without preparation. Nothing is
+/// it. A query first tries to join its start and goal through the prepared crossings (links);
+/// else, along its guide path, a window that lies inside a prepared one of its level uses that
+/// model instead of building one (RefineWindow::prepared); others are built as without
+/// preparation. Nothing is
 /// made when the base model has one such component only (a query then refines rarely).
 struct PreparedRefinement {
   /// Metres added around a query's window (half or none when the side limit needs it).
@@ -108,6 +121,10 @@ struct PreparedRefinement {
   double shrink_m = 0;       ///< what the guide footprint was shrunk by
   bool optimistic = false;   ///< shrunk by the whole erosion (the guide model proves no-paths)
   std::vector<PreparedWindow> windows;
+  /// The crossings of the windows that crossed, each way where the reversed poses are free: a
+  /// query whose start and goal components they join is answered by base pieces to and from
+  /// them (RefinedPlan::links_used) before any guide path.
+  std::vector<PreparedLink> links;
   std::size_t components = 0;  ///< base components holding at least min_component_m2
   std::size_t guides = 0;      ///< guide paths planned between them
   int levels = 0;              ///< RefineOptions::levels it was made for
