@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Prints the tight-door table of docs/narrow_passages.md from a results folder of
 harness/suites/tight_doors.json: per query, each planner's time to its first solution
-(median over its runs, RRTConnect's over its solved runs), then the medians over the queries
-every planner solved, per door class (6-10 cm and 4 cm each side).
+(median over its runs, RRTConnect's over its solved runs) and path length over the shortest
+any planner found; then the medians over the queries every planner solved, per door class
+(6-10 cm and 4 cm each side), and the model build times.
 
     tight_doors_table.py RESULTS_DIR
 """
@@ -27,12 +28,20 @@ def main():
     for r in runs:
         if r["planner"] in planners:
             by[(r["map"], r["query"])][r["planner"]].append(r)
-    print("| map | query | " + " | ".join("%s ms (solved)" % p for p in planners) + " |")
-    print("|---|---|" + "---|" * len(planners))
+    print("| map | query | " + " | ".join("%s ms (solved)" % p for p in planners) + " | " +
+          " | ".join("%s length / best" % p for p in planners) + " |")
+    print("|---|---|" + "---|" * (2 * len(planners)))
+    ratios = collections.defaultdict(list)
     classes = collections.defaultdict(lambda: collections.defaultdict(list))
     model = collections.defaultdict(dict)  # planner -> map -> model (and preparation) ms
     for key in sorted(by):
-        cells, times = [], {}
+        cells, times, lengths = [], {}, {}
+        for p in planners:
+            solved = [r for r in by[key].get(p, []) if r["status"] == "solved" and r.get("length_m")]
+            if solved:
+                lengths[p] = statistics.median(r["length_m"] for r in solved)
+        best = min(min(r["length_m"] for r in by[key][p] if r["status"] == "solved" and r.get("length_m"))
+                   for p in lengths) if lengths else None
         for p in planners:
             rs = by[key].get(p, [])
             ok = [r["time_first_s"] * 1000 for r in rs if r["status"] == "solved"]
@@ -41,6 +50,12 @@ def main():
                 cells.append("%.1f (%d/%d)" % (times[p], len(ok), len(rs)))
             else:
                 cells.append("- (0/%d)" % len(rs))
+        for p in planners:
+            if p in lengths:
+                ratios[p].append(lengths[p] / best)
+                cells.append("%.3f" % (lengths[p] / best))
+            else:
+                cells.append("-")
         print("| %s | %d | %s |" % (key[0], key[1], " | ".join(cells)))
         for p in planners:
             for r in by[key].get(p, []):
@@ -56,6 +71,10 @@ def main():
     for door in sorted(classes):
         n = len(classes[door][planners[0]])
         print("| %s | %d | %s |" % (door, n, " | ".join("%.1f" % statistics.median(classes[door][p]) for p in planners)))
+    print()
+    print("Length / best (the shortest path any planner of the suite found on the query; a planner's "
+          "median over its runs), median and worst: " +
+          ", ".join("%s %.3f, %.3f" % (p, statistics.median(ratios[p]), max(ratios[p])) for p in planners if ratios[p]) + ".")
     print()
     print("Model build (with the preparation where made), median over the maps: " +
           ", ".join("%s %.0f ms" % (p, statistics.median(model[p].values())) for p in planners if model[p]) + ".")
