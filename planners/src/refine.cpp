@@ -274,16 +274,7 @@ class Refiner {
         if (last.solved()) {
           append_piece(path, last.poses);
           add_counts(total, last.stats);
-          out.result = PlanResult{};
-          out.result.status = PlanStatus::Solved;
-          out.result.poses = std::move(path);
-          out.result.poses.front() = start;
-          out.result.poses.back() = goal;
-          out.result.stats = total;
-          out.result.stats.planner = options_.turn_points ? "turn-points+mvn+refine" : "mvn+refine";
-          out.result.stats.method = "refine(";
-          out.result.stats.method.append(total.method).append(")");
-          measure_path(out.result.poses, out.result.stats);
+          solved(out, std::move(path), total, start, goal, "");
           out.result.stats.time_ms = ms_since(t0);
           return out;
         }
@@ -358,6 +349,22 @@ class Refiner {
     std::string s;
     for (const auto& p : parts) s += (s.empty() ? "" : ", ") + p;
     return s;
+  }
+
+  /// The joined path as the refinement's answer: its pieces' counts, the planner's name, the
+  /// method "refine(<searches><suffix>)", measured (the time is the caller's).
+  void solved(RefinedPlan& out, std::vector<Pose> path, const PlanStats& total, const Pose& start, const Pose& goal,
+              const char* suffix) const {
+    out.result = PlanResult{};
+    out.result.status = PlanStatus::Solved;
+    out.result.poses = std::move(path);
+    out.result.poses.front() = start;
+    out.result.poses.back() = goal;
+    out.result.stats = total;
+    out.result.stats.planner = options_.turn_points ? "turn-points+mvn+refine" : "mvn+refine";
+    out.result.stats.method = "refine(";
+    out.result.stats.method.append(total.method).append(suffix).append(")");
+    measure_path(out.result.poses, out.result.stats);
   }
 
   [[nodiscard]] uint32_t base_component(const Pose& p) const {
@@ -439,15 +446,7 @@ class Refiner {
     append_piece(path, final_piece.poses);
     add_counts(total, final_piece.stats);
     out.links_used = chain.size();
-    out.result.status = PlanStatus::Solved;
-    out.result.poses = std::move(path);
-    out.result.poses.front() = start;
-    out.result.poses.back() = goal;
-    out.result.stats = total;
-    out.result.stats.planner = options_.turn_points ? "turn-points+mvn+refine" : "mvn+refine";
-    out.result.stats.method = "refine(";
-    out.result.stats.method.append(total.method).append("+prepared)");
-    measure_path(out.result.poses, out.result.stats);
+    solved(out, std::move(path), total, start, goal, "+prepared");
     if (out.result.stats.length_m > max_length) return std::nullopt;
     out.result.stats.time_ms = ms_since(t0);
     return out;
