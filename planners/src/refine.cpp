@@ -371,10 +371,10 @@ class Refiner {
     return data_.component(frame_.cell_x(p.x), frame_.cell_y(p.y), frame_.sector_of(p.theta));
   }
 
-  void add_link(PreparedRefinement& out, size_t window, const Pose& a, const Pose& b, const std::vector<Pose>& poses) const {
+  void add_link(PreparedRefinement& out, size_t window, const Pose& a, const Pose& b, const PlanResult& across) const {
     const uint32_t ca = base_component(a), cb = base_component(b);
     if (ca == detail::CacheData::kNoComponent || cb == detail::CacheData::kNoComponent || ca == cb) return;
-    out.links.push_back({ca, cb, a, b, poses, window});
+    out.links.push_back({ca, cb, a, b, across.poses, across.stats.length_m, window});
   }
 
   /// The prepared crossings joining the start's base component to the goal's: the chain of
@@ -388,11 +388,6 @@ class Refiner {
     if (cs == detail::CacheData::kNoComponent || cg == detail::CacheData::kNoComponent || cs == cg) return std::nullopt;
     const auto& links = prepared_->links;
     const auto gap = [](const Pose& p, const Pose& q) { return std::hypot(q.x - p.x, q.y - p.y); };
-    const auto own = [&](const PreparedLink& l) {
-      double d = 0;
-      for (size_t k = 1; k < l.poses.size(); ++k) d += gap(l.poses[k - 1], l.poses[k]);
-      return d;
-    };
     // Node l: arrived at links[l].to; dist: the straight-line length so far.
     const size_t n = links.size();
     constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -400,7 +395,7 @@ class Refiner {
     std::vector<size_t> parent(n, SIZE_MAX);
     std::vector<uint8_t> done(n, 0);
     for (size_t l = 0; l < n; ++l) {
-      if (links[l].from_component == cs) dist[l] = gap(start, links[l].from) + own(links[l]);
+      if (links[l].from_component == cs) dist[l] = gap(start, links[l].from) + links[l].length_m;
     }
     double best = kInf;
     size_t last = SIZE_MAX;
@@ -417,7 +412,7 @@ class Refiner {
       }
       for (size_t l = 0; l < n; ++l) {
         if (done[l] || links[l].from_component != links[u].to_component) continue;
-        const double d = dist[u] + gap(links[u].to, links[l].from) + own(links[l]);
+        const double d = dist[u] + gap(links[u].to, links[l].from) + links[l].length_m;
         if (d < dist[l]) dist[l] = d, parent[l] = u;
       }
     }
@@ -738,12 +733,12 @@ class Refiner {
           const PlanResult across = plan_mvn(*w.cache, a, b, prepared_options_);
           w.crossed = across.solved();
           if (w.crossed) {
-            add_link(out, out.windows.size(), a, b, across.poses);
+            add_link(out, out.windows.size(), a, b, across);
             // The other way: from the exit turned round to the entry turned round.
             const Pose ra{b.x, b.y, wrap_angle(b.theta + std::numbers::pi)}, rb{a.x, a.y, wrap_angle(a.theta + std::numbers::pi)};
             if (base_free(ra) && base_free(rb)) {
               const PlanResult back = plan_mvn(*w.cache, ra, rb, prepared_options_);
-              if (back.solved()) add_link(out, out.windows.size(), ra, rb, back.poses);
+              if (back.solved()) add_link(out, out.windows.size(), ra, rb, back);
             }
           }
           out.windows.push_back(std::move(w));

@@ -18,6 +18,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mvnplan/cspace/from_geometry.hpp"
@@ -104,24 +105,42 @@ bool independent_check(const geometry::Map& map, const std::vector<planners::Pos
   return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
 }
 
-/// Plans with the defaults (0.05 m cells, 64 sectors, refinement to level 2) and checks the
-/// path exactly and independently.
-/// With `prepared`, made by prepare_refinement for that map, the robot and the default options.
-Outcome plan_and_check(const geometry::Map& map, const planners::Pose& start, const planners::Pose& goal,
+/// A map with the wheelchair, the base model of the defaults (0.05 m cells, 64 sectors) and its
+/// cache (built in place: the cache refers to the model).
+struct Scene {
+  explicit Scene(geometry::Map m)
+      : map(std::move(m)), robot(geometry::Robot::load(kData + "/wheelchair.json")),
+        base(cspace::build_model(map, robot, options)), cache(base.model, base.frame) {}
+  geometry::Map map;
+  geometry::Robot robot;
+  cspace::ModelOptions options;
+  cspace::BuiltModel base;
+  planners::ModelCache cache;
+};
+
+/// Plans with the scene's base model (with `prepared`, made by prepare_refinement for it) and
+/// checks the path exactly and independently.
+Outcome plan_and_check(const Scene& scene, const planners::Pose& start, const planners::Pose& goal,
                        const std::string& tag, bool run_independent = true,
                        const planners::PreparedRefinement* prepared = nullptr) {
-  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
-  const cspace::ModelOptions options;
-  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
-  const planners::ModelCache cache(base.model, base.frame);
+  const geometry::Map& map = scene.map;
+  const geometry::Robot& robot = scene.robot;
   Outcome out;
-  out.plan = planners::plan_refined(map, robot, base, options, cache, start, goal, {}, {}, prepared);
+  out.plan = planners::plan_refined(map, robot, scene.base, scene.options, scene.cache, start, goal, {}, {}, prepared);
   if (!out.plan.result.solved()) return out;
   const std::vector<geometry::Pose>& poses = out.plan.result.poses;
   const validation::ExactWorld world(map, robot);
   out.exact = validation::check_path(world, poses);
   if (run_independent) out.independent = independent_check(map, out.plan.result.poses, tag, out.independent_output);
   return out;
+}
+
+/// Plans with the defaults (0.05 m cells, 64 sectors, refinement to level 2) and checks the
+/// path exactly and independently.
+Outcome plan_and_check(const geometry::Map& map, const planners::Pose& start, const planners::Pose& goal,
+                       const std::string& tag, bool run_independent = true) {
+  const Scene scene(map);
+  return plan_and_check(scene, start, goal, tag, run_independent);
 }
 
 void expect_exact_ends(const std::vector<planners::Pose>& poses, const planners::Pose& s, const planners::Pose& g) {
@@ -208,12 +227,9 @@ TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
   std::vector<Polygon> obstacles;
   wall_with_door(obstacles, 3.0, 5.0, 1.4, 0.78);
   wall_with_door(obstacles, 6.5, 5.0, 3.6, 0.78);
-  const geometry::Map map = geometry::Map::from_polygons("doors", {0, 0, 9.6, 5.0}, obstacles);
-  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
-  const cspace::ModelOptions options;
-  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
-  const planners::ModelCache cache(base.model, base.frame);
-  const planners::PreparedRefinement prepared = planners::prepare_refinement(map, robot, base, options, cache);
+  const Scene scene(geometry::Map::from_polygons("doors", {0, 0, 9.6, 5.0}, obstacles));
+  const planners::PreparedRefinement prepared =
+      planners::prepare_refinement(scene.map, scene.robot, scene.base, scene.options, scene.cache);
   ASSERT_NE(prepared.guide, nullptr) << prepared.message;
   EXPECT_GE(prepared.components, 3U);
   EXPECT_GE(prepared.windows.size(), 2U) << prepared.message;
@@ -223,10 +239,11 @@ TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
   }
   // The prepared crossings join different components and are exact-free.
   ASSERT_FALSE(prepared.links.empty());
-  const validation::ExactWorld world(map, robot);
+  const validation::ExactWorld world(scene.map, scene.robot);
   for (const auto& link : prepared.links) {
     EXPECT_NE(link.from_component, link.to_component);
     ASSERT_GE(link.poses.size(), 2U);
+    EXPECT_GT(link.length_m, 0.0);
     EXPECT_EQ(link.poses.front(), link.from);
     EXPECT_EQ(link.poses.back(), link.to);
     const validation::PathReport r = validation::check_path(world, link.poses);
@@ -238,7 +255,7 @@ TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
   for (size_t q = 0; q < queries.size(); ++q) {
     const auto& [s, g] = queries[q];
     const std::string tag = "prepared_" + std::to_string(q);
-    const Outcome o = plan_and_check(map, s, g, tag, true, &prepared);
+    const Outcome o = plan_and_check(scene, s, g, tag, true, &prepared);
     ASSERT_TRUE(o.plan.result.solved()) << tag << ": " << o.plan.message;
     expect_exact_ends(o.plan.result.poses, s, g);
     EXPECT_TRUE(o.exact.valid) << tag << ": step " << o.exact.first_bad_step << " " << o.exact.problem;
@@ -252,17 +269,14 @@ TEST(planners_refine, PreparedWindowsServeTheQueriesThroughTheirDoors) {
 TEST(planners_refine, NothingIsPreparedWhenTheBaseModelIsOneComponent) {
   std::vector<Polygon> obstacles;
   wall_with_door(obstacles, 3.0, 4.0, 2.0, 1.0);
-  const geometry::Map map = geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles);
-  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
-  const cspace::ModelOptions options;
-  const cspace::BuiltModel base = cspace::build_model(map, robot, options);
-  const planners::ModelCache cache(base.model, base.frame);
-  const planners::PreparedRefinement prepared = planners::prepare_refinement(map, robot, base, options, cache);
+  const Scene scene(geometry::Map::from_polygons("door", {0, 0, 6.4, 4.0}, obstacles));
+  const planners::PreparedRefinement prepared =
+      planners::prepare_refinement(scene.map, scene.robot, scene.base, scene.options, scene.cache);
   EXPECT_EQ(prepared.components, 1U);
   EXPECT_EQ(prepared.guide, nullptr);
   EXPECT_TRUE(prepared.windows.empty());
   // And a query runs as without it.
-  const Outcome o = plan_and_check(map, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "one", false, &prepared);
+  const Outcome o = plan_and_check(scene, {1.0, 2.0, 0.0}, {5.0, 2.0, 0.0}, "one", false, &prepared);
   ASSERT_TRUE(o.plan.result.solved());
   EXPECT_TRUE(o.plan.windows.empty());
 }

@@ -94,6 +94,7 @@ struct PreparedLink {
   uint32_t from_component = 0, to_component = 0;  ///< base model components (its voxel graph)
   Pose from, to;
   std::vector<Pose> poses;  ///< from .. to, checked on the window's model
+  double length_m = 0;      ///< of `poses`
   std::size_t window = 0;   ///< index into PreparedRefinement::windows
 };
 
