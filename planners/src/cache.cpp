@@ -19,5 +19,8 @@ const cspace::Model& ModelCache::model() const { return data_->model(); }
 const cspace::GridFrame& ModelCache::frame() const { return data_->index().frame(); }
 std::size_t ModelCache::bytes() const { return data_->bytes(); }
 std::size_t ModelCache::turn_points() const { return data_->full_codes(); }
+bool ModelCache::sectors_free(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) const {
+  return data_->free_range(i, j, s_lo, s_hi);
+}
 
 }  // namespace mvnplan::planners

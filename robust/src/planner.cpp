@@ -166,7 +166,7 @@ class Step2 {
  public:
   Step2(const planners::ModelCache& cache, const RobustOptions& o, Work& work, RobustStats& stats,
         std::vector<RiskNode>& risk)
-      : model_(cache.model()), frame_(cache.frame()), lookup_(model_, frame_), o_(o), w_(work), stats_(stats), risk_(risk) {}
+      : model_(cache.model()), frame_(cache.frame()), lookup_(cache), o_(o), w_(work), stats_(stats), risk_(risk) {}
 
   // Section 8.3 step 2 over the whole path with radius k.
   // replans: whether Case 2 may run A* again from the prefix (else the risk is recorded only).
@@ -929,9 +929,10 @@ double k_for(KRule rule, double probability, std::size_t n_tracks) {
   return std::sqrt(chi_square_quantile(1.0 - (1.0 - probability) / static_cast<double>(n_tracks), 2));
 }
 
-std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
-                                    const std::vector<Pose>& poses, const std::vector<int>& relocalize,
-                                    const Noise& noise, double k, double max_piece, double horizon) {
+namespace {
+
+std::vector<TrackPiece> tracks_on(SectorLookup& lookup, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
+                                  const Noise& noise, double k, double max_piece, double horizon) {
   std::vector<TrackPiece> out;
   std::vector<uint8_t> reset(poses.size(), 0);
   for (int i : relocalize) {
@@ -940,7 +941,6 @@ std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::Gr
   const Covariance initial = initial_covariance(noise);
   Covariance c = initial;
   double travelled = 0;
-  SectorLookup lookup(model, frame);
   for (std::size_t m = 0; m + 1 < poses.size(); ++m) {
     if (reset[m] || (m > 0 && travelled >= horizon)) c = initial, travelled = 0;
     Covariance next;
@@ -951,6 +951,15 @@ std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::Gr
     travelled += std::hypot(poses[m + 1].x - poses[m].x, poses[m + 1].y - poses[m].y);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
+                                    const std::vector<Pose>& poses, const std::vector<int>& relocalize,
+                                    const Noise& noise, double k, double max_piece, double horizon) {
+  SectorLookup lookup(model, frame);
+  return tracks_on(lookup, poses, relocalize, noise, k, max_piece, horizon);
 }
 
 RobustResult plan_robust(const planners::ModelCache& cache, const validation::ExactWorld& world, const Pose& start,
@@ -1128,8 +1137,8 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   // The tracks as step 2 sees them (the error of at most step2_horizon of travel), for the picture
   // and the statistics; none when the time limit ended the query.
   if (!stop.reached()) {
-    out.tracks = path_tracks(cache.model(), cache.frame(), w.poses, out.relocalize, options.noise, k, options.max_piece,
-                             options.step2_horizon);
+    SectorLookup lookup(cache);
+    out.tracks = tracks_on(lookup, w.poses, out.relocalize, options.noise, k, options.max_piece, options.step2_horizon);
   }
   st.time_ms = ms_since(t0);
   return out;

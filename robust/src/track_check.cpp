@@ -22,6 +22,9 @@ const char* to_string(TrackCase c) {
 
 SectorLookup::SectorLookup(const cspace::Model& model, const cspace::GridFrame& frame)
     : model_(model), frame_(frame), words_(static_cast<std::size_t>((frame.sectors + 63) / 64)) {}
+SectorLookup::SectorLookup(const planners::ModelCache& cache)
+    : model_(cache.model()), frame_(cache.frame()), cache_(&cache),
+      words_(static_cast<std::size_t>((cache.frame().sectors + 63) / 64)) {}
 
 const uint64_t* SectorLookup::mask(int i, int j) {
   const uint64_t key = static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32 | static_cast<uint32_t>(j);
@@ -53,6 +56,7 @@ bool SectorLookup::free_for_headings(int i, int j, double theta_lo, double theta
   // to both neighbours; the small slack keeps this a superset).
   const auto s_lo = static_cast<int64_t>(std::floor((theta_lo + w / 2) / w - 1e-9));
   const auto s_hi = static_cast<int64_t>(std::floor((theta_hi + w / 2) / w + 1e-9));
+  if (cache_) return cache_->sectors_free(i, j, s_lo, s_hi);
   const uint64_t* m = mask(i, j);
   const auto all_set = [&](int64_t a, int64_t b) {
     for (int64_t s = a; s <= b; ++s) {

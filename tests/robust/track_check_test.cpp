@@ -12,6 +12,7 @@
 #include <set>
 
 #include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/planners/cache.hpp"
 #include "mvnplan/validation/exact.hpp"
 
 namespace mvnplan::robust {
@@ -105,6 +106,36 @@ TEST(TrackCheck, ModelFreeTracksAreExactlyFree) {
   EXPECT_GT(model_free, 20);
   std::printf("tracks: %d free on the model, %d exactly free, agreement on free %.1f %%; case 1: %d, case 2: %d, case 3: %d\n",
               model_free, exact_free, exact_free ? 100.0 * both / exact_free : 0.0, cases[1], cases[2], cases[3]);
+}
+
+// The cache-backed lookup (one look at the planners' bitset) answers as the tree-backed one, on
+// every cell of the grid (and a ring outside it) for random heading intervals, wrapped ones and
+// intervals of a full turn or more included.
+TEST(TrackCheck, CacheLookupAnswersAsTheTree) {
+  const auto map = geometry::Map::load(MVNPLAN_SOURCE_DIR "/data/apartment.json");
+  const auto robot = geometry::Robot::load(MVNPLAN_SOURCE_DIR "/data/wheelchair.json");
+  cspace::ModelOptions options;
+  options.sectors = 32;
+  const auto built = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(built.model, built.frame);
+  SectorLookup tree(built.model, built.frame), bits(cache);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ut(-2 * std::numbers::pi, 2 * std::numbers::pi), uw(0, 1.0);
+  const int side = built.frame.side();
+  long free_answers = 0, asked = 0;
+  for (int j = -2; j < side + 2; ++j) {
+    for (int i = -2; i < side + 2; ++i) {
+      for (int t = 0; t < 3; ++t) {
+        const double lo = ut(rng), hi = lo + (t == 2 ? 7.0 * uw(rng) : 0.5 * uw(rng));
+        const bool want = tree.free_for_headings(i, j, lo, hi);
+        ASSERT_EQ(bits.free_for_headings(i, j, lo, hi), want) << "cell " << i << "," << j << " [" << lo << ", " << hi << "]";
+        free_answers += want;
+        ++asked;
+      }
+    }
+  }
+  EXPECT_GT(free_answers, asked / 20);  // both kinds of answer met
+  EXPECT_LT(free_answers, asked);
 }
 
 }  // namespace

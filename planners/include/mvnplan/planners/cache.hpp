@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include "mvnplan/cspace/cspace.hpp"
@@ -45,6 +46,10 @@ class ModelCache {
   [[nodiscard]] std::size_t bytes() const;
   /// Codes in which every sector is free (one turn point each).
   [[nodiscard]] std::size_t turn_points() const;
+  /// Are sectors s_lo..s_hi (s_lo <= s_hi, taken modulo the sector count; a range of the count
+  /// or more means every sector) of cell (i, j) all in the model? False outside the grid. One
+  /// look at the eager bitset (the same answer as asking the model's tree).
+  [[nodiscard]] bool sectors_free(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) const;
 
   /// Internal (the planners' implementation).
   [[nodiscard]] const detail::CacheData& data() const { return *data_; }

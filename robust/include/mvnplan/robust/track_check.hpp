@@ -15,6 +15,7 @@
 
 #include "mvnplan/cspace/cspace.hpp"
 #include "mvnplan/cspace/frame.hpp"
+#include "mvnplan/planners/cache.hpp"
 #include "mvnplan/robust/uncertainty.hpp"
 
 namespace mvnplan::robust {
@@ -31,12 +32,14 @@ struct TrackCheck {
   std::vector<std::pair<int, int>> blocked_cells;  ///< cells of the region not free for the headings
 };
 
-/// The free sectors of the model's cells, each cell looked up in the tree once (when first
-/// asked) and kept as a bit mask: the answers of cell_free_for_headings, faster when the same
-/// cells are asked again (the tracks of one path overlap). Holds references to model and frame.
+/// The free sectors of the model's cells: the answers of cell_free_for_headings. Made from a
+/// model, each cell is looked up in the tree once (when first asked) and kept as a bit mask;
+/// made from a planners::ModelCache, each answer is a look at the cache's bitset of every
+/// cell's free sectors (built with the cache; no tree query per cell). Holds references.
 class SectorLookup {
  public:
   SectorLookup(const cspace::Model& model, const cspace::GridFrame& frame);
+  explicit SectorLookup(const planners::ModelCache& cache);
   /// Is cell (i, j) free for every sector touching [theta_lo, theta_hi]?
   [[nodiscard]] bool free_for_headings(int i, int j, double theta_lo, double theta_hi);
   [[nodiscard]] const cspace::Model& model() const { return model_; }
@@ -46,6 +49,7 @@ class SectorLookup {
   const uint64_t* mask(int i, int j);
   const cspace::Model& model_;
   const cspace::GridFrame& frame_;
+  const planners::ModelCache* cache_ = nullptr;
   std::size_t words_;
   std::unordered_map<uint64_t, std::size_t> offset_;  // cell -> first word in bits_
   std::vector<uint64_t> bits_;
