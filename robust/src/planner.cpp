@@ -436,17 +436,34 @@ class Centring {
       }
     }
     std::vector<uint8_t> moved(g.size(), 0);
+    // A position's trial reads and writes only the poses of positions k - 1 .. k + 1, which a
+    // move of positions k - 2 .. k + 2 changes (a move turns its neighbours' drives): a position
+    // that made no move is tried again only once one of those has moved since (its trial would
+    // end the same).
+    std::vector<uint64_t> moved_at(g.size(), 0), idle_since(g.size(), 0);
+    uint64_t clock = 0;
+    const auto unchanged_since_idle = [&](std::size_t k) {
+      if (idle_since[k] == 0) return false;
+      for (std::size_t j = k >= 2 ? k - 2 : 0; j <= std::min(g.size() - 1, k + 2); ++j) {
+        if (moved_at[j] >= idle_since[k]) return false;
+      }
+      return true;
+    };
     // Sweeps over the positions; each position makes the smallest step (2 cm, doubled up to
     // 0.32 m while none helps) that improves its score: moves as short as will do.
     for (int sweep = 0; sweep < 16; ++sweep) {
       bool any = false;
       for (std::size_t k = 1; k + 1 < g.size(); ++k) {
         if (stop.reached()) return count(moved);
+        if (unchanged_since_idle(k)) continue;
         // A rotation position between rotation positions (the start's and the goal's count
         // when they turn): its drives can turn with it.
         if (g[k].second == g[k].first || g[k - 1].second == g[k - 1].first || g[k + 1].second == g[k + 1].first) continue;
         const Score now = score(w, g, k);
-        if (now.least >= below) continue;
+        if (now.least >= below) {
+          idle_since[k] = ++clock;
+          continue;
+        }
         const Vec2 from{w.poses[g[k].first].x, w.poses[g[k].first].y};
         const std::vector<Pose> saved(w.poses.begin() + static_cast<std::ptrdiff_t>(g[k - 1].first),
                                       w.poses.begin() + static_cast<std::ptrdiff_t>(g[k + 1].second) + 1);
@@ -476,7 +493,13 @@ class Centring {
             restore();
           }
         }
-        if (made) moved[k] = 1, any = true;
+        ++clock;
+        if (made) {
+          moved[k] = 1, any = true;
+          moved_at[k] = clock, idle_since[k] = 0;
+        } else {
+          idle_since[k] = clock;
+        }
       }
       if (!any) break;
     }
