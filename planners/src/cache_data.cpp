@@ -231,10 +231,19 @@ const std::vector<Adjacent>& CacheData::adjacent(uint32_t code) const {
 bool CacheData::free_range(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) const {
   if (i < 0 || j < 0 || i >= side_ || j >= side_) return false;
   if (s_hi - s_lo + 1 >= sectors_) return full_cell(i, j);
-  for (int64_t s = s_lo; s <= s_hi; ++s) {
-    if (!free(i, j, idx_.wrap_sector(s))) return false;
-  }
-  return true;
+  const uint64_t* m = bits_.data() + cell_word(i, j);
+  // Sectors lo..hi (0 <= lo <= hi < N) all set: word by word under a mask.
+  const auto all_set = [m](int64_t lo, int64_t hi) {
+    for (int64_t w = lo >> 6; w <= hi >> 6; ++w) {
+      const int64_t from = w == lo >> 6 ? lo & 63 : 0, to = w == hi >> 6 ? hi & 63 : 63;
+      const uint64_t mask = to - from == 63 ? ~uint64_t{0} : ((uint64_t{1} << (to - from + 1)) - 1) << from;
+      if ((m[w] & mask) != mask) return false;
+    }
+    return true;
+  };
+  const int64_t a = idx_.wrap_sector(s_lo), b = a + (s_hi - s_lo);
+  if (b < sectors_) return all_set(a, b);
+  return all_set(a, sectors_ - 1) && all_set(0, b - sectors_);
 }
 
 void CacheData::build_components() const {

@@ -145,8 +145,15 @@ struct Executor {
   }
 };
 
+// The cores, asked once (std::thread::hardware_concurrency is a system call here, and a query
+// runs the Monte Carlo dozens of times).
+unsigned cores() {
+  static const unsigned n = std::thread::hardware_concurrency();
+  return n;
+}
+
 unsigned thread_count(unsigned threads, uint64_t runs) {
-  const unsigned n = threads ? threads : std::clamp(std::thread::hardware_concurrency(), 1U, 16U);
+  const unsigned n = threads ? threads : std::clamp(cores(), 1U, 16U);
   return static_cast<unsigned>(std::max<uint64_t>(1, std::min<uint64_t>(n, runs)));
 }
 
@@ -172,7 +179,7 @@ void on_threads(unsigned n, const std::function<void(unsigned)>& work) {
   {
     const std::lock_guard<std::mutex> lock(made);
     if (!pool || pool->pid != ::getpid()) {
-      pool = new Pool(std::clamp(std::thread::hardware_concurrency(), 2U, 16U) - 1);
+      pool = new Pool(std::clamp(cores(), 2U, 16U) - 1);
     }
     p = pool;
   }
