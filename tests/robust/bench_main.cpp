@@ -5,7 +5,7 @@
 //
 //   build/tests/robust/robust_bench [--maps apartment,flat0,flat1,flat2,flat3,tb3,depot,8room,arena2]
 //                                   [--queries N] [--seed S]
-//                                   [--max-distance M] [--runs R] [--no-paper] [--no-centring]
+//                                   [--max-distance M] [--runs R] [--repeat N] [--no-paper] [--no-centring]
 //
 // Queries: random start and goal poses inside CONFIG with 0.1 m / 0.1 rad of room around them
 // (a pose touching a wall fails under any initial error), 2 m to --max-distance apart (the
@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   uint64_t runs = 1000;
   bool paper = true;
   bool centring = true;
+  int repeat = 1;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool more = a + 1 < argc;
@@ -71,12 +72,14 @@ int main(int argc, char** argv) {
       max_distance = std::atof(argv[++a]);
     } else if (arg == "--runs" && more) {
       runs = static_cast<uint64_t>(std::atoll(argv[++a]));
+    } else if (arg == "--repeat" && more) {
+      repeat = std::max(1, std::atoi(argv[++a]));  // each robust query planned this many times: median times
     } else if (arg == "--no-paper") {
       paper = false;  // the extended planner alone (for profiling it)
     } else if (arg == "--no-centring") {
       centring = false;  // the extension centre_positions off: its own rows
     } else {
-      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--no-paper] [--no-centring]\n");
+      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--repeat N] [--no-paper] [--no-centring]\n");
       return 2;
     }
   }
@@ -160,7 +163,30 @@ int main(int argc, char** argv) {
                      robust::to_string(pr.status), robust::to_string(pr.limit), pr.stats.time_ms, pr.stats.final_blocked_tracks,
                      pr.tracks.size());
       }
-      const auto r = robust::plan_robust(cache, world, s, g, options);
+      auto r = robust::plan_robust(cache, world, s, g, options);
+      if (repeat > 1) {
+        // The same query again (the same seeds: the same path, checked), the median of each time.
+        std::vector<robust::RobustStats> again{r.stats};
+        for (int k = 1; k < repeat; ++k) {
+          const auto r2 = robust::plan_robust(cache, world, s, g, options);
+          if (r2.poses.size() != r.poses.size() || r2.relocalize != r.relocalize) {
+            std::fprintf(stderr, "%s query %d: a repeat planned another path\n", spec.name.c_str(), made);
+            return 1;
+          }
+          again.push_back(r2.stats);
+        }
+        const auto median_of = [&](double robust::RobustStats::*field) {
+          std::vector<double> v;
+          for (const auto& st : again) v.push_back(st.*field);
+          std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+          return v[v.size() / 2];
+        };
+        for (auto field : {&robust::RobustStats::time_ms, &robust::RobustStats::plain_ms, &robust::RobustStats::robust_ms,
+                           &robust::RobustStats::centring_ms, &robust::RobustStats::relocalisation_ms,
+                           &robust::RobustStats::certificate_ms}) {
+          r.stats.*field = median_of(field);
+        }
+      }
       incomplete += r.status == planners::PlanStatus::Incomplete;
       timeouts += r.status == planners::PlanStatus::Timeout;
       if (!r.solved()) {
