@@ -10,7 +10,9 @@ mvnplan_add_library(planners
 
 # mvnplan::planners_refine — local refinement near tight spots (window models built from the
 # map and robot, so it depends on cspace_geometry; its header stays free of CGAL) and the
-# planner catalog (catalog.hpp: names, defaults, parameters, run_planner).
+# planner catalog (catalog.hpp: names, defaults, parameters, run_planner; the exact pulling,
+# parameter exact_pull, uses validation's exact checks).
 find_package(nlohmann_json REQUIRED)
 mvnplan_add_library(planners_refine NO_INCLUDE SOURCES src/refine.cpp src/catalog.cpp src/planner.cpp
-  PUBLIC mvnplan::planners mvnplan::cspace_geometry nlohmann_json::nlohmann_json)
+  PUBLIC mvnplan::planners mvnplan::cspace_geometry nlohmann_json::nlohmann_json
+  PRIVATE mvnplan::validation)

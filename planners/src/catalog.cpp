@@ -7,6 +7,8 @@
 
 #include "mvnplan/core/lookup.hpp"
 #include "mvnplan/planners/planner.hpp"
+#include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/pull.hpp"
 
 namespace mvnplan::planners {
 
@@ -196,6 +198,10 @@ class CatalogPlanner final : public Planner {
     declare_catalog(params(), kind_, settings_);
     params().add_bool("shortcut", "1: replace runs of motions by rotate-drive-rotate where the model allows (after the planner)",
                       [this] { return shortcut_; }, [this](bool v) { shortcut_ = v; });
+    params().add_bool("exact_pull",
+                      "1: then pull the path taut under the exact checks (an extension for length: stations moved "
+                      "where the exact sweep allows, no turn added; the path may leave the model, it stays exactly free)",
+                      [this] { return exact_pull_; }, [this](bool v) { exact_pull_ = v; });
   }
   [[nodiscard]] PlannerTraits traits() const override {
     return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
@@ -212,7 +218,19 @@ class CatalogPlanner final : public Planner {
             workspace.map(), workspace.robot(), built, workspace.model_options(), cache, settings_.mvn, settings_.refine));
       });
     }
-    const double model_ms = workspace.model_ms() + (prepared != nullptr ? prepared->prepare_ms : 0.0);
+    double model_ms = workspace.model_ms() + (prepared != nullptr ? prepared->prepare_ms : 0.0);
+    // The exact checker of the pulling, made once per workspace (its time counted as the model's
+    // by the call that makes it).
+    const validation::ExactWorld* world = nullptr;
+    if (exact_pull_) {
+      const auto tw = std::chrono::steady_clock::now();
+      bool made = false;
+      world = &workspace.attached<validation::ExactWorld>([&] {
+        made = true;
+        return std::make_unique<validation::ExactWorld>(workspace.map(), workspace.robot());
+      });
+      if (made) model_ms += ms_since(tw);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     RefinedPlan refined = run_planner(kind_, settings_,
                                       {.cache = &cache, .map = &workspace.map(), .robot = &workspace.robot(),
@@ -226,11 +244,29 @@ class CatalogPlanner final : public Planner {
       shortcut_ms = ms_since(t1);
       measure_path(result.poses, result.stats);
     }
+    validation::PullStats pull;
+    double pull_ms = 0;
+    if (result.solved() && world != nullptr) {
+      const auto t2 = std::chrono::steady_clock::now();
+      result.poses = validation::pull_taut(*world, result.poses, &pull, [&stop] { return stop.reached(); });
+      pull_ms = ms_since(t2);
+      measure_path(result.poses, result.stats);
+    }
     Result out;
     out.time_total_s = ms_since(t0) / 1000;
     out.status = result.status;
     out.model_ms = model_ms;
     out.stats = stats_json(refined, result, built, model_ms, shortcut_, shortcut_ms);
+    if (world != nullptr) {
+      out.stats["exact_pull"] = {{"moves", pull.moves},
+                                 {"checks", pull.checks},
+                                 {"time_ms", pull_ms},
+                                 {"length_before_m", pull.length_before_m},
+                                 {"length_after_m", pull.length_after_m},
+                                 {"turns_before", pull.turns_before},
+                                 {"turns_after", pull.turns_after},
+                                 {"stopped", pull.stopped}};
+    }
     if (prepared != nullptr) {
       nlohmann::ordered_json p = {{"prepare_ms", prepared->prepare_ms},
                                   {"guide_ms", prepared->guide_ms},
@@ -260,6 +296,7 @@ class CatalogPlanner final : public Planner {
   PlannerKind kind_;
   PlannerSettings settings_;
   bool shortcut_ = false;
+  bool exact_pull_ = false;
 };
 
 }  // namespace

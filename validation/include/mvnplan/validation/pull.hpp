@@ -1,0 +1,39 @@
+// Pulling a path taut under the exact checks (an extension for length, not the paper's; issue
+// "crossing points chosen for length"). For a robot that turns on the spot the path's length is
+// that of the polyline through its stations (the start, the end of every drive, the goal).
+// The planners pull their paths taut on the model (planners::MvnOptions::shorten), whose cells
+// are conservative; here the stations move under ExactWorld's checks instead: each station is
+// dropped when its neighbours see each other, two turns become one where their outer drives
+// meet, or it moves toward the straight line between its neighbours or along one of its
+// drives, the largest step of 1/2, 1/4, ... 1/128 whose changed motions (the drives in and
+// out, the rotations at the three stations) are exactly free. A move is kept only when it
+// shortens the path and adds no turn; the result passes validation::check_path as a whole.
+//
+// The result may leave the model (it may pass where the conservative cells say blocked, and
+// touch obstacles: CONTRACT.md allows touching); it is exactly free.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "mvnplan/geometry/types.hpp"
+#include "mvnplan/validation/exact.hpp"
+
+namespace mvnplan::validation {
+
+struct PullStats {
+  std::size_t moves = 0;        ///< accepted moves (drops, merges, shifts)
+  std::size_t checks = 0;       ///< exact motion checks made
+  double length_before_m = 0, length_after_m = 0;
+  std::size_t turns_before = 0, turns_after = 0;  ///< stations where the heading changes
+  bool stopped = false;         ///< `stop` ended the pulling (the moves made so far are kept)
+};
+
+/// The path pulled taut (the same start and goal poses); `poses` itself when nothing shortens it
+/// or the result would fail check_path. `stop` (when set) is asked between moves.
+[[nodiscard]] std::vector<geometry::Pose> pull_taut(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
+                                                    PullStats* stats = nullptr,
+                                                    const std::function<bool()>& stop = {});
+
+}  // namespace mvnplan::validation

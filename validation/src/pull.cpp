@@ -1,0 +1,255 @@
+// Pulling a path taut under the exact checks (pull.hpp).
+#include "mvnplan/validation/pull.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <utility>
+
+#include "mvnplan/core/angle.hpp"
+
+namespace mvnplan::validation {
+namespace {
+
+using geometry::Pose;
+
+constexpr double kSame = 1e-9;  // positions closer than this are one (a rotation step)
+
+struct Point {
+  double x = 0, y = 0;
+};
+
+// The path as stations 0..m (start, drive ends, goal), the signed rotation made at each
+// (station 0 from the start heading, station m to the goal heading) and the drives' headings.
+struct Taut {
+  std::vector<Point> at;
+  std::vector<double> turn;   // signed, per station
+  std::vector<double> phi;    // heading of drive i (station i -> i + 1)
+  double start_theta = 0, goal_theta = 0;
+
+  [[nodiscard]] double in(std::size_t i) const { return i == 0 ? start_theta : phi[i - 1]; }
+  [[nodiscard]] double out(std::size_t i) const { return i + 1 == at.size() ? goal_theta : phi[i]; }
+  [[nodiscard]] double length() const {
+    double s = 0;
+    for (std::size_t i = 0; i + 1 < at.size(); ++i) s += std::hypot(at[i + 1].x - at[i].x, at[i + 1].y - at[i].y);
+    return s;
+  }
+  [[nodiscard]] std::size_t turns() const {
+    return static_cast<std::size_t>(std::count_if(turn.begin(), turn.end(), [](double t) { return t != 0.0; }));
+  }
+};
+
+std::optional<Taut> stations_of(const std::vector<Pose>& poses) {
+  Taut t;
+  t.start_theta = poses.front().theta;
+  t.goal_theta = poses.back().theta;
+  t.at.push_back({poses.front().x, poses.front().y});
+  t.turn.push_back(0);
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+    const Pose &a = poses[k], &b = poses[k + 1];
+    if (std::hypot(b.x - a.x, b.y - a.y) <= kSame) {
+      t.turn.back() += wrap_angle(b.theta - a.theta);
+      continue;
+    }
+    t.phi.push_back(std::atan2(b.y - a.y, b.x - a.x));
+    t.at.push_back({b.x, b.y});
+    t.turn.push_back(0);
+  }
+  if (t.at.size() < 3) return std::nullopt;  // no interior station to move
+  return t;
+}
+
+// The poses: each station's rotation in steps of at most a quarter turn (so that every step's
+// wrapped difference is the step), ending at the exact drive heading; the last pose is the goal.
+std::vector<Pose> poses_of(const Taut& t, const Pose& goal) {
+  std::vector<Pose> out;
+  for (std::size_t i = 0; i < t.at.size(); ++i) {
+    const double from = t.in(i), to = t.out(i), d = t.turn[i];
+    out.push_back({t.at[i].x, t.at[i].y, from});
+    if (d != 0.0) {
+      const int n = std::max(1, static_cast<int>(std::ceil(std::abs(d) / (std::numbers::pi / 2) - 1e-12)));
+      for (int s = 1; s < n; ++s) out.push_back({t.at[i].x, t.at[i].y, wrap_angle(from + d * s / n)});
+      out.push_back({t.at[i].x, t.at[i].y, to});
+    }
+  }
+  if (!(out.back() == goal)) out.push_back(goal);
+  // (a last pose equal to the goal but for its heading's representation: the goal's own)
+  if (out.size() >= 2 && out[out.size() - 2].x == goal.x && out[out.size() - 2].y == goal.y &&
+      std::abs(wrap_angle(out[out.size() - 2].theta - goal.theta)) <= 1e-12) {
+    out.erase(out.end() - 2);
+  }
+  return out;
+}
+
+class Puller {
+ public:
+  Puller(const ExactWorld& world, Taut& t, PullStats& stats) : world_(world), t_(t), stats_(stats) {}
+
+  // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter, with no more turns, every
+  // changed motion exactly free. The rotations at a and b (and at the new points) take the
+  // shorter way round when it is free, else the longer.
+  bool try_replace(std::size_t a, std::size_t b, const std::vector<Point>& mid) {
+    std::vector<Point> chain{t_.at[a]};
+    chain.insert(chain.end(), mid.begin(), mid.end());
+    chain.push_back(t_.at[b]);
+    double old_len = 0, new_len = 0;
+    for (std::size_t i = a; i < b; ++i) old_len += std::hypot(t_.at[i + 1].x - t_.at[i].x, t_.at[i + 1].y - t_.at[i].y);
+    std::vector<double> phi(chain.size() - 1);
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+      const double d = std::hypot(chain[i + 1].x - chain[i].x, chain[i + 1].y - chain[i].y);
+      if (d <= kSame) return false;
+      new_len += d;
+      phi[i] = std::atan2(chain[i + 1].y - chain[i].y, chain[i + 1].x - chain[i].x);
+    }
+    if (!(new_len < old_len - 1e-9)) return false;
+    // Headings: the neighbours' kept exactly where the new one differs by rounding only.
+    const double h_in = t_.in(a), h_out = t_.out(b);
+    if (std::abs(wrap_angle(phi.front() - h_in)) <= 1e-12) phi.front() = h_in;
+    for (std::size_t i = 1; i < phi.size(); ++i) {
+      if (std::abs(wrap_angle(phi[i] - phi[i - 1])) <= 1e-12) phi[i] = phi[i - 1];
+    }
+    if (std::abs(wrap_angle(h_out - phi.back())) <= 1e-12) phi.back() = h_out;
+    // Turns: the stations a..b before, a, the new points and b after.
+    std::size_t before = 0, after = 0;
+    for (std::size_t i = a; i <= b; ++i) before += t_.turn[i] != 0.0 ? 1 : 0;
+    std::vector<double> heads{h_in};
+    heads.insert(heads.end(), phi.begin(), phi.end());
+    heads.push_back(h_out);
+    for (std::size_t i = 0; i + 1 < heads.size(); ++i) after += heads[i + 1] != heads[i] ? 1 : 0;
+    if (after > before) return false;
+    // The motions: rotation at chain[i] from heads[i] to heads[i + 1], drive i at phi[i].
+    std::vector<double> turn(chain.size());
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      // (a rotation at a or b between the headings it had already: the one it made)
+      const bool kept = (i == 0 && heads[1] == t_.out(a)) || (i + 1 == chain.size() && heads[i] == t_.in(b));
+      const auto d = kept ? std::optional<double>(i == 0 ? t_.turn[a] : t_.turn[b]) : rotation(chain[i], heads[i], heads[i + 1]);
+      if (!d) return false;
+      turn[i] = *d;
+      if (i + 1 < chain.size()) {
+        ++stats_.checks;
+        if (!world_.drive_free({chain[i].x, chain[i].y, phi[i]}, {chain[i + 1].x, chain[i + 1].y, phi[i]})) return false;
+      }
+    }
+    // Apply.
+    t_.at.erase(t_.at.begin() + static_cast<std::ptrdiff_t>(a) + 1, t_.at.begin() + static_cast<std::ptrdiff_t>(b));
+    t_.at.insert(t_.at.begin() + static_cast<std::ptrdiff_t>(a) + 1, mid.begin(), mid.end());
+    t_.turn.erase(t_.turn.begin() + static_cast<std::ptrdiff_t>(a), t_.turn.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+    t_.turn.insert(t_.turn.begin() + static_cast<std::ptrdiff_t>(a), turn.begin(), turn.end());
+    t_.phi.erase(t_.phi.begin() + static_cast<std::ptrdiff_t>(a), t_.phi.begin() + static_cast<std::ptrdiff_t>(b));
+    t_.phi.insert(t_.phi.begin() + static_cast<std::ptrdiff_t>(a), phi.begin(), phi.end());
+    ++stats_.moves;
+    return true;
+  }
+
+ private:
+  // The rotation at p from heading `from` to `to`: 0 when they are the same, else the shorter
+  // way when free, else the longer way when free.
+  std::optional<double> rotation(Point p, double from, double to) {
+    if (to == from) return 0.0;
+    const double short_way = wrap_angle(to - from);
+    for (const double d : {short_way, short_way > 0 ? short_way - 2 * std::numbers::pi : short_way + 2 * std::numbers::pi}) {
+      ++stats_.checks;
+      if (world_.rotation_free(p.x, p.y, from, d)) return d;
+    }
+    return std::nullopt;
+  }
+
+  const ExactWorld& world_;
+  Taut& t_;
+  PullStats& stats_;
+};
+
+}  // namespace
+
+std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& poses, PullStats* stats_out,
+                            const std::function<bool()>& stop) {
+  PullStats stats;
+  auto finish = [&](std::vector<Pose> out) {
+    if (stats_out) *stats_out = stats;
+    return out;
+  };
+  if (poses.size() < 3) return finish(poses);
+  auto parsed = stations_of(poses);
+  if (!parsed) return finish(poses);
+  Taut t = std::move(*parsed);
+  stats.length_before_m = stats.length_after_m = t.length();
+  stats.turns_before = stats.turns_after = t.turns();
+  Puller puller(world, t, stats);
+  const double total0 = t.length();
+  // Rounds over the stations; a station is tried again only when it or a neighbour changed.
+  std::vector<uint8_t> dirty(t.at.size(), 1);
+  for (int round = 0; round < 64; ++round) {
+    const double before = t.length();
+    bool tried = false;
+    for (std::size_t k = 1; k + 1 < t.at.size(); ++k) {
+      if (stop && stop()) {
+        stats.stopped = true;
+        break;
+      }
+      if (!dirty[k]) continue;
+      dirty[k] = 0;
+      tried = true;
+      const auto changed = [&](std::size_t a, std::size_t b, std::size_t added) {
+        // stations a .. a + added + 1 are new or moved: they and their neighbours are tried again
+        const std::size_t removed = b - a - 1;
+        dirty.erase(dirty.begin() + static_cast<std::ptrdiff_t>(a) + 1, dirty.begin() + static_cast<std::ptrdiff_t>(a + 1 + removed));
+        dirty.insert(dirty.begin() + static_cast<std::ptrdiff_t>(a) + 1, added, 1);
+        for (std::size_t i = a > 0 ? a - 1 : 0; i <= std::min(dirty.size() - 1, a + added + 2); ++i) dirty[i] = 1;
+      };
+      // Dropped, when its neighbours see each other.
+      if (puller.try_replace(k - 1, k + 1, {})) {
+        changed(k - 1, k + 1, 0);
+        --k;
+        continue;
+      }
+      // Two turns k, k + 1 made one where the drives before and after them meet.
+      if (k + 2 < t.at.size()) {
+        const Point a = t.at[k - 1], b = t.at[k], c = t.at[k + 1], d = t.at[k + 2];
+        const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - d.x, vy = c.y - d.y;
+        const double den = ux * vy - uy * vx;
+        if (std::abs(den) > 1e-12 * std::hypot(ux, uy) * std::hypot(vx, vy)) {
+          const double wx = d.x - a.x, wy = d.y - a.y;
+          const double s = (wx * vy - wy * vx) / den, r = (wx * uy - wy * ux) / den;
+          if (s > 0 && r > 0 && puller.try_replace(k - 1, k + 2, {{a.x + s * ux, a.y + s * uy}})) {
+            changed(k - 1, k + 2, 1);
+            continue;
+          }
+        }
+      }
+      // Moved toward the nearest point of the segment between its neighbours, else along one of
+      // its drives: the largest step that passes.
+      const Point a = t.at[k - 1], c = t.at[k], b = t.at[k + 1];
+      const double ux = b.x - a.x, uy = b.y - a.y, uu = ux * ux + uy * uy;
+      const double s = uu > 0 ? std::clamp(((c.x - a.x) * ux + (c.y - a.y) * uy) / uu, 0.0, 1.0) : 0.0;
+      const Point targets[3] = {{a.x + s * ux, a.y + s * uy}, a, b};
+      for (const Point& target : targets) {
+        bool moved = false;
+        for (double f = 0.5; f >= 1.0 / 128; f *= 0.5) {
+          if (puller.try_replace(k - 1, k + 1, {{c.x + f * (target.x - c.x), c.y + f * (target.y - c.y)}})) {
+            moved = true;
+            break;
+          }
+        }
+        if (moved) {
+          changed(k - 1, k + 1, 1);
+          break;
+        }
+      }
+    }
+    if (stats.stopped || !tried || before - t.length() <= 1e-4 * total0) break;
+  }
+  if (stats.moves == 0) return finish(poses);
+  std::vector<Pose> out = poses_of(t, poses.back());
+  // The whole path checked again (every motion was checked when it was made).
+  const PathReport report = check_path(world, out);
+  if (!report.valid || !(t.length() < stats.length_before_m)) {
+    stats.moves = 0;
+    return finish(poses);
+  }
+  stats.length_after_m = t.length();
+  stats.turns_after = t.turns();
+  return finish(out);
+}
+
+}  // namespace mvnplan::validation
