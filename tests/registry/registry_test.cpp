@@ -11,7 +11,9 @@
 #include <string>
 
 #include "mvnplan/planners/planner.hpp"
+#include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/registry/registry.hpp"
+#include "mvnplan/validation/exact.hpp"
 
 namespace {
 
@@ -147,6 +149,40 @@ TEST(Registry, EveryPlannerSolvesThroughTheSameCall) {
     }
     EXPECT_TRUE(r.stats.is_object());
   }
+}
+
+// exact_pull on every catalog planner: the path passes the exact check, is no longer than the
+// planner's own and has no more turns; its statistics say what the pulling did.
+TEST(Registry, ExactPullKeepsEveryCatalogPathExactlyFreeAndNoLonger) {
+  planners::Workspace ws(geometry::Map::load(kSource + "/data/apartment.json"),
+                         geometry::Robot::load(kSource + "/data/wheelchair.json"), cspace::ModelOptions{});
+  const validation::ExactWorld world(ws.map(), ws.robot());
+  const planners::Query q{.start = {1.5, 3.5, 0}, .goal = {3.5, 7, M_PI}, .seed = 7};
+  int shorter = 0;
+  for (const planners::PlannerKind kind : planners::all_planners()) {
+    const std::string name = planners::planner_name(kind);
+    SCOPED_TRACE(name);
+    const auto plain = planner_registry().make(name);
+    const auto pulled = planner_registry().make(name);
+    ASSERT_TRUE(pulled->params().set("exact_pull", "1"));
+    const planners::Result a = plain->solve(ws, q, planners::StopCondition::after_seconds(20));
+    const planners::Result b = pulled->solve(ws, q, planners::StopCondition::after_seconds(20));
+    if (a.status != PlanStatus::Solved) {
+      EXPECT_EQ(b.status, a.status);
+      continue;
+    }
+    ASSERT_EQ(b.status, PlanStatus::Solved) << b.detail;
+    const auto check = validation::check_path(world, b.poses);
+    EXPECT_TRUE(check.valid) << check.problem;
+    const auto before = validation::check_path(world, a.poses);
+    EXPECT_LE(check.length_m, before.length_m + 1e-9);
+    EXPECT_LE(b.plan_stats.rotations, a.plan_stats.rotations);
+    ASSERT_TRUE(b.stats.contains("exact_pull"));
+    EXPECT_NEAR(b.stats["exact_pull"]["length_after_m"].get<double>(), check.length_m, 1e-9);
+    EXPECT_FALSE(a.stats.contains("exact_pull"));
+    shorter += check.length_m < before.length_m - 1e-6;
+  }
+  EXPECT_GT(shorter, 0);
 }
 
 TEST(Registry, InvalidStartIsAStatus) {
