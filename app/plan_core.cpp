@@ -109,6 +109,7 @@ PlanRun plan_query(const PlanOptions& o, const geometry::Map& map, const geometr
   const cspace::ModelOptions options_built = use_model(run, o, map, robot, given);
   planners::Workspace workspace(map, robot, options_built);
   workspace.use_model(run.built, given ? given->cache : nullptr, run.model_ms);
+  planner->prepare(workspace);  // once per workspace, outside the query's time (its model time)
   const planners::StopCondition stop = planners::StopCondition::after_seconds(o.time_limit_s);  // the query's
   planners::Result r = planner->solve(workspace, {.start = start, .goal = goal}, stop);
   run.model_ms = std::max(run.model_ms, r.model_ms);  // with what the planner made with the model

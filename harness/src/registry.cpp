@@ -109,6 +109,7 @@ class RegistryPlanner final : public BenchPlanner {
   [[nodiscard]] RunOutcome run(MapContext& context, const Query& query, const RunSettings& run) const override {
     planners::Workspace& ws = context.workspace();
     if (planner_->traits().uses_model) (void)ws.model();
+    planner_->prepare(ws);  // outside the query's time (reported as model time)
     const auto stop = planners::StopCondition::after_seconds(time_limit_s_.value_or(run.time_limit_s));
     planners::Result r = planner_->solve(
         ws, {.start = query.start, .goal = query.goal, .seed = run.seed},

@@ -192,6 +192,16 @@ nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& 
 }
 
 /// A planner of the catalog with its defaults and its declared parameters.
+// The workspace's exact checker as the catalog made it, with its build time (0 when another
+// layer had already attached one).
+struct ExactWorldBuilt {
+  double ms = 0;
+  const validation::ExactWorld& world(Workspace& workspace) const {
+    return workspace.attached<validation::ExactWorld>(
+        [&] { return std::make_unique<validation::ExactWorld>(workspace.map(), workspace.robot()); });
+  }
+};
+
 class CatalogPlanner final : public Planner {
  public:
   explicit CatalogPlanner(PlannerKind kind) : Planner(planner_name(kind)), kind_(kind), settings_(default_settings(kind)) {
@@ -206,31 +216,18 @@ class CatalogPlanner final : public Planner {
   [[nodiscard]] PlannerTraits traits() const override {
     return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
   }
+  void prepare(Workspace& workspace) const override {
+    (void)workspace.model();
+    (void)prepared_of(workspace);
+    (void)world_of(workspace);
+  }
   [[nodiscard]] Result solve(Workspace& workspace, const Query& query, const StopCondition& stop) const override {
     const cspace::BuiltModel& built = workspace.model();
     const ModelCache& cache = workspace.cache();
-    // The prepared refinement: made once per workspace, with the model (outside the query's
-    // time; its time is added to the model's), by the first refining planner that runs on it.
-    const PreparedRefinement* prepared = nullptr;
-    if (refines(kind_) && settings_.refine.levels > 0 && settings_.refine.prepare) {
-      prepared = &workspace.attached<PreparedRefinement>([&] {
-        return std::make_unique<PreparedRefinement>(prepare_refinement(
-            workspace.map(), workspace.robot(), built, workspace.model_options(), cache, settings_.mvn, settings_.refine));
-      });
-    }
-    double model_ms = workspace.model_ms() + (prepared != nullptr ? prepared->prepare_ms : 0.0);
-    // The exact checker of the pulling, made once per workspace (its time counted as the model's
-    // by the call that makes it).
-    const validation::ExactWorld* world = nullptr;
-    if (exact_pull_) {
-      const auto tw = std::chrono::steady_clock::now();
-      bool made = false;
-      world = &workspace.attached<validation::ExactWorld>([&] {
-        made = true;
-        return std::make_unique<validation::ExactWorld>(workspace.map(), workspace.robot());
-      });
-      if (made) model_ms += ms_since(tw);
-    }
+    const PreparedRefinement* prepared = prepared_of(workspace);
+    const ExactWorldBuilt* world = world_of(workspace);
+    const double model_ms = workspace.model_ms() + (prepared != nullptr ? prepared->prepare_ms : 0.0) +
+                            (world != nullptr ? world->ms : 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     RefinedPlan refined = run_planner(kind_, settings_,
                                       {.cache = &cache, .map = &workspace.map(), .robot = &workspace.robot(),
@@ -248,7 +245,7 @@ class CatalogPlanner final : public Planner {
     double pull_ms = 0;
     if (result.solved() && world != nullptr) {
       const auto t2 = std::chrono::steady_clock::now();
-      result.poses = validation::pull_taut(*world, result.poses, &pull, [&stop] { return stop.reached(); });
+      result.poses = validation::pull_taut(world->world(workspace), result.poses, &pull, [&stop] { return stop.reached(); });
       pull_ms = ms_since(t2);
       measure_path(result.poses, result.stats);
     }
@@ -293,6 +290,29 @@ class CatalogPlanner final : public Planner {
   }
 
  private:
+  // The prepared refinement: made once per workspace, with the model (its time is added to the
+  // model's), by the first refining planner that runs on it; null when this planner uses none.
+  const PreparedRefinement* prepared_of(Workspace& workspace) const {
+    if (!refines(kind_) || settings_.refine.levels <= 0 || !settings_.refine.prepare) return nullptr;
+    return &workspace.attached<PreparedRefinement>([&] {
+      return std::make_unique<PreparedRefinement>(prepare_refinement(workspace.map(), workspace.robot(), workspace.model(),
+                                                                     workspace.model_options(), workspace.cache(),
+                                                                     settings_.mvn, settings_.refine));
+    });
+  }
+  // The exact checker of the pulling (validation::ExactWorld, shared with whatever else on the
+  // workspace uses one) and the time its build took here; null without exact_pull.
+  const ExactWorldBuilt* world_of(Workspace& workspace) const {
+    if (!exact_pull_) return nullptr;
+    return &workspace.attached<ExactWorldBuilt>([&] {
+      auto made = std::make_unique<ExactWorldBuilt>();
+      const auto t = std::chrono::steady_clock::now();
+      (void)made->world(workspace);
+      made->ms = ms_since(t);
+      return made;
+    });
+  }
+
   PlannerKind kind_;
   PlannerSettings settings_;
   bool shortcut_ = false;

@@ -185,6 +185,28 @@ TEST(Registry, ExactPullKeepsEveryCatalogPathExactlyFreeAndNoLonger) {
   EXPECT_GT(shorter, 0);
 }
 
+// prepare() makes beforehand what solve() would make (the model, the prepared refinement, the
+// exact checker): the same answer either way.
+TEST(Registry, PrepareBeforehandGivesTheSameAnswer) {
+  const planners::Query q{.start = {1.5, 3.5, 0}, .goal = {3.5, 7, M_PI}, .seed = 7};
+  std::vector<planners::Pose> paths[2];
+  for (int prepared = 0; prepared < 2; ++prepared) {
+    planners::Workspace ws(geometry::Map::load(kSource + "/data/apartment.json"),
+                           geometry::Robot::load(kSource + "/data/wheelchair.json"), cspace::ModelOptions{});
+    const auto p = planner_registry().make("turn-points+mvn+refine");
+    ASSERT_TRUE(p->params().set("exact_pull", "1"));
+    if (prepared) {
+      p->prepare(ws);
+      EXPECT_TRUE(ws.model_built());
+    }
+    const planners::Result r = p->solve(ws, q, planners::StopCondition::after_seconds(20));
+    ASSERT_EQ(r.status, PlanStatus::Solved) << r.detail;
+    EXPECT_GT(r.model_ms, ws.model_ms());  // the exact checker's build counted with the model
+    paths[prepared] = r.poses;
+  }
+  EXPECT_EQ(paths[0], paths[1]);
+}
+
 TEST(Registry, InvalidStartIsAStatus) {
   planners::Workspace ws(geometry::Map::load(kSource + "/data/apartment.json"),
                          geometry::Robot::load(kSource + "/data/wheelchair.json"), cspace::ModelOptions{});

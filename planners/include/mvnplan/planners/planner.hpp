@@ -174,6 +174,11 @@ class Planner {
   /// Checks the parameters together, once they are set (throws InputError or
   /// std::invalid_argument); most planners check each value as it is set and need nothing here.
   virtual void check_settings() const {}
+  /// What the planner builds once per workspace with its current parameters (the catalog's
+  /// prepared refinement and exact checker): callers that time queries (the command line, the
+  /// harness) call it before a query's clock starts, so the query's time limit is the query's;
+  /// solve() makes whatever was not prepared. Its time is reported as model time (Result::model_ms).
+  virtual void prepare(Workspace& workspace) const { (void)workspace; }
   /// One query. A start or goal outside the planner's model is a status (InvalidStart,
   /// InvalidGoal), not an exception; throws only for misuse.
   [[nodiscard]] virtual Result solve(Workspace& workspace, const Query& query, const StopCondition& stop) const = 0;
