@@ -81,6 +81,23 @@ nlohmann::ordered_json grid_json(const cspace::BuiltModel& built) {
 
 // ---- mvn-robust ----
 
+// The workspace's exact checker (shared with whatever else on the workspace uses one) and the
+// time its build took when this planner made it.
+struct RobustWorld {
+  const validation::ExactWorld* world = nullptr;
+  double ms = 0;
+};
+const RobustWorld& robust_world(planners::Workspace& ws) {
+  return ws.attached<RobustWorld>([&ws] {
+    auto made = std::make_unique<RobustWorld>();
+    const auto t = std::chrono::steady_clock::now();
+    made->world = &ws.attached<validation::ExactWorld>(
+        [&ws] { return std::make_unique<validation::ExactWorld>(ws.map(), ws.robot()); });
+    made->ms = ms_since(t);
+    return made;
+  });
+}
+
 class RobustPlanner final : public planners::Planner {
  public:
   RobustPlanner() : Planner("mvn-robust") {
@@ -124,6 +141,12 @@ class RobustPlanner final : public planners::Planner {
     return {.isolate = true, .deterministic = true, .reference = false, .uses_model = true,
             .kill_margin_s = 10, .own_time_limit_s = 300};
   }
+  // The model and the exact checker of the certificate (built once per workspace; the command
+  // line and the harness call this before the query's clock starts; model time).
+  void prepare(planners::Workspace& ws) const override {
+    (void)ws.cache();
+    (void)robust_world(ws);
+  }
   [[nodiscard]] planners::Result solve(planners::Workspace& ws, const planners::Query& q,
                                        const planners::StopCondition& stop) const override {
     RobustOptions options = options_;
@@ -131,14 +154,13 @@ class RobustPlanner final : public planners::Planner {
     options.noise = odo;
     const cspace::BuiltModel& built = ws.model();
     const planners::ModelCache& cache = ws.cache();
-    const validation::ExactWorld& world = ws.attached<validation::ExactWorld>(
-        [&ws] { return std::make_unique<validation::ExactWorld>(ws.map(), ws.robot()); });
+    const RobustWorld& world = robust_world(ws);
     options.mvn.limits.stop = stop;
     const auto t0 = std::chrono::steady_clock::now();
-    RobustResult r = plan_robust(cache, world, q.start, q.goal, options);
+    RobustResult r = plan_robust(cache, *world.world, q.start, q.goal, options);
     planners::Result out;
     out.time_total_s = ms_since(t0) / 1000;
-    out.model_ms = ws.model_ms();
+    out.model_ms = ws.model_ms() + world.ms;
     // A claim below 0.001 is no claim: no path. certify = 0: a path without a claim. A path the
     // time limit ended keeps the claim it certified (timeout, with the path).
     const bool claim_ok = !options.certify || r.claimed_probability >= 0.001;
