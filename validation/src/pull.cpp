@@ -118,7 +118,12 @@ class Puller {
     heads.push_back(h_out);
     for (std::size_t i = 0; i + 1 < heads.size(); ++i) after += heads[i + 1] != heads[i] ? 1 : 0;
     if (after > before) return false;
-    // The motions: rotation at chain[i] from heads[i] to heads[i + 1], drive i at phi[i].
+    // The motions: drive i at phi[i], then (the costlier checks, only when every drive passed)
+    // the rotation at chain[i] from heads[i] to heads[i + 1].
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+      ++stats_.checks;
+      if (!world_.drive_free({chain[i].x, chain[i].y, phi[i]}, {chain[i + 1].x, chain[i + 1].y, phi[i]})) return false;
+    }
     std::vector<double> turn(chain.size());
     for (std::size_t i = 0; i < chain.size(); ++i) {
       // (a rotation at a or b between the headings it had already: the one it made)
@@ -126,10 +131,6 @@ class Puller {
       const auto d = kept ? std::optional<double>(i == 0 ? t_.turn[a] : t_.turn[b]) : rotation(chain[i], heads[i], heads[i + 1]);
       if (!d) return false;
       turn[i] = *d;
-      if (i + 1 < chain.size()) {
-        ++stats_.checks;
-        if (!world_.drive_free({chain[i].x, chain[i].y, phi[i]}, {chain[i + 1].x, chain[i + 1].y, phi[i]})) return false;
-      }
     }
     // Apply.
     t_.at.erase(t_.at.begin() + static_cast<std::ptrdiff_t>(a) + 1, t_.at.begin() + static_cast<std::ptrdiff_t>(b));
