@@ -71,13 +71,22 @@ TEST(TrackCheck, CellsOfTheRegionAgainstBruteForce) {
   }
 }
 
+// The embedded apartment, the wheelchair, its model at 32 sectors.
+struct Apartment {
+  geometry::Map map = geometry::Map::load(MVNPLAN_SOURCE_DIR "/data/apartment.json");
+  geometry::Robot robot = geometry::Robot::load(MVNPLAN_SOURCE_DIR "/data/wheelchair.json");
+  cspace::BuiltModel built = [this] {
+    cspace::ModelOptions options;
+    options.sectors = 32;
+    return cspace::build_model(map, robot, options);
+  }();
+};
+
 TEST(TrackCheck, ModelFreeTracksAreExactlyFree) {
-  const auto map = geometry::Map::load(MVNPLAN_SOURCE_DIR "/data/apartment.json");
-  const auto robot = geometry::Robot::load(MVNPLAN_SOURCE_DIR "/data/wheelchair.json");
-  cspace::ModelOptions options;
-  options.sectors = 32;
-  const auto built = cspace::build_model(map, robot, options);
-  const validation::ExactWorld world(map, robot);
+  const Apartment apartment;
+  const auto& map = apartment.map;
+  const auto& built = apartment.built;
+  const validation::ExactWorld world(map, apartment.robot);
   const Noise noise;
   const double k = std::sqrt(chi_square_quantile(0.9, 2));
   std::mt19937 rng(12);
@@ -112,11 +121,8 @@ TEST(TrackCheck, ModelFreeTracksAreExactlyFree) {
 // every cell of the grid (and a ring outside it) for random heading intervals, wrapped ones and
 // intervals of a full turn or more included.
 TEST(TrackCheck, CacheLookupAnswersAsTheTree) {
-  const auto map = geometry::Map::load(MVNPLAN_SOURCE_DIR "/data/apartment.json");
-  const auto robot = geometry::Robot::load(MVNPLAN_SOURCE_DIR "/data/wheelchair.json");
-  cspace::ModelOptions options;
-  options.sectors = 32;
-  const auto built = cspace::build_model(map, robot, options);
+  const Apartment apartment;
+  const auto& built = apartment.built;
   const planners::ModelCache cache(built.model, built.frame);
   SectorLookup tree(built.model, built.frame), bits(cache);
   std::mt19937 rng(5);
