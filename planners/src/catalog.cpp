@@ -192,16 +192,6 @@ nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& 
 }
 
 /// A planner of the catalog with its defaults and its declared parameters.
-// The workspace's exact checker as the catalog made it, with its build time (0 when another
-// layer had already attached one).
-struct ExactWorldBuilt {
-  double ms = 0;
-  const validation::ExactWorld& world(Workspace& workspace) const {
-    return workspace.attached<validation::ExactWorld>(
-        [&] { return std::make_unique<validation::ExactWorld>(workspace.map(), workspace.robot()); });
-  }
-};
-
 class CatalogPlanner final : public Planner {
  public:
   explicit CatalogPlanner(PlannerKind kind) : Planner(planner_name(kind)), kind_(kind), settings_(default_settings(kind)) {
@@ -225,9 +215,9 @@ class CatalogPlanner final : public Planner {
     const cspace::BuiltModel& built = workspace.model();
     const ModelCache& cache = workspace.cache();
     const PreparedRefinement* prepared = prepared_of(workspace);
-    const ExactWorldBuilt* world = world_of(workspace);
+    const validation::WorkspaceWorld* world = world_of(workspace);
     const double model_ms = workspace.model_ms() + (prepared != nullptr ? prepared->prepare_ms : 0.0) +
-                            (world != nullptr ? world->ms : 0.0);
+                            (world != nullptr ? world->build_ms : 0.0);
     const auto t0 = std::chrono::steady_clock::now();
     RefinedPlan refined = run_planner(kind_, settings_,
                                       {.cache = &cache, .map = &workspace.map(), .robot = &workspace.robot(),
@@ -245,7 +235,7 @@ class CatalogPlanner final : public Planner {
     double pull_ms = 0;
     if (result.solved() && world != nullptr) {
       const auto t2 = std::chrono::steady_clock::now();
-      result.poses = validation::pull_taut(world->world(workspace), result.poses, &pull, [&stop] { return stop.reached(); });
+      result.poses = validation::pull_taut(*world->world, result.poses, &pull, [&stop] { return stop.reached(); });
       pull_ms = ms_since(t2);
       measure_path(result.poses, result.stats);
     }
@@ -300,17 +290,9 @@ class CatalogPlanner final : public Planner {
                                                                      settings_.mvn, settings_.refine));
     });
   }
-  // The exact checker of the pulling (validation::ExactWorld, shared with whatever else on the
-  // workspace uses one) and the time its build took here; null without exact_pull.
-  const ExactWorldBuilt* world_of(Workspace& workspace) const {
-    if (!exact_pull_) return nullptr;
-    return &workspace.attached<ExactWorldBuilt>([&] {
-      auto made = std::make_unique<ExactWorldBuilt>();
-      const auto t = std::chrono::steady_clock::now();
-      (void)made->world(workspace);
-      made->ms = ms_since(t);
-      return made;
-    });
+  // The workspace's exact checker, for the pulling; null without exact_pull.
+  const validation::WorkspaceWorld* world_of(Workspace& workspace) const {
+    return exact_pull_ ? &validation::workspace_world(workspace) : nullptr;
   }
 
   PlannerKind kind_;

@@ -81,23 +81,6 @@ nlohmann::ordered_json grid_json(const cspace::BuiltModel& built) {
 
 // ---- mvn-robust ----
 
-// The workspace's exact checker (shared with whatever else on the workspace uses one) and the
-// time its build took when this planner made it.
-struct RobustWorld {
-  const validation::ExactWorld* world = nullptr;
-  double ms = 0;
-};
-const RobustWorld& robust_world(planners::Workspace& ws) {
-  return ws.attached<RobustWorld>([&ws] {
-    auto made = std::make_unique<RobustWorld>();
-    const auto t = std::chrono::steady_clock::now();
-    made->world = &ws.attached<validation::ExactWorld>(
-        [&ws] { return std::make_unique<validation::ExactWorld>(ws.map(), ws.robot()); });
-    made->ms = ms_since(t);
-    return made;
-  });
-}
-
 class RobustPlanner final : public planners::Planner {
  public:
   RobustPlanner() : Planner("mvn-robust") {
@@ -145,7 +128,7 @@ class RobustPlanner final : public planners::Planner {
   // line and the harness call this before the query's clock starts; model time).
   void prepare(planners::Workspace& ws) const override {
     (void)ws.cache();
-    (void)robust_world(ws);
+    (void)validation::workspace_world(ws);
   }
   [[nodiscard]] planners::Result solve(planners::Workspace& ws, const planners::Query& q,
                                        const planners::StopCondition& stop) const override {
@@ -154,13 +137,13 @@ class RobustPlanner final : public planners::Planner {
     options.noise = odo;
     const cspace::BuiltModel& built = ws.model();
     const planners::ModelCache& cache = ws.cache();
-    const RobustWorld& world = robust_world(ws);
+    const validation::WorkspaceWorld& world = validation::workspace_world(ws);
     options.mvn.limits.stop = stop;
     const auto t0 = std::chrono::steady_clock::now();
     RobustResult r = plan_robust(cache, *world.world, q.start, q.goal, options);
     planners::Result out;
     out.time_total_s = ms_since(t0) / 1000;
-    out.model_ms = ws.model_ms() + world.ms;
+    out.model_ms = ws.model_ms() + world.build_ms;
     // A claim below 0.001 is no claim: no path. certify = 0: a path without a claim. A path the
     // time limit ended keeps the claim it certified (timeout, with the path).
     const bool claim_ok = !options.certify || r.claimed_probability >= 0.001;

@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
         std::vector<robust::RobustStats> again{r.stats};
         for (int k = 1; k < repeat; ++k) {
           const auto r2 = robust::plan_robust(cache, world, s, g, options);
-          if (r2.poses.size() != r.poses.size() || r2.relocalize != r.relocalize) {
+          if (r2.poses != r.poses || r2.relocalize != r.relocalize) {
             std::fprintf(stderr, "%s query %d: a repeat planned another path\n", spec.name.c_str(), made);
             return 1;
           }

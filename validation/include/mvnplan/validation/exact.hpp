@@ -12,6 +12,7 @@
 // (r (1/cos(max_piece/2) - 1), 12 micrometres at r = 1 m) plus 1e-9 relative.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -73,6 +74,25 @@ class ExactWorld {
  private:
   std::unique_ptr<Impl> impl_;
 };
+
+/// An exact checker made once for a planners' workspace and shared by every planner on it (the
+/// certificate of mvn-robust, the catalog's exact_pull), with the time its build took (model time).
+struct WorkspaceWorld {
+  std::unique_ptr<ExactWorld> world;
+  double build_ms = 0;
+};
+/// The workspace's checker, made on first call. `Workspace`: planners::Workspace (anything with
+/// map(), robot() and attached<T>(make)); a template so that validation needs no planners header.
+template <class Workspace>
+const WorkspaceWorld& workspace_world(Workspace& workspace) {
+  return workspace.template attached<WorkspaceWorld>([&workspace] {
+    auto made = std::make_unique<WorkspaceWorld>();
+    const auto t0 = std::chrono::steady_clock::now();
+    made->world = std::make_unique<ExactWorld>(workspace.map(), workspace.robot());
+    made->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return made;
+  });
+}
 
 /// The exact check of a path (`mvnplan validate`): the CONTRACT.md motion rules (each step
 /// a rotation in place or a straight forward drive; positions within 1e-6 m and headings
