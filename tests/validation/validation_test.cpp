@@ -151,6 +151,10 @@ TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
       const bool a = fast.pose_free(p), s = slow.pose_free(p);
       ASSERT_EQ(a, s) << "pose " << i;
       ASSERT_EQ(fast.step_free(p, q), slow.step_free(p, q)) << "step " << i;
+      // With the heading's cosine and sine given (as the Monte Carlo carries them): the same.
+      const double c = std::cos(p.theta), sn = std::sin(p.theta);
+      ASSERT_EQ(fast.step_free(p, q, c, sn), slow.step_free(p, q)) << "step " << i;
+      ASSERT_EQ(fast.step_margin(p, c, sn), fast.step_margin(p)) << "margin " << i;
       ASSERT_EQ(fast.rotation_free(p.x, p.y, p.theta, dt), slow.rotation_free(p.x, p.y, p.theta, dt)) << "rotation " << i;
       ASSERT_EQ(fast.drive_free(p, far), slow.drive_free(p, far)) << "drive " << i;
       free_count += a ? 1 : 0;

@@ -332,8 +332,8 @@ struct ExactWorld::Impl {
 
   // True only when every point within `grow` of the footprint at `pose` is clear of every
   // obstacle and inside the bounds (each covering disc, grown, clear). False: undecided.
-  bool discs_clear(const Pose& pose, double grow) const {
-    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  bool discs_clear(const Pose& pose, double grow) const { return discs_clear(pose, grow, std::cos(pose.theta), std::sin(pose.theta)); }
+  bool discs_clear(const Pose& pose, double grow, double c, double s) const {
     const double need = disc_radius + grow + kTolerance * scale;
     for (const Vec2& d : disc_centres) {
       if (distance_at(pose.x + c * d.x - s * d.y, pose.y + s * d.x + c * d.y) <= need) return false;
@@ -344,7 +344,9 @@ struct ExactWorld::Impl {
   // True when the footprint's box (robot frame) at `pose`, grown by `grow` on every side, is
   // free: then so is every region within `grow` of the footprint there. False: undecided.
   bool grown_box_free(const Pose& pose, double grow) const {
-    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    return grown_box_free(pose, grow, std::cos(pose.theta), std::sin(pose.theta));
+  }
+  bool grown_box_free(const Pose& pose, double grow, double c, double s) const {
     const double g = grow + kTolerance * scale;
     std::vector<Vec2> corners;
     corners.reserve(4);
@@ -604,8 +606,9 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
   const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 0.1)));
   for (int k = 0; k < n; ++k) {
     const double a = lo + (hi - lo) * k / n, b = lo + (hi - lo) * (k + 1) / n;
-    if (w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) continue;
-    if (w.grown_box_free({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) continue;
+    const double grow = w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push, c = std::cos(a), s = std::sin(a);
+    if (w.discs_clear({x, y, a}, grow, c, s)) continue;
+    if (w.grown_box_free({x, y, a}, grow, c, s)) continue;
     // The enclosure of the whole coarse piece (the same construction over [a, b]) holds each
     // fine piece's enclosure: when it is free, so is every fine piece.
     std::vector<Vec2> pts;
@@ -628,13 +631,15 @@ bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
   return impl_->region_free(pts);
 }
 
-bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
+bool ExactWorld::step_free(const Pose& a, const Pose& b) const { return step_free(a, b, std::cos(a.theta), std::sin(a.theta)); }
+
+bool ExactWorld::step_free(const Pose& a, const Pose& b, double cos_a, double sin_a) const {
   const double turn = wrap_angle(b.theta - a.theta);
   if (impl_->options.clearance_fast_path) {
     // Every point of the enclosed sweep lies within R |turn| (R: the footprint's largest
     // radius), plus the enclosure's push, of the footprint at a.theta placed at a or at b: the
     // box around those two, grown by that much, holds the region the exact test would check.
-    const double c = std::cos(a.theta), s = std::sin(a.theta);
+    const double c = cos_a, s = sin_a;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (const Vec2& v : impl_->footprint) {
       const double vx = c * v.x - s * v.y, vy = s * v.x + c * v.y;
@@ -647,7 +652,7 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
     // Tighter: the enclosed sweep lies within |b - a| + grow of the footprint at a (the hull of
     // two copies of a convex set is its sweep along the segment), so inside the covering discs
     // grown by that much.
-    if (impl_->discs_clear(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) return true;
+    if (impl_->discs_clear(a, std::hypot(b.x - a.x, b.y - a.y) + grow, c, s)) return true;
     // Tighter still: the enclosed sweep lies within `grow` of the translation sweep of the
     // footprint at a.theta from a to b, so inside the hull of that footprint, its edges moved
     // outward by grow, at a and at b.
@@ -679,14 +684,16 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b) const {
   });
 }
 
-double ExactWorld::step_margin(const Pose& pose) const {
+double ExactWorld::step_margin(const Pose& pose) const { return step_margin(pose, std::cos(pose.theta), std::sin(pose.theta)); }
+
+double ExactWorld::step_margin(const Pose& pose, double cos_theta, double sin_theta) const {
   const Impl& w = *impl_;
   if (!w.options.clearance_fast_path) return 0.0;
   // step_free's exact region for a step a -> b lies within |b - a| + R |turn| + push of the
   // footprint at a (its `grow`), and the footprint at a within the chain's earlier moves of the
   // one at `pose`: all inside the discs at `pose` grown by the chain's sum plus push.
   const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double c = cos_theta, s = sin_theta;
   double least = 1e300;
   struct Centre {
     double grid, x, y;

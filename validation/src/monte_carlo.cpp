@@ -124,20 +124,21 @@ struct Executor {
       const double sigma_piece = noise.sigma_d * std::sqrt(piece), drift_piece = noise.sigma_drift * std::sqrt(piece);
       // The heading's cosine and sine carried from step to step by the half-step turns (one
       // sin/cos at the drive's start, not one per step).
-      double margin = world.step_margin(at), moved = 0;
       double cos_at = std::cos(at.theta), sin_at = std::sin(at.theta);
+      double margin = world.step_margin(at, cos_at, sin_at), moved = 0;
       for (int s = 0; s < n; ++s) {
         const double dd = piece + sigma_piece * gauss(rng);
         const double dt = drift_piece * gauss(rng);
         const auto [ch, sh] = cos_sin(dt / 2);
         const double cos_mid = cos_at * ch - sin_at * sh, sin_mid = sin_at * ch + cos_at * sh;
         const Pose next{at.x + dd * cos_mid, at.y + dd * sin_mid, at.theta + dt};
-        cos_at = cos_mid * ch - sin_mid * sh, sin_at = sin_mid * ch + cos_mid * sh;
+        const double cos_next = cos_mid * ch - sin_mid * sh, sin_next = sin_mid * ch + cos_mid * sh;
         moved += (std::abs(dd) + radius * std::abs(dt)) * (1 + 1e-9);
         if (moved >= margin) {
-          if (!world.step_free(at, next)) return k;
-          margin = world.step_margin(next), moved = 0;
+          if (!world.step_free(at, next, cos_at, sin_at)) return k;
+          margin = world.step_margin(next, cos_next, sin_next), moved = 0;
         }
+        cos_at = cos_next, sin_at = sin_next;
         at = next;
       }
     }

@@ -52,6 +52,9 @@ class ExactWorld {
   /// step of the noise model does): the hull of the footprint turned through the headings
   /// between, at a and at b. Conservative: contains the hull of the two footprints.
   [[nodiscard]] bool step_free(const geometry::Pose& a, const geometry::Pose& b) const;
+  /// step_free with the cosine and sine of a.theta given (the Monte Carlo carries them along a
+  /// drive; an error of 1e-12 in them is far inside the fast paths' tolerance): the same answer.
+  [[nodiscard]] bool step_free(const geometry::Pose& a, const geometry::Pose& b, double cos_a, double sin_a) const;
   /// Every configuration with P in [x0, x1] x [y0, y1] and heading in [theta0, theta1].
   [[nodiscard]] bool box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const;
   /// Every configuration with P anywhere in the convex polygon `positions` and heading in
@@ -64,6 +67,8 @@ class ExactWorld {
   /// footprint_radius()) stays within it is free, and step_free would call each step free. 0
   /// when the fast path is off or nothing is known.
   [[nodiscard]] double step_margin(const geometry::Pose& pose) const;
+  /// step_margin with the cosine and sine of pose.theta given (as for step_free).
+  [[nodiscard]] double step_margin(const geometry::Pose& pose, double cos_theta, double sin_theta) const;
   /// The footprint's largest distance from P.
   [[nodiscard]] double footprint_radius() const;
   /// How many region tests needed the exact kernel so far (the rest were decided in double).
