@@ -202,6 +202,11 @@ class CatalogPlanner final : public Planner {
                       "1: then pull the path taut under the exact checks (an extension for length: stations moved "
                       "where the exact sweep allows, no turn added; the path may leave the model, it stays exactly free)",
                       [this] { return exact_pull_; }, [this](bool v) { exact_pull_ = v; });
+    params().add_bool("pull_cuts",
+                      "1: the exact pulling (exact_pull, implied) also cuts corners (an extension of it: a turn split "
+                      "in two on its drives where that shortens the path by 0.1 m or more, within the turns the "
+                      "planner's path had)",
+                      [this] { return pull_cuts_; }, [this](bool v) { pull_cuts_ = v; });
   }
   [[nodiscard]] PlannerTraits traits() const override {
     return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
@@ -235,7 +240,8 @@ class CatalogPlanner final : public Planner {
     double pull_ms = 0;
     if (result.solved() && world != nullptr) {
       const auto t2 = std::chrono::steady_clock::now();
-      result.poses = validation::pull_taut(*world->world, result.poses, &pull, [&stop] { return stop.reached(); });
+      result.poses = validation::pull_taut(*world->world, result.poses, &pull, [&stop] { return stop.reached(); },
+                                           {.cut_corners = pull_cuts_});
       pull_ms = ms_since(t2);
       measure_path(result.poses, result.stats);
     }
@@ -252,6 +258,7 @@ class CatalogPlanner final : public Planner {
                                  {"length_after_m", pull.length_after_m},
                                  {"turns_before", pull.turns_before},
                                  {"turns_after", pull.turns_after},
+                                 {"cuts", pull.cuts},
                                  {"stopped", pull.stopped}};
     }
     if (prepared != nullptr) {
@@ -290,15 +297,16 @@ class CatalogPlanner final : public Planner {
                                                                      settings_.mvn, settings_.refine));
     });
   }
-  // The workspace's exact checker, for the pulling; null without exact_pull.
+  // The workspace's exact checker, for the pulling; null without exact_pull (or pull_cuts).
   const validation::WorkspaceWorld* world_of(Workspace& workspace) const {
-    return exact_pull_ ? &validation::workspace_world(workspace) : nullptr;
+    return exact_pull_ || pull_cuts_ ? &validation::workspace_world(workspace) : nullptr;
   }
 
   PlannerKind kind_;
   PlannerSettings settings_;
   bool shortcut_ = false;
   bool exact_pull_ = false;
+  bool pull_cuts_ = false;
 };
 
 }  // namespace

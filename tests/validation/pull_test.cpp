@@ -115,6 +115,48 @@ TEST(PullTaut, PlannedApartmentPathsStayExactlyFree) {
   EXPECT_GE(shorter, 10);
 }
 
+// Corner cuts (PullOptions::cut_corners) on planned apartment paths: each result passes the exact
+// check, keeps start and goal, is no longer than the planner's path and has no more turns; a
+// query gets cuts (1 of these 40), and each query that does ends shorter than the pulling without
+// them (each cut brings at least cut_gain).
+TEST(PullTaut, CornerCutsStayExactlyFreeWithinTheTurnsTheyCameWith) {
+  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  const auto robot = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  cspace::ModelOptions options;
+  options.sectors = 64;
+  const auto built = cspace::build_model(map, robot, options);
+  const planners::ModelCache cache(built.model, built.frame);
+  const ExactWorld world(map, robot);
+  std::mt19937 rng(31);
+  const auto b = map.bounds();
+  std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-std::numbers::pi, std::numbers::pi);
+  int planned = 0, cut = 0, shorter = 0;
+  for (int trial = 0; trial < 8000 && planned < 40; ++trial) {
+    const Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
+    if (std::hypot(g.x - s.x, g.y - s.y) < 3) continue;
+    const auto plain = planners::plan_mvn(cache, s, g);
+    if (!plain.solved()) continue;
+    ++planned;
+    PullStats without, with;
+    const auto pulled = pull_taut(world, plain.poses, &without);
+    const auto cutted = pull_taut(world, plain.poses, &with, {}, {.cut_corners = true});
+    const auto report = check_path(world, cutted);
+    EXPECT_TRUE(report.valid) << "query " << planned << ": " << report.problem;
+    EXPECT_EQ(cutted.front(), plain.poses.front());
+    EXPECT_EQ(cutted.back(), plain.poses.back());
+    EXPECT_LE(report.length_m, check_path(world, plain.poses).length_m + 1e-9) << "query " << planned;
+    EXPECT_LE(turns(cutted), turns(plain.poses)) << "query " << planned;
+    EXPECT_EQ(without.cuts, 0U);
+    if (with.cuts > 0) {
+      ++cut;
+      shorter += with.length_after_m < without.length_after_m - 0.05;
+    }
+  }
+  EXPECT_EQ(planned, 40);
+  EXPECT_GE(cut, 1);
+  EXPECT_EQ(shorter, cut);
+}
+
 // The stop condition ends the pulling at once; what it returns is still a valid path.
 TEST(PullTaut, StopsWhenAsked) {
   const auto map = geometry::Map::from_polygons("open", {0, 0, 10, 10}, {});

@@ -89,7 +89,8 @@ class Puller {
   // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter, with no more turns, every
   // changed motion exactly free. The rotations at a and b (and at the new points) take the
   // shorter way round when it is free, else the longer.
-  bool try_replace(std::size_t a, std::size_t b, const std::vector<Point>& mid) {
+  bool try_replace(std::size_t a, std::size_t b, const std::vector<Point>& mid, std::size_t extra_turns = 0,
+                   double min_gain = 1e-9) {
     std::vector<Point> chain{t_.at[a]};
     chain.insert(chain.end(), mid.begin(), mid.end());
     chain.push_back(t_.at[b]);
@@ -102,7 +103,7 @@ class Puller {
       new_len += d;
       phi[i] = std::atan2(chain[i + 1].y - chain[i].y, chain[i + 1].x - chain[i].x);
     }
-    if (!(new_len < old_len - 1e-9)) return false;
+    if (!(new_len < old_len - min_gain)) return false;
     // Headings: the neighbours' kept exactly where the new one differs by rounding only.
     const double h_in = t_.in(a), h_out = t_.out(b);
     if (std::abs(wrap_angle(phi.front() - h_in)) <= 1e-12) phi.front() = h_in;
@@ -117,7 +118,7 @@ class Puller {
     heads.insert(heads.end(), phi.begin(), phi.end());
     heads.push_back(h_out);
     for (std::size_t i = 0; i + 1 < heads.size(); ++i) after += heads[i + 1] != heads[i] ? 1 : 0;
-    if (after > before) return false;
+    if (after > before + extra_turns) return false;
     // The motions: drive i at phi[i], then (the costlier checks, only when every drive passed)
     // the rotation at chain[i] from heads[i] to heads[i + 1].
     for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
@@ -164,7 +165,7 @@ class Puller {
 }  // namespace
 
 std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& poses, PullStats* stats_out,
-                            const std::function<bool()>& stop) {
+                            const std::function<bool()>& stop, const PullOptions& options) {
   PullStats stats;
   auto finish = [&](std::vector<Pose> out) {
     if (stats_out) *stats_out = stats;
@@ -224,6 +225,7 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
       const double ux = b.x - a.x, uy = b.y - a.y, uu = ux * ux + uy * uy;
       const double s = uu > 0 ? std::clamp(((c.x - a.x) * ux + (c.y - a.y) * uy) / uu, 0.0, 1.0) : 0.0;
       const Point targets[3] = {{a.x + s * ux, a.y + s * uy}, a, b};
+      bool shifted = false;
       for (const Point& target : targets) {
         bool moved = false;
         for (double f = 0.5; f >= 1.0 / 128; f *= 0.5) {
@@ -234,7 +236,22 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
         }
         if (moved) {
           changed(k - 1, k + 1, 1);
+          shifted = true;
           break;
+        }
+      }
+      if (shifted) continue;
+      // Its corner cut (options.cut_corners): the station replaced by two on its drives, at the
+      // same fraction f of each (1/2, 1/4, ... 1/64 of the drive), one turn split in two, while
+      // the path has fewer turns than it came with, for at least cut_gain of length.
+      if (options.cut_corners && t.turns() < stats.turns_before && t.turn[k] != 0.0) {
+        for (double f = 0.5; f >= 1.0 / 64; f *= 0.5) {
+          const Point p1{c.x + f * (a.x - c.x), c.y + f * (a.y - c.y)}, p2{c.x + f * (b.x - c.x), c.y + f * (b.y - c.y)};
+          if (puller.try_replace(k - 1, k + 1, {p1, p2}, 1, options.cut_gain)) {
+            ++stats.cuts;
+            changed(k - 1, k + 1, 2);
+            break;
+          }
         }
       }
     }

@@ -8,6 +8,11 @@
 // drives, the largest step of 1/2, 1/4, ... 1/128 whose changed motions (the drives in and
 // out, the rotations at the three stations) are exactly free. A move is kept only when it
 // shortens the path and adds no turn; the result passes validation::check_path as a whole.
+// With PullOptions::cut_corners (an extension of the pulling, off by default), a station that no
+// move shortens may also be cut: replaced by two points on its drives (at 1/2, 1/4, ... 1/64 of
+// each), its turn split in two, when that shortens the path by at least `cut_gain` and the path
+// then has no more turns than it came with (a rotation too wide for a corner fits as two
+// smaller ones further out).
 //
 // The result may leave the model (it may pass where the conservative cells say blocked, and
 // touch obstacles: CONTRACT.md allows touching); it is exactly free.
@@ -27,13 +32,20 @@ struct PullStats {
   std::size_t checks = 0;       ///< exact motion checks made
   double length_before_m = 0, length_after_m = 0;
   std::size_t turns_before = 0, turns_after = 0;  ///< stations where the heading changes
+  std::size_t cuts = 0;         ///< accepted corner cuts (of the moves; PullOptions::cut_corners)
   bool stopped = false;         ///< `stop` ended the pulling (the moves made so far are kept)
+};
+
+struct PullOptions {
+  bool cut_corners = false;  ///< also cut corners within the turns the path came with (above)
+  double cut_gain = 0.1;     ///< m: the least shortening a cut (one more turn) must bring
 };
 
 /// The path pulled taut (the same start and goal poses); `poses` itself when nothing shortens it
 /// or the result would fail check_path. `stop` (when set) is asked between moves.
 [[nodiscard]] std::vector<geometry::Pose> pull_taut(const ExactWorld& world, const std::vector<geometry::Pose>& poses,
                                                     PullStats* stats = nullptr,
-                                                    const std::function<bool()>& stop = {});
+                                                    const std::function<bool()>& stop = {},
+                                                    const PullOptions& options = {});
 
 }  // namespace mvnplan::validation
