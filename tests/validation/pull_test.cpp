@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mvnplan/cspace/from_geometry.hpp"
@@ -81,37 +82,53 @@ TEST(PullTaut, GoesAroundWhatIsInTheWay) {
   EXPECT_LE(stats.turns_after, stats.turns_before);
 }
 
+// The embedded apartment with the wheelchair (64 sectors), its model, cache and exact checker,
+// and `count` planned paths (mvn) between random poses at least `apart` metres apart.
+struct Apartment {
+  geometry::Map map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  geometry::Robot robot = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  cspace::BuiltModel built = cspace::build_model(map, robot, [] {
+    cspace::ModelOptions o;
+    o.sectors = 64;
+    return o;
+  }());
+  planners::ModelCache cache{built.model, built.frame};
+  ExactWorld world{map, robot};
+
+  std::vector<std::vector<Pose>> planned_paths(unsigned seed, int count, double apart) const {
+    std::mt19937 rng(seed);
+    const auto b = map.bounds();
+    std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-std::numbers::pi, std::numbers::pi);
+    std::vector<std::vector<Pose>> out;
+    for (int trial = 0; trial < 200 * count && static_cast<int>(out.size()) < count; ++trial) {
+      const Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
+      if (std::hypot(g.x - s.x, g.y - s.y) < apart) continue;
+      auto plain = planners::plan_mvn(cache, s, g);
+      if (plain.solved()) out.push_back(std::move(plain.poses));
+    }
+    return out;
+  }
+};
+
 // Paths planned on the embedded apartment (the wheelchair, 64 sectors): every pulled path
 // passes the exact check, is no longer and has no more turns; most get shorter.
 TEST(PullTaut, PlannedApartmentPathsStayExactlyFree) {
-  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
-  const auto robot = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
-  cspace::ModelOptions options;
-  options.sectors = 64;
-  const auto built = cspace::build_model(map, robot, options);
-  const planners::ModelCache cache(built.model, built.frame);
-  const ExactWorld world(map, robot);
-  std::mt19937 rng(17);
-  const auto b = map.bounds();
-  std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-std::numbers::pi, std::numbers::pi);
+  const Apartment apt;
+  const auto paths = apt.planned_paths(17, 20, 2);
+  ASSERT_EQ(paths.size(), 20U);
   int planned = 0, shorter = 0;
-  for (int trial = 0; trial < 4000 && planned < 20; ++trial) {
-    const Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
-    if (std::hypot(g.x - s.x, g.y - s.y) < 2) continue;
-    const auto plain = planners::plan_mvn(cache, s, g);
-    if (!plain.solved()) continue;
+  for (const auto& path : paths) {
     ++planned;
     PullStats stats;
-    const auto pulled = pull_taut(world, plain.poses, &stats);
-    const auto report = check_path(world, pulled);
+    const auto pulled = pull_taut(apt.world, path, &stats);
+    const auto report = check_path(apt.world, pulled);
     EXPECT_TRUE(report.valid) << "query " << planned << ": " << report.problem;
-    EXPECT_EQ(pulled.front(), plain.poses.front());
-    EXPECT_EQ(pulled.back(), plain.poses.back());
-    EXPECT_LE(report.length_m, check_path(world, plain.poses).length_m + 1e-9) << "query " << planned;
-    EXPECT_LE(turns(pulled), turns(plain.poses)) << "query " << planned;
+    EXPECT_EQ(pulled.front(), path.front());
+    EXPECT_EQ(pulled.back(), path.back());
+    EXPECT_LE(report.length_m, check_path(apt.world, path).length_m + 1e-9) << "query " << planned;
+    EXPECT_LE(turns(pulled), turns(path)) << "query " << planned;
     shorter += stats.length_after_m < stats.length_before_m - 1e-6;
   }
-  EXPECT_EQ(planned, 20);
   EXPECT_GE(shorter, 10);
 }
 
@@ -120,39 +137,27 @@ TEST(PullTaut, PlannedApartmentPathsStayExactlyFree) {
 // query gets cuts (1 of these 40), and each query that does ends shorter than the pulling without
 // them (each cut brings at least cut_gain).
 TEST(PullTaut, CornerCutsStayExactlyFreeWithinTheTurnsTheyCameWith) {
-  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
-  const auto robot = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
-  cspace::ModelOptions options;
-  options.sectors = 64;
-  const auto built = cspace::build_model(map, robot, options);
-  const planners::ModelCache cache(built.model, built.frame);
-  const ExactWorld world(map, robot);
-  std::mt19937 rng(31);
-  const auto b = map.bounds();
-  std::uniform_real_distribution<double> ux(b.xmin, b.xmax), uy(b.ymin, b.ymax), ut(-std::numbers::pi, std::numbers::pi);
+  const Apartment apt;
+  const auto paths = apt.planned_paths(31, 40, 3);
+  ASSERT_EQ(paths.size(), 40U);
   int planned = 0, cut = 0, shorter = 0;
-  for (int trial = 0; trial < 8000 && planned < 40; ++trial) {
-    const Pose s{ux(rng), uy(rng), ut(rng)}, g{ux(rng), uy(rng), ut(rng)};
-    if (std::hypot(g.x - s.x, g.y - s.y) < 3) continue;
-    const auto plain = planners::plan_mvn(cache, s, g);
-    if (!plain.solved()) continue;
+  for (const auto& path : paths) {
     ++planned;
     PullStats without, with;
-    const auto pulled = pull_taut(world, plain.poses, &without);
-    const auto cutted = pull_taut(world, plain.poses, &with, {}, {.cut_corners = true});
-    const auto report = check_path(world, cutted);
+    const auto pulled = pull_taut(apt.world, path, &without);
+    const auto cutted = pull_taut(apt.world, path, &with, {}, {.cut_corners = true});
+    const auto report = check_path(apt.world, cutted);
     EXPECT_TRUE(report.valid) << "query " << planned << ": " << report.problem;
-    EXPECT_EQ(cutted.front(), plain.poses.front());
-    EXPECT_EQ(cutted.back(), plain.poses.back());
-    EXPECT_LE(report.length_m, check_path(world, plain.poses).length_m + 1e-9) << "query " << planned;
-    EXPECT_LE(turns(cutted), turns(plain.poses)) << "query " << planned;
+    EXPECT_EQ(cutted.front(), path.front());
+    EXPECT_EQ(cutted.back(), path.back());
+    EXPECT_LE(report.length_m, check_path(apt.world, path).length_m + 1e-9) << "query " << planned;
+    EXPECT_LE(turns(cutted), turns(path)) << "query " << planned;
     EXPECT_EQ(without.cuts, 0U);
     if (with.cuts > 0) {
       ++cut;
       shorter += with.length_after_m < without.length_after_m - 0.05;
     }
   }
-  EXPECT_EQ(planned, 40);
   EXPECT_GE(cut, 1);
   EXPECT_EQ(shorter, cut);
 }
