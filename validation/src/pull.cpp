@@ -86,8 +86,8 @@ class Puller {
  public:
   Puller(const ExactWorld& world, Taut& t, PullStats& stats) : world_(world), t_(t), stats_(stats) {}
 
-  // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter, with no more turns, every
-  // changed motion exactly free. The rotations at a and b (and at the new points) take the
+  // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter by more than `min_gain`, with at
+  // most `extra_turns` more turns at the stations it touches, every changed motion exactly free. The rotations at a and b (and at the new points) take the
   // shorter way round when it is free, else the longer.
   bool try_replace(std::size_t a, std::size_t b, const std::vector<Point>& mid, std::size_t extra_turns = 0,
                    double min_gain = 1e-9) {
