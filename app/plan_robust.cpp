@@ -21,15 +21,16 @@ std::string short_number(double v, int digits) {
 }  // namespace
 
 void draw_robust(Svg& svg, const cspace::GridFrame& frame, const cspace::Model& model, const robust::RobustResult& r) {
+  const auto tracks = robust::result_tracks(model, frame, r);
   svg.begin_group("robust-tracks");
-  for (const auto& t : r.tracks) {
+  for (const auto& t : tracks) {
     const bool free = t.result == robust::TrackCase::Free;
     svg.polygon(t.track.hull, free ? "fill:#3a3;fill-opacity:0.10;stroke:#3a3;stroke-width:0.6"
                                    : "fill:#e33;fill-opacity:0.18;stroke:#c00;stroke-width:0.8");
   }
   svg.end_group();
   svg.begin_group("robust-ellipses");
-  for (const auto& t : r.tracks) svg.polygon(t.to.outer_polygon(32), "fill:none;stroke:#237;stroke-width:0.8");
+  for (const auto& t : tracks) svg.polygon(t.to.outer_polygon(32), "fill:none;stroke:#237;stroke-width:0.8");
   svg.end_group();
   svg.begin_group("risk-nodes");
   for (const auto& n : r.risk_nodes) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 #include <limits>
+#include <map>
 #include <optional>
 #include <span>
 #include <tuple>
@@ -642,12 +643,15 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
     if (look > 0 && stop.reached()) break;  // the claim then rests on the runs made
     until = look + 1 == looks ? total : std::min(total, until);
     if (until <= c.runs) continue;
-    // The look's runs in chunks of n0/2; the last look ends early once even all its remaining
-    // runs succeeding could not certify (it would not, run to its end: the error is unchanged).
+    // The last look's runs in chunks of 8, 16, ... up to n0/2 (at least 16); it ends early once
+    // even all its remaining runs succeeding could not certify (it would not, run to its end:
+    // the error is unchanged). A path that fails often is seen so after a few runs.
     const uint64_t look_seed = seed + 7919ULL * static_cast<uint64_t>(look), look_start = c.runs;
     bool futile = false;
+    uint64_t chunk_size = 8;
     while (c.runs < until && !futile) {
-      const uint64_t chunk = look + 1 == looks ? std::min(until - c.runs, std::max<uint64_t>(n0 / 2, 16)) : until - c.runs;
+      const uint64_t chunk = look + 1 == looks ? std::min({until - c.runs, chunk_size, std::max<uint64_t>(n0 / 2, 16)}) : until - c.runs;
+      chunk_size *= 2;
       // Run r of the look is run (c.runs - look_start + r): the chunks make the same runs as one call.
       const auto r = validation::simulate(world, path, relocalize, model_noise, chunk, look_seed, 0, c.runs - look_start);
       c.runs += r.runs;
@@ -669,6 +673,131 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
   return c;
 }
 
+// The covariance placement's estimate (RobustOptions::placement = Placement::CovarianceEstimate):
+// a segment's failure from the pose error's covariance (propagated as the noise model draws it,
+// uncertainty.hpp) and the exact nearest points of the obstacles along the nominal path
+// (ExactWorld::contacts), no runs. At each sample pose (every odometry step of a drive, every
+// 0.1 rad of a rotation) a contact fails when the error moves the footprint's nearest point
+// toward the obstacle by more than its distance, linearised: Phi(-d / sigma), sigma^2 = g' C g,
+// g the distance's gradient in (x, y, theta). The contacts' normals fall in 8 directions; in each
+// the segment fails as its worst sample so far (one error moves the robot toward one side all
+// along: the samples of a direction are nearly one event), the directions independently. An
+// estimate only: the certificate decides. Against profiles of 4000 runs on the 40 apartment
+// queries of docs/robust.md, its estimates of segments failing 1-6 % are within 0.5-2x (median
+// 1.0-1.1x), longer segments overestimated (docs/robust.md "Covariance placement").
+class CovarianceProfile {
+ public:
+  CovarianceProfile(const validation::ExactWorld& world, const std::vector<Pose>& poses, const Noise& noise)
+      : world_(world), poses_(poses), noise_(noise), samples_(poses.size()) {}
+
+  // failed[j]: the estimated failure of the motions from `from` to pose j (the error drawn afresh
+  // at `from`, the start pose's own check included), j >= from; 0 before.
+  std::vector<double> failed_before(std::size_t from) {
+    std::vector<double> out(poses_.size(), 0.0);
+    Covariance c = initial_covariance(noise_);
+    std::array<double, kSides> worst{};
+    const auto fold = [&](const Sample& sample, const Covariance& cc) {
+      for (std::size_t i = 0; i < sample.contacts.size(); ++i) {
+        const auto& k = sample.contacts[i];
+        double p = 0.5;  // touching: no direction, an even chance
+        if (k.distance > 0) {
+          const Eigen::Vector3d g(-k.normal.x, -k.normal.y, k.normal.x * k.arm.y - k.normal.y * k.arm.x);
+          const double var = g.dot(cc * g);
+          if (!(var > 0)) continue;
+          p = 0.5 * std::erfc(k.distance / std::sqrt(2 * var));
+        }
+        worst[sample.side[i]] = std::max(worst[sample.side[i]], p);
+      }
+    };
+    const auto failure = [&] {
+      double survive = 1;
+      for (double p : worst) survive *= 1 - p;
+      return 1 - survive;
+    };
+    fold(start_sample(from), c);
+    out[from] = failure();
+    std::vector<Covariance> steps;
+    for (std::size_t m = from; m + 1 < poses_.size(); ++m) {
+      const auto& samples = motion_samples(m);
+      const Pose& a = poses_[m];
+      const Pose& b = poses_[m + 1];
+      if (is_rotation(a, b)) {
+        const double piece = wrap_angle(b.theta - a.theta) / static_cast<double>(samples.size());
+        for (const auto& sample : samples) {
+          c = after_rotation(c, piece, noise_);
+          fold(sample, c);
+        }
+      } else {
+        steps.clear();
+        c = after_drive(c, a.theta, std::hypot(b.x - a.x, b.y - a.y), noise_, &steps);
+        for (std::size_t i = 0; i < samples.size() && i < steps.size(); ++i) fold(samples[i], steps[i]);
+      }
+      out[m + 1] = failure();
+    }
+    return out;
+  }
+
+ private:
+  // The sides of the robot a contact's obstacle lies on (in the robot's frame at the sample).
+  static constexpr std::size_t kSides = 2;
+  static constexpr double kWithin = 0.6;  // contacts farther than this are left out (m)
+  struct Sample {
+    std::vector<validation::ExactWorld::Contact> contacts;
+    std::vector<uint8_t> side;
+  };
+
+  Sample sample_at(const Pose& p) const {
+    Sample s;
+    // The clearance grid's bound first: nothing within kWithin, no contact to measure.
+    if (world_.step_margin(p) > kWithin) return s;
+    s.contacts = world_.contacts(p, kWithin);
+    const double c = std::cos(p.theta), sn = std::sin(p.theta);
+    for (const auto& k : s.contacts) {
+      // The normal points from the obstacle toward the robot: an obstacle on the left, a normal
+      // to the right (negative lateral component in the robot's frame).
+      const uint8_t side = -k.normal.x * sn + k.normal.y * c < 0 ? 0 : 1;
+      s.side.push_back(side);
+    }
+    return s;
+  }
+
+  const Sample& start_sample(std::size_t from) {
+    auto it = start_.find(from);
+    if (it == start_.end()) it = start_.emplace(from, sample_at(poses_[from])).first;
+    return it->second;
+  }
+
+  // The samples of motion m (made once per path).
+  const std::vector<Sample>& motion_samples(std::size_t m) {
+    auto& s = samples_[m];
+    if (s) return *s;
+    s.emplace();
+    const Pose& a = poses_[m];
+    const Pose& b = poses_[m + 1];
+    if (is_rotation(a, b)) {
+      const double d = wrap_angle(b.theta - a.theta);
+      const int n = std::max(1, static_cast<int>(std::ceil(std::abs(d) / 0.1)));
+      for (int i = 1; i <= n; ++i) s->push_back(sample_at({a.x, a.y, a.theta + d * i / n}));
+    } else {
+      // The poses after each odometry step (after_drive's steps).
+      const double dist = std::hypot(b.x - a.x, b.y - a.y);
+      const double step = std::clamp(noise_.step, 1e-4, 0.05);
+      const int n = std::max(1, static_cast<int>(std::ceil(dist / step - 1e-12)));
+      for (int i = 1; i <= n; ++i) {
+        const double t = static_cast<double>(i) / n;
+        s->push_back(sample_at({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta}));
+      }
+    }
+    return *s;
+  }
+
+  const validation::ExactWorld& world_;
+  const std::vector<Pose>& poses_;
+  const Noise& noise_;
+  std::vector<std::optional<std::vector<Sample>>> samples_;
+  std::map<std::size_t, Sample> start_;
+};
+
 // The relocalisation step: the fewest relocalisations whose segments (start -> relocalisation ->
 // ... -> goal) reach the success asked, by dynamic programming over candidate poses. The
 // segments between relocalisations are independent under the noise model (the pose error is
@@ -688,7 +817,8 @@ class Relocaliser {
 
   // Places the relocalisations of `w` (split poses inserted in long drives where chosen) for
   // the target success `target`, with `runs` runs per segment profile.
-  Choice place(Work& w, double target, uint64_t runs, uint64_t seed) {
+  // by_covariance: the segments' failures from CovarianceProfile instead of Monte Carlo profiles.
+  Choice place(Work& w, double target, uint64_t runs, uint64_t seed, bool by_covariance = false) {
     // The candidate path: the drives longer than 2 split_spacing cut at every split_spacing.
     Work cand;
     std::vector<uint8_t> split;
@@ -741,9 +871,25 @@ class Relocaliser {
     // prior ((failures + 1/2) / (runs + 1)). A segment the passes choose ends where its runs begin
     // to fail, so its true failure is of the order of 1/(2 runs) even with no failure seen: the
     // estimate counts that, and a path of many segments needs more runs.
-    const double floor_weight = -std::log1p(-0.5 / (static_cast<double>(runs) + 1.0));
+    // The covariance estimate's profiles (by_covariance), each made when first needed.
+    std::optional<CovarianceProfile> covariance;
+    if (by_covariance) covariance.emplace(world_, cand.poses, o_.noise);
+    std::vector<std::optional<std::vector<double>>> estimate(k);
+    const auto estimated_from = [&](std::size_t a) -> const std::vector<double>& {
+      if (!estimate[a]) {
+        estimate[a] = covariance->failed_before(nodes[a]);
+        ++stats_.covariance_profiles;
+      }
+      return *estimate[a];
+    };
+    const auto made = [&](std::size_t a) { return by_covariance ? estimate[a].has_value() : profile[a].has_value(); };
+    const double floor_weight = by_covariance ? 0.0 : -std::log1p(-0.5 / (static_cast<double>(runs) + 1.0));
     const auto weight_to_pose = [&](std::size_t a, std::size_t end_pose) {
       if (end_pose == nodes[a]) return 0.0;
+      if (by_covariance) {
+        const double f = estimated_from(a)[end_pose];
+        return f >= 1 ? std::numeric_limits<double>::infinity() : -std::log1p(-f);
+      }
       const auto& pr = profiled(a);
       if (pr.stopped) return std::numeric_limits<double>::infinity();
       if (end_pose > pr.valid_until) return std::numeric_limits<double>::infinity();
@@ -783,10 +929,11 @@ class Relocaliser {
         const double wab = weight_to_pose(a, nodes[b]);
         // A segment between neighbouring candidates that fails more often than the whole budget
         // allows, on more than a few runs: no placement and no number of runs mends that.
-        const auto& pr = *profile[a];
-        if (b == a + 1 && nodes[b] <= pr.valid_until && pr.failed_before[nodes[b]] >= 3 &&
-            wab > budget - last) {
-          hopeless = true;
+        if (!by_covariance) {
+          const auto& pr = *profile[a];
+          if (b == a + 1 && nodes[b] <= pr.valid_until && pr.failed_before[nodes[b]] >= 3 && wab > budget - last) {
+            hopeless = true;
+          }
         }
         g.total += wab;
         if (b + 1 < k) g.nodes.push_back(b), ++g.count;
@@ -812,7 +959,7 @@ class Relocaliser {
     const RelocalisationChoice dp = fewest_relocalisations(
         k,
         [&](std::size_t a, std::size_t b) {
-          return profile[a] ? weight_to_pose(a, nodes[b]) : std::numeric_limits<double>::infinity();
+          return made(a) ? weight_to_pose(a, nodes[b]) : std::numeric_limits<double>::infinity();
         },
         budget - last);
     if (dp.count >= 0 && (best.count < 0 || (dp.feasible && (!best.feasible || dp.count <= best.count)) ||
@@ -824,10 +971,10 @@ class Relocaliser {
     // The runs with which the estimates' floor would take at most half the budget over the
     // segments of this placement.
     choice.runs_needed =
-        hopeless ? 0 : static_cast<uint64_t>(std::ceil(static_cast<double>(std::max(best.count, 0) + 2) / (budget - last)));
+        hopeless || by_covariance ? 0 : static_cast<uint64_t>(std::ceil(static_cast<double>(std::max(best.count, 0) + 2) / (budget - last)));
     choice.estimated = best.count >= 0 && std::isfinite(best.total + last) ? std::exp(-(best.total + last)) : 0.0;
     if (best.count < 0) return choice;  // no placement reaches the goal at all
-    last_count_ = best.count;
+    if (!by_covariance) last_count_ = best.count;  // (the Monte Carlo's own placements only)
     for (std::size_t b : best.nodes) cand.reloc[nodes[b]] = 1;
     if (goal > 0) cand.reloc[goal] = 1;
     // Back to the path: the chosen splits kept, the others dropped.
@@ -940,6 +1087,13 @@ int centre_positions(const validation::ExactWorld& world, const cspace::Model& m
   return moved;
 }
 
+std::vector<double> covariance_failures(const validation::ExactWorld& world, const std::vector<Pose>& poses,
+                                        std::size_t from, const Noise& noise) {
+  if (from >= poses.size()) return std::vector<double>(poses.size(), 0.0);
+  CovarianceProfile profile(world, poses, noise);
+  return profile.failed_before(from);
+}
+
 Certificate certify_path(const validation::ExactWorld& world, const std::vector<Pose>& poses,
                          const std::vector<int>& relocalize, const Noise& noise, double probability, uint64_t runs,
                          uint64_t seed, const planners::StopCondition& stop) {
@@ -983,6 +1137,12 @@ std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::Gr
                                     const Noise& noise, double k, double max_piece, double horizon) {
   SectorLookup lookup(model, frame);
   return tracks_on(lookup, poses, relocalize, noise, k, max_piece, horizon);
+}
+
+std::vector<TrackPiece> result_tracks(const cspace::Model& model, const cspace::GridFrame& frame, const RobustResult& r) {
+  if (r.poses.size() < 2) return {};
+  const TrackSettings& t = r.track_settings;
+  return path_tracks(model, frame, r.poses, r.relocalize, t.noise, t.k, t.max_piece, t.horizon);
 }
 
 RobustResult plan_robust(const planners::ModelCache& cache, const validation::ExactWorld& world, const Pose& start,
@@ -1061,6 +1221,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     bool replanned = !options.certify || options.max_replans == 0;
     // The relocalisations, rounds of: place (estimated success at least the target), test.
     Relocaliser relocaliser(world, options, st);
+    bool covariance_refused = false;
     double target = options.certify ? 1 - (1 - p) / 2 : p;
     uint64_t runs = options.profile_runs;
     for (int round = 0; round < std::max(1, options.max_rounds) && !stop.reached(); ++round) {
@@ -1068,14 +1229,25 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       w = shifted;
       const auto t2 = std::chrono::steady_clock::now();
       const double centring_before = st.centring_ms;
-      auto choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+      // The covariance placement first (Placement::CovarianceEstimate), until a certificate refuses one
+      // of its placements or it finds none: then the Monte Carlo profiles.
+      const bool by_covariance = options.placement == Placement::CovarianceEstimate && !covariance_refused;
+      const uint64_t round_seed = options.seed + 31ULL * static_cast<uint64_t>(round + 1);
+      auto choice = relocaliser.place(w, target, runs, round_seed, by_covariance);
       // Centring, once, when the path as step 2 left it has no placement that reaches the target
       // with these runs; then placed again.
       if (!choice.feasible && options.centre_positions && !centred && !stop.reached()) {
         centred = true;
         centre(shifted);
         w = shifted;
-        choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1));
+        choice = relocaliser.place(w, target, runs, round_seed, by_covariance);
+      }
+      bool placed_by_covariance = by_covariance;
+      if (by_covariance && !choice.feasible && !stop.reached()) {  // no placement by the estimate
+        covariance_refused = true;
+        placed_by_covariance = false;
+        w = shifted;
+        choice = relocaliser.place(w, target, runs, round_seed);
       }
       // Not feasible with this few runs per profile: again with as many as the placement needs
       // (no test is spent on it), up to max_profile_runs.
@@ -1085,13 +1257,18 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
         w = shifted;
         choice = relocaliser.place(w, target, runs, options.seed + 31ULL * static_cast<uint64_t>(round + 1) + runs);
       }
-      st.profile_runs = runs;
+      st.profile_runs = placed_by_covariance ? 0 : runs;
+      st.placed_by_covariance = placed_by_covariance;
       st.relocalisation_ms += ms_since(t2) - (st.centring_ms - centring_before);  // centring apart
       st.estimated_success = choice.estimated;
       st.relocalisations_one_per_turn = choice.one_per_turn;
       if (!options.certify || stop.reached()) break;
       certified = test(w, kLooks);
       if (certified) break;
+      if (placed_by_covariance) {  // the next round: the Monte Carlo's placement, same target
+        covariance_refused = true;
+        continue;
+      }
       if (!replanned) {  // the next round on the path the re-plans change
         replanned = true;
         shifted = shift(true);
@@ -1157,12 +1334,8 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     if (w.intermediate[i]) out.intermediate_points.push_back({w.poses[i].x, w.poses[i].y});
   }
   st.length_m = path_length(w.poses);
-  // The tracks as step 2 sees them (the error of at most step2_horizon of travel), for the picture
-  // and the statistics; none when the time limit ended the query.
-  if (!stop.reached()) {
-    SectorLookup lookup(cache);
-    out.tracks = tracks_on(lookup, w.poses, out.relocalize, options.noise, k, options.max_piece, options.step2_horizon);
-  }
+  // What the returned path's tracks are made with (result_tracks, for the picture: not planning).
+  out.track_settings = {options.noise, k, options.max_piece, options.step2_horizon};
   st.time_ms = ms_since(t0);
   return out;
 }

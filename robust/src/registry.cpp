@@ -107,6 +107,9 @@ class RobustPlanner final : public planners::Planner {
     ps.add_int("max_profile_runs", "a placement short of its target is made again with up to this many runs per profile", 16, 1000000,
                [this] { return static_cast<double>(options_.max_profile_runs); },
                [this](double v) { options_.max_profile_runs = static_cast<uint64_t>(v); });
+    ps.add_int("placement", "how the relocalisation step estimates a segment's failure: 0 Monte Carlo profiles only; 1 the covariance estimate first, the profiles once a certificate refuses its placement or it finds none",
+               0, 1, [this] { return options_.placement == Placement::MonteCarloProfiles ? 0.0 : 1.0; },
+               [this](double v) { options_.placement = v == 0 ? Placement::MonteCarloProfiles : Placement::CovarianceEstimate; });
     ps.add_bool("centre_positions", "1: move rotation positions with little clearance away from obstacles before placing relocalisations (an extension); 0: off",
                 [this] { return options_.centre_positions; }, [this](bool v) { options_.centre_positions = v; });
     ps.add_double("centre_below", "centre_positions moves only positions whose motions keep less clearance than this (m)", 0, 100,

@@ -11,6 +11,7 @@
 // (a pose touching a wall fails under any initial error), 2 m to --max-distance apart (the
 // Monte Carlo cost grows with the length), kept when the plain planner solves them.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
   uint64_t runs = 1000;
   bool paper = true;
   bool centring = true;
+  auto placement = robust::Placement::CovarianceEstimate;
+  bool calibrate = false;
+  std::vector<std::pair<double, double>> calibration;  // (Monte Carlo failure, covariance estimate)
   int repeat = 1;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -76,10 +80,14 @@ int main(int argc, char** argv) {
       repeat = std::max(1, std::atoi(argv[++a]));  // each robust query planned this many times: median times
     } else if (arg == "--no-paper") {
       paper = false;  // the extended planner alone (for profiling it)
+    } else if (arg == "--monte-carlo-placement") {
+      placement = robust::Placement::MonteCarloProfiles;  // the relocalisation step by Monte Carlo profiles only
+    } else if (arg == "--calibrate") {
+      calibrate = true;  // the covariance estimate against 4000-run profiles on every returned path
     } else if (arg == "--no-centring") {
       centring = false;  // the extension centre_positions off: its own rows
     } else {
-      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--repeat N] [--no-paper] [--no-centring]\n");
+      std::fprintf(stderr, "usage: robust_bench [--maps a,b] [--queries N] [--seed S] [--max-distance M] [--runs R] [--repeat N] [--no-paper] [--no-centring] [--monte-carlo-placement] [--calibrate]\n");
       return 2;
     }
   }
@@ -129,6 +137,7 @@ int main(int argc, char** argv) {
     const auto& odo = robot.odometry();
     options.noise = odo;
     options.centre_positions = centring;
+    options.placement = placement;
     const std::string label = spec.name + (centring ? "" : " (centre_positions 0)");
     const validation::NoiseModel& noise = odo;
     std::vector<double> plain_ms, robust_ms, ratio, step2_ms, centring_ms, reloc_ms, cert_ms, plain_mc, robust_mc, added, relocs, rule,
@@ -195,6 +204,18 @@ int main(int argc, char** argv) {
       }
       ++solved;
       certified += r.certified;
+      if (calibrate) {
+        // From each relocalisation (the error drawn afresh there), every later pose while the
+        // 4000 runs' profile holds (until a third of them failed).
+        for (std::size_t i = 0; i + 1 < r.relocalize.size(); ++i) {
+          const auto from = static_cast<std::size_t>(r.relocalize[i]);
+          const auto est = robust::covariance_failures(world, r.poses, from, noise);
+          const auto ref = validation::profile_from(world, r.poses, from, noise, 4000, seed + 77 + from, 1333);
+          for (std::size_t j = from + 1; j < r.poses.size() && j <= ref.valid_until; ++j) {
+            calibration.emplace_back(static_cast<double>(ref.failed_before[j]) / 4000.0, est[j]);
+          }
+        }
+      }
       // Both times inside the same call: step 1 (the plain plan) and the whole robust planning.
       plain_ms.push_back(r.stats.plain_ms);
       robust_ms.push_back(r.stats.time_ms);
@@ -242,5 +263,28 @@ int main(int argc, char** argv) {
               "tracks blocked | intermediate | re-plans | length overhead |\n"
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (const auto& row : paper_rows) std::printf("%s\n", row.c_str());
+  if (calibrate) {
+    std::printf("\nThe covariance estimate against profiles of 4000 Monte Carlo runs (from every relocalisation of "
+                "the returned paths to each later pose):\n\n"
+                "| Monte Carlo failure | pairs | estimate / Monte Carlo: median | 10 %% | 25 %% | 75 %% | 90 %% |\n"
+                "| --- | --- | --- | --- | --- | --- | --- |\n");
+    const std::array<double, 6> edges{0.002, 0.01, 0.03, 0.06, 0.15, 1.0};
+    for (std::size_t b = 0; b + 1 < edges.size(); ++b) {
+      std::vector<double> q;
+      for (const auto& [mc, est] : calibration) {
+        if (mc >= edges[b] && mc < edges[b + 1]) q.push_back(est / mc);
+      }
+      if (q.empty()) continue;
+      std::sort(q.begin(), q.end());
+      const auto at = [&](double f) { return q[static_cast<std::size_t>(f * static_cast<double>(q.size() - 1))]; };
+      std::printf("| %.1f-%.0f %% | %zu | %.2f | %.2f | %.2f | %.2f | %.2f |\n", 100 * edges[b], 100 * edges[b + 1], q.size(),
+                  at(0.5), at(0.1), at(0.25), at(0.75), at(0.9));
+    }
+    std::size_t quiet = 0, loud = 0;
+    for (const auto& [mc, est] : calibration) {
+      if (mc < 0.002) ++quiet, loud += est > 0.01;
+    }
+    std::printf("\nBelow 0.2 %% in the Monte Carlo: %zu pairs, %zu of them estimated above 1 %%.\n", quiet, loud);
+  }
   return 0;
 }

@@ -278,6 +278,36 @@ TEST(RobustPlanner, RelocalisationsChosenForTheClaim) {
   EXPECT_LT(chosen, rule);
 }
 
+// The covariance placement's estimate against the Monte Carlo it stands in for: along a corridor
+// leaving 6 cm each side, from the start and from a pose half way, the estimated failure before
+// each later pose is within a factor of 2 of 4000 runs' wherever those fail 2-80 %; it never
+// falls along the path; and in an open hall it is nearly 0, as the runs are.
+TEST(RobustPlanner, CovarianceEstimateFollowsTheMonteCarlo) {
+  const BoxScene corridor("corridor", {0, 0, 8, 2}, {{0.0, 0.0, 8.0, 0.6}, {0.0, 1.42, 8.0, 2.0}}, 0.02);
+  const Noise noise{};
+  std::vector<planners::Pose> poses;
+  for (int i = 0; i <= 10; ++i) poses.push_back({1.0 + 0.5 * i, 1.01, 0.0});
+  int compared = 0;
+  for (std::size_t from : {std::size_t{0}, std::size_t{5}}) {
+    const auto est = covariance_failures(corridor.world, poses, from, noise);
+    const auto mc = validation::profile_from(corridor.world, poses, from, noise, 4000, 99 + from, 4000);
+    for (std::size_t j = from + 1; j < poses.size(); ++j) {
+      EXPECT_GE(est[j], est[j - 1]) << "from " << from << " to " << j;
+      const double m = static_cast<double>(mc.failed_before[j]) / 4000.0;
+      std::printf("from %zu to %zu: Monte Carlo %.4f, estimate %.4f\n", from, j, m, est[j]);
+      if (m < 0.02 || m > 0.8) continue;
+      ++compared;
+      EXPECT_GT(est[j], m / 2) << "from " << from << " to " << j;
+      EXPECT_LT(est[j], m * 2) << "from " << from << " to " << j;
+    }
+  }
+  EXPECT_GE(compared, 4);
+  const BoxScene hall("hall", {0, 0, 10, 6}, {}, 0.05);
+  std::vector<planners::Pose> open{{2.0, 3.0, 0.0}, {6.0, 3.0, 0.0}, {6.0, 3.0, 1.5}};
+  const auto est = covariance_failures(hall.world, open, 0, noise);
+  EXPECT_LT(est.back(), 1e-4);
+}
+
 // When no placement can reach the claim (the start error alone fails more often than allowed
 // along a tight corridor), the result is `incomplete` with the best certified lower bound, not a
 // path relocalised everywhere.
@@ -310,7 +340,7 @@ TEST(RobustPlanner, UncertifiedClaimsNothing) {
   EXPECT_EQ(r.claimed_probability, 0.0);
   EXPECT_NE(r.message.find("uncertified"), std::string::npos) << r.message;
   EXPECT_DOUBLE_EQ(r.stats.k_used, k_for(KRule::Paper, 0.9, 1));
-  EXPECT_FALSE(r.tracks.empty());
+  EXPECT_FALSE(result_tracks(a.built.model, a.built.frame, r).empty());
   EXPECT_TRUE(planners::check_path_on_model(a.built.model, a.built.frame, r.poses));
   EXPECT_TRUE(validation::check_path(a.world, r.poses).valid);
 }

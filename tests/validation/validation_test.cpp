@@ -130,6 +130,52 @@ TEST(ExactWorld, BoxFreeIsMonotone) {
 // The clearance grid only answers "free" where the separating-axis tests do: the same answers
 // with and without it, on random poses, rotations, drives and noisy odometry steps (many near
 // the walls and the box, where it must defer), and it decides most of the queries far from them.
+// The nearest points (ExactWorld::contacts): a wall 0.2 m ahead and the bounds' side 0.5 m to the
+// right, with their normals and arms; and on random free poses, the nearest contact's distance
+// is the exact clearance along its normal (the robot moved by a hair less toward it is free, by a
+// hair more it is not).
+TEST(ExactWorld, ContactsAreTheNearestPoints) {
+  const auto map = room_map();
+  const auto robot = small_robot();
+  const ExactWorld world(map, robot);
+  const auto near = world.contacts({2.3, 0.7, 0.0}, 0.6);
+  ASSERT_EQ(near.size(), 2U);
+  bool wall = false, side = false;
+  for (const auto& c : near) {
+    if (std::abs(c.normal.x + 1) < 1e-12) {
+      wall = true;
+      EXPECT_NEAR(c.distance, 0.2, 1e-12);
+      EXPECT_NEAR(c.arm.x, 0.5, 1e-12);
+    } else {
+      side = true;
+      EXPECT_NEAR(c.normal.y, 1.0, 1e-12);
+      EXPECT_NEAR(c.distance, 0.5, 1e-12);
+      EXPECT_NEAR(c.arm.y, -0.2, 1e-12);
+    }
+  }
+  EXPECT_TRUE(wall && side);
+  EXPECT_TRUE(world.contacts({1.5, 2.0, 0.3}, 0.1).empty());
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> ux(0.0, 6.0), uy(0.0, 4.0), ut(-kPi, kPi);
+  int checked = 0;
+  for (int trial = 0; trial < 4000 && checked < 200; ++trial) {
+    const Pose p{ux(rng), uy(rng), ut(rng)};
+    if (!world.pose_free(p)) continue;
+    const auto all = world.contacts(p, 10.0);
+    ASSERT_FALSE(all.empty());
+    const auto* nearest = &all.front();
+    for (const auto& c : all) nearest = c.distance < nearest->distance ? &c : nearest;
+    if (nearest->distance < 1e-3) continue;
+    ++checked;
+    const auto moved = [&](double by) {
+      return Pose{p.x - by * nearest->normal.x, p.y - by * nearest->normal.y, p.theta};
+    };
+    EXPECT_TRUE(world.pose_free(moved(nearest->distance - 1e-4))) << p.x << " " << p.y << " " << p.theta;
+    EXPECT_FALSE(world.pose_free(moved(nearest->distance + 1e-4))) << p.x << " " << p.y << " " << p.theta;
+  }
+  EXPECT_EQ(checked, 200);
+}
+
 TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
   const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
   for (const auto& [map, robot] :

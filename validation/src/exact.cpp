@@ -723,6 +723,77 @@ double ExactWorld::step_margin(const Pose& pose, double cos_theta, double sin_th
   return std::max(0.0, margin);
 }
 
+std::vector<ExactWorld::Contact> ExactWorld::contacts(const Pose& pose, double within) const {
+  const Impl& w = *impl_;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  std::vector<Vec2> foot;
+  foot.reserve(w.footprint.size());
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Vec2& v : w.footprint) {
+    foot.push_back({pose.x + c * v.x - s * v.y, pose.y + s * v.x + c * v.y});
+    x0 = std::min(x0, foot.back().x), x1 = std::max(x1, foot.back().x);
+    y0 = std::min(y0, foot.back().y), y1 = std::max(y1, foot.back().y);
+  }
+  if (!w.ccw) std::reverse(foot.begin(), foot.end());  // double_sat takes counter-clockwise polygons
+  std::vector<Contact> out;
+  // The sides of the bounds: the footprint's vertex nearest each.
+  const auto side = [&](auto distance_of, Vec2 normal) {
+    Contact best{1e300, normal, {}};
+    for (const Vec2& v : foot) {
+      const double d = distance_of(v);
+      if (d < best.distance) best.distance = std::max(d, 0.0), best.arm = {v.x - pose.x, v.y - pose.y};
+    }
+    if (best.distance <= within) out.push_back(best);
+  };
+  side([&](Vec2 v) { return v.x - w.bounds.xmin; }, {1, 0});
+  side([&](Vec2 v) { return w.bounds.xmax - v.x; }, {-1, 0});
+  side([&](Vec2 v) { return v.y - w.bounds.ymin; }, {0, 1});
+  side([&](Vec2 v) { return w.bounds.ymax - v.y; }, {0, -1});
+  // The nearest points of two disjoint convex polygons: a vertex of one and a point of an edge
+  // of the other. `robot_first`: p is the footprint.
+  const auto nearest = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q, bool robot_first, Contact& best) {
+    for (const Vec2& v : p) {
+      for (std::size_t k = 0; k < q.size(); ++k) {
+        const Vec2 a = q[k], b = q[(k + 1) % q.size()];
+        const double ex = b.x - a.x, ey = b.y - a.y, px = v.x - a.x, py = v.y - a.y;
+        const double len2 = ex * ex + ey * ey;
+        const double t = len2 > 0 ? std::clamp((px * ex + py * ey) / len2, 0.0, 1.0) : 0.0;
+        const Vec2 on{a.x + t * ex, a.y + t * ey};
+        const double d2 = (v.x - on.x) * (v.x - on.x) + (v.y - on.y) * (v.y - on.y);
+        if (d2 < best.distance * best.distance) {
+          const double d = std::sqrt(d2);
+          best.distance = d;
+          const Vec2 robot = robot_first ? v : on, obstacle = robot_first ? on : v;
+          best.normal = d > 0 ? Vec2{(robot.x - obstacle.x) / d, (robot.y - obstacle.y) / d} : Vec2{0, 0};
+          best.arm = robot;
+        }
+      }
+    }
+  };
+  std::vector<uint32_t> seen;
+  for (int j = w.bucket_y(y0 - within); j <= w.bucket_y(y1 + within); ++j) {
+    for (int i = w.bucket_x(x0 - within); i <= w.bucket_x(x1 + within); ++i) {
+      for (uint32_t id : w.bucket[static_cast<size_t>(j * w.buckets + i)]) {
+        const Piece& p = w.pieces[id];
+        if (p.x0 > x1 + within || p.x1 < x0 - within || p.y0 > y1 + within || p.y1 < y0 - within) continue;
+        if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
+        seen.push_back(id);
+        Contact best{1e300, {}, {}};
+        if (double_sat(foot, p.vertices, w.scale) != Gap::Separated) {
+          best.distance = 0;  // overlapping or touching: no direction
+        } else {
+          nearest(foot, p.vertices, true, best);
+          nearest(p.vertices, foot, false, best);
+        }
+        if (best.distance > within) continue;
+        best.arm = {best.arm.x - pose.x, best.arm.y - pose.y};
+        out.push_back(best);
+      }
+    }
+  }
+  return out;
+}
+
 double ExactWorld::footprint_radius() const { return impl_->max_radius; }
 
 bool ExactWorld::box_free(double x0, double x1, double y0, double y1, double theta0, double theta1) const {

@@ -41,6 +41,8 @@ enum class KRule {
   UnionBound,  ///< per track: the quantile at 1 - (1 - p) / (number of tracks)
 };
 
+enum class Placement { MonteCarloProfiles, CovarianceEstimate };
+
 struct RobustOptions {
   double probability = 0.9;
   Noise noise{};
@@ -75,6 +77,11 @@ struct RobustOptions {
   /// A placement whose estimate falls short with profile_runs is made again with the runs its
   /// segments need, up to this many per profile (beyond it the certificate decides alone).
   uint64_t max_profile_runs = 2048;
+  /// How the relocalisation step estimates a segment's failure: Monte Carlo profiles
+  /// (validation::profile_from), or first the covariance estimate (the pose error's covariance
+  /// against the exact nearest obstacle points along the path, no runs), the Monte Carlo
+  /// profiles only once a certificate refuses its placement or it finds none.
+  Placement placement = Placement::CovarianceEstimate;
   /// Drives longer than twice this (m) offer a relocalisation candidate every split_spacing.
   double split_spacing = 0.5;
   /// An extension before the relocalisation step: rotation positions whose motions keep less
@@ -142,7 +149,9 @@ struct RobustStats {
   int rounds = 0;           ///< rounds of the relocalisation step
   int tests = 0;            ///< certificates made (the quick one of the plain path included)
   double test_error = 0;    ///< the error of each test (kCertificateError / (1 + max_rounds))
-  int profiles = 0;         ///< segment profiles of the relocalisation step
+  int profiles = 0;         ///< segment profiles of the relocalisation step (Monte Carlo)
+  int covariance_profiles = 0;  ///< segment estimates of the covariance placement
+  bool placed_by_covariance = false;  ///< the last placement is the covariance estimate's
   uint64_t profile_runs = 0;  ///< runs per profile of the last placement (raised where needed, up to max_profile_runs)
   /// The relocalisation step's estimate of the chosen placement's success.
   double estimated_success = 0;
@@ -157,6 +166,13 @@ struct RobustStats {
   RobustLimitsHit limits_hit;
 };
 
+/// What a result's tracks are made with (result_tracks): the noise, k, the drive pieces, step 2's
+/// horizon.
+struct TrackSettings {
+  Noise noise{};
+  double k = 0, max_piece = 0.5, horizon = 15.0;
+};
+
 struct RobustResult {
   planners::PlanStatus status = planners::PlanStatus::NoPath;
   std::vector<planners::Pose> poses;
@@ -165,7 +181,7 @@ struct RobustResult {
   bool certified = false;
   planners::PlanResult plain;  ///< step 1's result
   RobustStats stats;
-  std::vector<TrackPiece> tracks;
+  TrackSettings track_settings;  ///< the returned path's tracks: result_tracks
   std::vector<geometry::Vec2> intermediate_points;
   std::vector<RiskNode> risk_nodes;
   std::string message;
@@ -182,6 +198,14 @@ inline constexpr double kCertificateError = 0.025;
 [[nodiscard]] Certificate certify_path(const validation::ExactWorld& world, const std::vector<planners::Pose>& poses,
                                        const std::vector<int>& relocalize, const Noise& noise, double probability,
                                        uint64_t runs, uint64_t seed, const planners::StopCondition& stop = {});
+
+/// The covariance placement's estimate (Placement::CovarianceEstimate): out[j], the estimated
+/// failure of the motions from pose `from` to pose j with the pose error drawn afresh at `from`
+/// (0 for j < from), from the error's covariance and the exact nearest obstacle points along
+/// the path; no Monte Carlo.
+[[nodiscard]] std::vector<double> covariance_failures(const validation::ExactWorld& world,
+                                                      const std::vector<planners::Pose>& poses, std::size_t from,
+                                                      const Noise& noise);
 
 /// The optimisation of plan_robust's relocalisation step. Nodes 0..n-1 along a path: 0 the start
 /// and n-1 the goal's arrival, both relocalised and not counted; weight(a, b) (a < b) is -log of
@@ -214,6 +238,11 @@ int centre_positions(const validation::ExactWorld& world, const cspace::Model& m
 [[nodiscard]] RobustResult plan_robust(const planners::ModelCache& cache, const validation::ExactWorld& world,
                                        const planners::Pose& start, const planners::Pose& goal,
                                        const RobustOptions& options = {});
+
+/// The tracks of a result's path as step 2 sees them (the error of at most its horizon of
+/// travel), for the picture and the statistics; made on demand, outside the planning's time.
+[[nodiscard]] std::vector<TrackPiece> result_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
+                                                    const RobustResult& r);
 
 /// The tracks of a path under a relocalisation set with a given k (what step 2 checks; the error
 /// restarts after `horizon` metres of travel, as step 2's does).

@@ -69,6 +69,17 @@ class ExactWorld {
   [[nodiscard]] double step_margin(const geometry::Pose& pose) const;
   /// step_margin with the cosine and sine of pose.theta given (as for step_free).
   [[nodiscard]] double step_margin(const geometry::Pose& pose, double cos_theta, double sin_theta) const;
+  /// Where the footprint at `pose` comes nearest each obstacle piece and each side of the bounds
+  /// within `within` m: the distance, the unit normal from the obstacle's nearest point toward
+  /// the footprint's, and the footprint's nearest point relative to P (world frame). In double
+  /// precision, for estimates (the robust planner's covariance placement), not a free/blocked
+  /// answer: overlapping pieces come with distance 0.
+  struct Contact {
+    double distance = 0;
+    geometry::Vec2 normal;
+    geometry::Vec2 arm;
+  };
+  [[nodiscard]] std::vector<Contact> contacts(const geometry::Pose& pose, double within) const;
   /// The footprint's largest distance from P.
   [[nodiscard]] double footprint_radius() const;
   /// How many region tests needed the exact kernel so far (the rest were decided in double).
