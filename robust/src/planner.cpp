@@ -604,6 +604,9 @@ int counted_relocalisations(const Work& w) {
 }
 
 constexpr int kLooks = 5;
+// The most segments a covariance placement may have (each then has at least a 20th of the
+// budget: 0.25 % for p = 0.9, where the estimate was compared with the Monte Carlo).
+constexpr std::size_t kMostCovarianceSegments = 20;
 
 // Clopper-Pearson (exact) one-sided bounds of a success probability at error alpha.
 double lower_bound_on_p(uint64_t successes, uint64_t runs, double alpha) {
@@ -692,11 +695,17 @@ class CovarianceProfile {
 
   // failed[j]: the estimated failure of the motions from `from` to pose j (the error drawn afresh
   // at `from`, the start pose's own check included), j >= from; 0 before.
-  std::vector<double> failed_before(std::size_t from) {
+  // Beyond a failure of `of_use` the rest is left at 1, not measured (no segment is of use there).
+  std::vector<double> failed_before(std::size_t from, double of_use = 1.0) {
     std::vector<double> out(poses_.size(), 0.0);
     Covariance c = initial_covariance(noise_);
     std::array<double, kSides> worst{};
-    const auto fold = [&](const Sample& sample, const Covariance& cc) {
+    const auto fold = [&](Sample& sample, const Covariance& cc) {
+      // Contacts as far as the error may reach: 4 sigma of the position and of the heading at
+      // the footprint's radius; measured again farther when this error reaches beyond them.
+      const double reach = 4 * (std::sqrt(std::max(cc(0, 0) + cc(1, 1), 0.0)) +
+                                world_.footprint_radius() * std::sqrt(std::max(cc(2, 2), 0.0)));
+      if (reach > sample.within) measure(sample, std::min(std::max(reach, 2 * sample.within), kFarthest));
       for (std::size_t i = 0; i < sample.contacts.size(); ++i) {
         const auto& k = sample.contacts[i];
         double p = 0.5;  // touching: no direction, an even chance
@@ -716,14 +725,20 @@ class CovarianceProfile {
     };
     fold(start_sample(from), c);
     out[from] = failure();
+    const auto past_use = [&](std::size_t j) {
+      if (out[j] <= of_use) return false;
+      std::fill(out.begin() + static_cast<std::ptrdiff_t>(j), out.end(), 1.0);
+      return true;
+    };
+    if (past_use(from)) return out;
     std::vector<Covariance> steps;
     for (std::size_t m = from; m + 1 < poses_.size(); ++m) {
-      const auto& samples = motion_samples(m);
+      auto& samples = motion_samples(m);
       const Pose& a = poses_[m];
       const Pose& b = poses_[m + 1];
       if (is_rotation(a, b)) {
         const double piece = wrap_angle(b.theta - a.theta) / static_cast<double>(samples.size());
-        for (const auto& sample : samples) {
+        for (auto& sample : samples) {
           c = after_rotation(c, piece, noise_);
           fold(sample, c);
         }
@@ -733,6 +748,7 @@ class CovarianceProfile {
         for (std::size_t i = 0; i < samples.size() && i < steps.size(); ++i) fold(samples[i], steps[i]);
       }
       out[m + 1] = failure();
+      if (past_use(m + 1)) break;
     }
     return out;
   }
@@ -740,17 +756,31 @@ class CovarianceProfile {
  private:
   // The sides of the robot a contact's obstacle lies on (in the robot's frame at the sample).
   static constexpr std::size_t kSides = 2;
-  static constexpr double kWithin = 0.6;  // contacts farther than this are left out (m)
+  static constexpr double kWithin = 0.6;     // contacts measured first within this (m)
+  static constexpr double kFarthest = 20.0;  // and never beyond this
   struct Sample {
+    Pose pose;
+    double within = 0;
     std::vector<validation::ExactWorld::Contact> contacts;
     std::vector<uint8_t> side;
   };
 
   Sample sample_at(const Pose& p) const {
     Sample s;
-    // The clearance grid's bound first: nothing within kWithin, no contact to measure.
-    if (world_.step_margin(p) > kWithin) return s;
-    s.contacts = world_.contacts(p, kWithin);
+    s.pose = p;
+    measure(s, kWithin);
+    return s;
+  }
+
+  // The sample's contacts within `within` m.
+  void measure(Sample& s, double within) const {
+    s.within = within;
+    s.contacts.clear();
+    s.side.clear();
+    const Pose& p = s.pose;
+    // The clearance grid's bound first: nothing within reach, no contact to measure.
+    if (world_.step_margin(p) > within) return;
+    s.contacts = world_.contacts(p, within);
     const double c = std::cos(p.theta), sn = std::sin(p.theta);
     for (const auto& k : s.contacts) {
       // The normal points from the obstacle toward the robot: an obstacle on the left, a normal
@@ -758,17 +788,16 @@ class CovarianceProfile {
       const uint8_t side = -k.normal.x * sn + k.normal.y * c < 0 ? 0 : 1;
       s.side.push_back(side);
     }
-    return s;
   }
 
-  const Sample& start_sample(std::size_t from) {
+  Sample& start_sample(std::size_t from) {
     auto it = start_.find(from);
     if (it == start_.end()) it = start_.emplace(from, sample_at(poses_[from])).first;
     return it->second;
   }
 
   // The samples of motion m (made once per path).
-  const std::vector<Sample>& motion_samples(std::size_t m) {
+  std::vector<Sample>& motion_samples(std::size_t m) {
     auto& s = samples_[m];
     if (s) return *s;
     s.emplace();
@@ -877,7 +906,8 @@ class Relocaliser {
     std::vector<std::optional<std::vector<double>>> estimate(k);
     const auto estimated_from = [&](std::size_t a) -> const std::vector<double>& {
       if (!estimate[a]) {
-        estimate[a] = covariance->failed_before(nodes[a]);
+        // (A segment failing more than the whole budget allows is of no use.)
+        estimate[a] = covariance->failed_before(nodes[a], std::min(0.5, 2 * (1 - target)));
         ++stats_.covariance_profiles;
       }
       return *estimate[a];
@@ -1243,11 +1273,21 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
         choice = relocaliser.place(w, target, runs, round_seed, by_covariance);
       }
       bool placed_by_covariance = by_covariance;
-      if (by_covariance && !choice.feasible && !stop.reached()) {  // no placement by the estimate
+      // No placement by the estimate, or one of so many segments that each may fail only less
+      // often than the estimate was seen to follow the Monte Carlo (1/kMostCovarianceSegments of
+      // the budget; docs/robust.md): the Monte Carlo profiles place, no test spent.
+      const std::size_t segments = reloc_indices(w).size() - 1;
+      if (by_covariance && (!choice.feasible || segments > kMostCovarianceSegments) && !stop.reached()) {
         covariance_refused = true;
         placed_by_covariance = false;
         w = shifted;
         choice = relocaliser.place(w, target, runs, round_seed);
+        if (!choice.feasible && options.centre_positions && !centred && !stop.reached()) {  // as above
+          centred = true;
+          centre(shifted);
+          w = shifted;
+          choice = relocaliser.place(w, target, runs, round_seed);
+        }
       }
       // Not feasible with this few runs per profile: again with as many as the placement needs
       // (no test is spent on it), up to max_profile_runs.
@@ -1265,7 +1305,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       if (!options.certify || stop.reached()) break;
       certified = test(w, kLooks);
       if (certified) break;
-      if (placed_by_covariance) {  // the next round: the Monte Carlo's placement, same target
+      if (placed_by_covariance) {  // refused: the next round places by the Monte Carlo profiles
         covariance_refused = true;
         continue;
       }

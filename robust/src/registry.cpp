@@ -362,6 +362,8 @@ nlohmann::ordered_json robust_stats_json(const RobustResult& r) {
   nlohmann::ordered_json segments = nlohmann::ordered_json::array();
   for (const auto& e : s.segments) segments.push_back({{"from", e.from}, {"to", e.to}, {"estimated_success", e.success}});
   j["relocalisation"] = {{"rounds", s.rounds},
+                         {"placed_by", s.rounds == 0 ? "none" : s.placed_by_covariance ? "covariance estimate" : "monte carlo profiles"},
+                         {"covariance_estimates", s.covariance_profiles},
                          {"profiles", s.profiles},
                          {"profile_runs", s.profile_runs},
                          {"estimated_success", s.estimated_success},
