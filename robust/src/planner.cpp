@@ -985,6 +985,11 @@ class Relocaliser {
       allowance = std::max(next, 2 * floor_weight);
       max_failures = allowed_failures(runs, allowance);
     }
+    // The covariance estimates cost little: made from every candidate, so that the optimum below
+    // is over all of them (fewest, then the least estimated failure).
+    if (by_covariance && best.count >= 0) {
+      for (std::size_t a = 0; a + 1 < k && !o_.mvn.limits.stop.reached(); ++a) (void)estimated_from(a);
+    }
     // Then the exact optimum over the nodes profiled so far (fewest, then least weight).
     const RelocalisationChoice dp = fewest_relocalisations(
         k,
