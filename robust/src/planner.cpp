@@ -976,6 +976,8 @@ class Relocaliser {
         best = g;
       }
       if (g.feasible) break;
+      // More segments than plan_robust takes from the estimate: later passes only add more.
+      if (by_covariance && g.count >= 0 && static_cast<std::size_t>(g.count) + 2 > kMostCovarianceSegments) break;
       // Spread the budget over one more segment than this pass used; new profiles then stop
       // once the allowance is spent.
       // Not below twice the estimates' floor (segments with no failure seen): one pass there,
@@ -987,7 +989,8 @@ class Relocaliser {
     }
     // The covariance estimates cost little: made from every candidate, so that the optimum below
     // is over all of them (fewest, then the least estimated failure).
-    if (by_covariance && best.count >= 0) {
+    // (Not for a placement of more segments than plan_robust takes from the estimate.)
+    if (by_covariance && best.count >= 0 && static_cast<std::size_t>(best.count) + 2 <= kMostCovarianceSegments) {
       for (std::size_t a = 0; a + 1 < k && !o_.mvn.limits.stop.reached(); ++a) (void)estimated_from(a);
     }
     // Then the exact optimum over the nodes profiled so far (fewest, then least weight).
