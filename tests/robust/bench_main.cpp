@@ -104,6 +104,9 @@ int main(int argc, char** argv) {
       {"8room", dir + "movingai/8room_000.map", "wheelchair", 1.6, 0.4, false},
       {"arena2", dir + "movingai/arena2.map", "wheelchair", 1.6, 0.4, false}};
   std::vector<std::string> paper_rows;
+  // Over every map's queries: the ratios, robust minus step 1, the relocalisations, certificate runs.
+  std::vector<double> all_ratio, all_overhead;
+  double all_relocs = 0, all_certificate_runs = 0;
   std::printf("| map | robot | queries | solved (certified) | not certified: incomplete / timeout | plain ms (median) | "
               "robust ms (median) | ratio (median) | step 2 ms | centring ms | relocalisation ms | certificate ms | plain MC | robust MC | "
               "claim confirmed | relocalisations | one-per-turn rule | waypoints added | intermediate | length overhead |\n");
@@ -138,7 +141,8 @@ int main(int argc, char** argv) {
     options.noise = odo;
     options.centre_positions = centring;
     options.placement = placement;
-    const std::string label = spec.name + (centring ? "" : " (centre_positions 0)");
+    const std::string label = spec.name + (centring ? "" : " (centre_positions 0)") +
+                              (placement == robust::Placement::MonteCarloProfiles ? " (placement 0)" : "");
     const validation::NoiseModel& noise = odo;
     std::vector<double> plain_ms, robust_ms, ratio, step2_ms, centring_ms, reloc_ms, cert_ms, plain_mc, robust_mc, added, relocs, rule,
         inter, overhead;
@@ -220,6 +224,10 @@ int main(int argc, char** argv) {
       plain_ms.push_back(r.stats.plain_ms);
       robust_ms.push_back(r.stats.time_ms);
       ratio.push_back(r.stats.time_ms / std::max(r.stats.plain_ms, 1e-3));
+      all_ratio.push_back(ratio.back());
+      all_overhead.push_back(r.stats.time_ms - r.stats.plain_ms);
+      all_relocs += r.stats.relocalisations;
+      all_certificate_runs += static_cast<double>(r.stats.certificate.runs);
       step2_ms.push_back(r.stats.robust_ms);
       centring_ms.push_back(r.stats.centring_ms);
       reloc_ms.push_back(r.stats.relocalisation_ms);
@@ -258,6 +266,9 @@ int main(int argc, char** argv) {
                   100 * mean(paper_overhead));
     paper_rows.emplace_back(row);
   }
+  std::printf("\nOver the %zu solved queries: median ratio %.2fx, robust minus step 1 %.2f ms (median); "
+              "%.0f relocalisations, %.0f certificate runs in all.\n",
+              all_ratio.size(), median(all_ratio), median(all_overhead), all_relocs, all_certificate_runs);
   std::printf("\nThe paper's variant (plan_robust_paper) on the same queries:\n\n"
               "| map | queries | robust | not robust | incomplete | timeout | ms (median) | plain MC | paper MC | "
               "tracks blocked | intermediate | re-plans | length overhead |\n"
