@@ -682,12 +682,12 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
 // (ExactWorld::contacts), no runs. At each sample pose (every odometry step of a drive, every
 // 0.1 rad of a rotation) a contact fails when the error moves the footprint's nearest point
 // toward the obstacle by more than its distance, linearised: Phi(-d / sigma), sigma^2 = g' C g,
-// g the distance's gradient in (x, y, theta). The contacts' normals fall in 8 directions; in each
-// the segment fails as its worst sample so far (one error moves the robot toward one side all
-// along: the samples of a direction are nearly one event), the directions independently. An
+// g the distance's gradient in (x, y, theta). Each contact lies on the robot's left or right; on
+// each side the segment fails as its worst sample so far (one error moves the robot toward one
+// side all along: the samples of a side are nearly one event), the two sides independently. An
 // estimate only: the certificate decides. Against profiles of 4000 runs on the 40 apartment
-// queries of docs/robust.md, its estimates of segments failing 1-6 % are within 0.5-2x (median
-// 1.0-1.1x), longer segments overestimated (docs/robust.md "Covariance placement").
+// queries of docs/robust.md: median 0.9-1.2x their failure for segments failing 0.2-15 %; below
+// them along even corridors (docs/robust.md "Covariance placement").
 class CovarianceProfile {
  public:
   CovarianceProfile(const validation::ExactWorld& world, const std::vector<Pose>& poses, const Noise& noise)
