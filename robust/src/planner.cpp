@@ -1271,15 +1271,19 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       // of its placements or it finds none: then the Monte Carlo profiles.
       const bool by_covariance = options.placement == Placement::CovarianceEstimate && !covariance_refused;
       const uint64_t round_seed = options.seed + 31ULL * static_cast<uint64_t>(round + 1);
-      auto choice = relocaliser.place(w, target, runs, round_seed, by_covariance);
-      // Centring, once, when the path as step 2 left it has no placement that reaches the target
-      // with these runs; then placed again.
-      if (!choice.feasible && options.centre_positions && !centred && !stop.reached()) {
-        centred = true;
-        centre(shifted);
-        w = shifted;
-        choice = relocaliser.place(w, target, runs, round_seed, by_covariance);
-      }
+      // A placement; centring, once, when the path as step 2 left it has none that reaches the
+      // target with these runs, then placed again.
+      const auto place_centring_once = [&](bool by_estimate) {
+        auto placed = relocaliser.place(w, target, runs, round_seed, by_estimate);
+        if (!placed.feasible && options.centre_positions && !centred && !stop.reached()) {
+          centred = true;
+          centre(shifted);
+          w = shifted;
+          placed = relocaliser.place(w, target, runs, round_seed, by_estimate);
+        }
+        return placed;
+      };
+      auto choice = place_centring_once(by_covariance);
       bool placed_by_covariance = by_covariance;
       // No placement by the estimate, or one of so many segments that each may fail only less
       // often than the estimate was seen to follow the Monte Carlo (1/kMostCovarianceSegments of
@@ -1289,13 +1293,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
         covariance_refused = true;
         placed_by_covariance = false;
         w = shifted;
-        choice = relocaliser.place(w, target, runs, round_seed);
-        if (!choice.feasible && options.centre_positions && !centred && !stop.reached()) {  // as above
-          centred = true;
-          centre(shifted);
-          w = shifted;
-          choice = relocaliser.place(w, target, runs, round_seed);
-        }
+        choice = place_centring_once(false);
       }
       // Not feasible with this few runs per profile: again with as many as the placement needs
       // (no test is spent on it), up to max_profile_runs.
