@@ -253,8 +253,8 @@ std::string reproduce_robust_section() {
        << r.stats.relocalisations << " relocalisations besides start and goal; one per turn would place "
        << r.stats.relocalisations_one_per_turn << "), " << r.stats.tests << " test(s). Certificate "
        << r.stats.certificate.successes << "/" << r.stats.certificate.runs << " (Clopper-Pearson lower bound "
-       << fixed(r.stats.certificate.lower_bound, 3) << " at error " << fixed(r.stats.certificate.alpha / std::max(r.stats.certificate.looks, 1) * 100, 3)
-       << " % per look). Times: plain " << fixed(r.stats.plain_ms, 1) << " ms, step 2 " << fixed(r.stats.robust_ms, 1)
+       << fixed(r.stats.certificate.lower_bound, 3) << " at error " << fixed(r.stats.certificate.look_error * 100, 3)
+       << " % at its last look). Times: plain " << fixed(r.stats.plain_ms, 1) << " ms, step 2 " << fixed(r.stats.robust_ms, 1)
        << " ms, relocalisation " << fixed(r.stats.relocalisation_ms, 1) << " ms, certificate " << fixed(r.stats.certificate_ms, 0)
        << " ms. 90 % whole-path success, by the 2000 runs' 95 % interval: plain path below it (upper bound < 0.9): "
        << (o.plain_mc.wilson95[1] < 0.9 ? "yes" : "no") << "; paper variant at or above it (lower bound >= 0.9): "

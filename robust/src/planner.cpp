@@ -6,6 +6,7 @@
 #include <boost/math/distributions/binomial.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -603,7 +604,6 @@ int counted_relocalisations(const Work& w) {
   return n;
 }
 
-constexpr int kLooks = 5;
 // The most segments a covariance placement may have (each then has at least a 20th of the
 // budget: 0.25 % for p = 0.9, where the estimate was compared with the Monte Carlo).
 constexpr std::size_t kMostCovarianceSegments = 20;
@@ -626,25 +626,38 @@ uint64_t fewest_runs(double probability, double alpha) {
   return static_cast<uint64_t>(std::ceil(std::log(alpha) / std::log(probability) - 1e-9));
 }
 
-// The certificate, one sequential test with error at most alpha: up to `looks` looks, at n0, 2 n0,
-// 4 n0, ... runs in all (n0 the fewest runs that can certify at alpha / looks, the last look at
-// max(runs, n0)); after each, the Clopper-Pearson bounds at alpha / looks (so at most alpha over the
-// looks). Certified as soon as the lower bound reaches p; stops when the upper bound falls below it.
+// The certificate's looks (one sequential test): the first look takes half the test's error, the
+// others share the rest; they are made after n0, 1.5 n0, 1.5^2 n0, ... runs in all (n0 the fewest
+// runs that can certify at the first look's error), the last after max(runs, the one before).
+// (docs/robust.md: the expected runs of this design against even shares and doubling.)
+constexpr int kLooks = 8;
+constexpr double kLookGrowth = 1.5;
+double look_error(double alpha, int looks, int look) {
+  if (looks <= 1) return alpha;
+  return look == 0 ? alpha / 2 : alpha / (2.0 * (looks - 1));
+}
+
+// The certificate, one sequential test with error at most alpha: up to `looks` looks (above);
+// after each, the Clopper-Pearson bounds at that look's error (so at most alpha over the looks).
+// Certified as soon as the lower bound reaches p; stops when the upper bound falls below it.
+// threads: for the runs (0: every core; the runs and so the result do not depend on it).
 Certificate certify_runs(const validation::ExactWorld& world, const std::vector<Pose>& path,
                          const std::vector<int>& relocalize, const Noise& model_noise, double probability,
-                         uint64_t runs, uint64_t seed, const planners::StopCondition& stop, double alpha, int looks) {
-  const double alpha_look = alpha / looks;
-  const uint64_t n0 = fewest_runs(probability, alpha_look);
+                         uint64_t runs, uint64_t seed, const planners::StopCondition& stop, double alpha, int looks,
+                         unsigned threads = 0) {
+  const uint64_t n0 = fewest_runs(probability, look_error(alpha, looks, 0));
   const uint64_t total = std::min<uint64_t>(std::max(runs, n0), 200'000);
   Certificate c;
   c.run = true;
   c.seed = seed;
   c.alpha = alpha;
   c.looks = looks;
-  uint64_t until = n0;
   for (int look = 0; look < looks; ++look) {
     if (look > 0 && stop.reached()) break;  // the claim then rests on the runs made
-    until = look + 1 == looks ? total : std::min(total, until);
+    const double error = look_error(alpha, looks, look);
+    const uint64_t until = look + 1 == looks ? total
+                                             : std::min<uint64_t>(total, static_cast<uint64_t>(std::llround(
+                                                                             static_cast<double>(n0) * std::pow(kLookGrowth, look))));
     if (until <= c.runs) continue;
     // The last look's runs in chunks of 8, 16, ... up to n0/2 (at least 16); it ends early once
     // even all its remaining runs succeeding could not certify (it would not, run to its end:
@@ -656,20 +669,20 @@ Certificate certify_runs(const validation::ExactWorld& world, const std::vector<
       const uint64_t chunk = look + 1 == looks ? std::min({until - c.runs, chunk_size, std::max<uint64_t>(n0 / 2, 16)}) : until - c.runs;
       chunk_size *= 2;
       // Run r of the look is run (c.runs - look_start + r): the chunks make the same runs as one call.
-      const auto r = validation::simulate(world, path, relocalize, model_noise, chunk, look_seed, 0, c.runs - look_start);
+      const auto r = validation::simulate(world, path, relocalize, model_noise, chunk, look_seed, threads, c.runs - look_start);
       c.runs += r.runs;
       c.successes += r.successes;
       futile = look + 1 == looks && c.runs < until &&
-               lower_bound_on_p(c.successes + (until - c.runs), until, alpha_look) < probability;
+               lower_bound_on_p(c.successes + (until - c.runs), until, error) < probability;
     }
-    c.lower_bound = lower_bound_on_p(c.successes, c.runs, alpha_look);
+    c.lower_bound = lower_bound_on_p(c.successes, c.runs, error);
+    c.look_error = error;
     if (futile) break;
     if (c.lower_bound >= probability) {
       c.certified = true;
       break;
     }
-    if (upper_bound_on_p(c.successes, c.runs, alpha_look) < probability) break;
-    until *= 2;
+    if (upper_bound_on_p(c.successes, c.runs, error) < probability) break;
   }
   c.success_rate = c.runs ? static_cast<double>(c.successes) / static_cast<double>(c.runs) : 0.0;
   c.wilson95 = validation::wilson_interval(c.successes, c.runs);
@@ -700,6 +713,8 @@ class CovarianceProfile {
     std::vector<double> out(poses_.size(), 0.0);
     Covariance c = initial_covariance(noise_);
     std::array<double, kSides> worst{};
+    std::array<double, kSides> worst_z2;  // the z^2 / 2 of each side's worst contact so far
+    worst_z2.fill(std::numeric_limits<double>::infinity());
     const auto fold = [&](Sample& sample, const Covariance& cc) {
       // Contacts as far as the error may reach: 4 sigma of the position and of the heading at
       // the footprint's radius; measured again farther when this error reaches beyond them.
@@ -708,14 +723,18 @@ class CovarianceProfile {
       if (reach > sample.within) measure(sample, std::min(std::max(reach, 2 * sample.within), kFarthest));
       for (std::size_t i = 0; i < sample.contacts.size(); ++i) {
         const auto& k = sample.contacts[i];
-        double p = 0.5;  // touching: no direction, an even chance
+        const std::size_t side = sample.side[i];
+        double z2 = 0;  // (d / sigma)^2 / 2; touching: no direction, an even chance (z = 0)
         if (k.distance > 0) {
           const Eigen::Vector3d g(-k.normal.x, -k.normal.y, k.normal.x * k.arm.y - k.normal.y * k.arm.x);
           const double var = g.dot(cc * g);
           if (!(var > 0)) continue;
-          p = 0.5 * std::erfc(k.distance / std::sqrt(2 * var));
+          z2 = k.distance * k.distance / (2 * var);
         }
-        worst[sample.side[i]] = std::max(worst[sample.side[i]], p);
+        // erfc falls with z: only a contact nearer (in sigmas) than the side's worst can raise it.
+        if (!(z2 < worst_z2[side])) continue;
+        worst_z2[side] = z2;
+        worst[side] = std::max(worst[side], 0.5 * std::erfc(std::sqrt(z2)));
       }
     };
     const auto failure = [&] {
@@ -751,6 +770,19 @@ class CovarianceProfile {
       if (past_use(m + 1)) break;
     }
     return out;
+  }
+
+  // Every motion's samples made at once, the motions spread over the cores (the same samples
+  // as made one by one when first needed: failed_before from every candidate needs them all).
+  void measure_all() {
+    std::vector<std::size_t> todo;
+    for (std::size_t m = 0; m + 1 < poses_.size(); ++m) {
+      if (!samples_[m]) todo.push_back(m);
+    }
+    std::atomic<std::size_t> next{0};
+    validation::on_threads(0, todo.size(), [&](unsigned) {
+      for (std::size_t i = next++; i < todo.size(); i = next++) make_samples(todo[i]);
+    });
   }
 
  private:
@@ -798,8 +830,12 @@ class CovarianceProfile {
 
   // The samples of motion m (made once per path).
   std::vector<Sample>& motion_samples(std::size_t m) {
+    if (!samples_[m]) make_samples(m);
+    return *samples_[m];
+  }
+
+  void make_samples(std::size_t m) {
     auto& s = samples_[m];
-    if (s) return *s;
     s.emplace();
     const Pose& a = poses_[m];
     const Pose& b = poses_[m + 1];
@@ -817,7 +853,6 @@ class CovarianceProfile {
         s->push_back(sample_at({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta}));
       }
     }
-    return *s;
   }
 
   const validation::ExactWorld& world_;
@@ -902,7 +937,10 @@ class Relocaliser {
     // estimate counts that, and a path of many segments needs more runs.
     // The covariance estimate's profiles (by_covariance), each made when first needed.
     std::optional<CovarianceProfile> covariance;
-    if (by_covariance) covariance.emplace(world_, cand.poses, o_.noise);
+    if (by_covariance) {
+      covariance.emplace(world_, cand.poses, o_.noise);
+      covariance->measure_all();
+    }
     std::vector<std::optional<std::vector<double>>> estimate(k);
     const auto estimated_from = [&](std::size_t a) -> const std::vector<double>& {
       if (!estimate[a]) {
@@ -1170,6 +1208,13 @@ std::vector<TrackPiece> tracks_on(SectorLookup& lookup, const std::vector<Pose>&
 
 }  // namespace
 
+double test_error(int index, int max_rounds) {
+  if (index <= 0) return kCertificateError / 8;
+  if (max_rounds <= 1) return kCertificateError * 7 / 8;
+  if (index == 1) return kCertificateError * 5 / 8;
+  return kCertificateError * 2 / 8 / (max_rounds - 1);
+}
+
 std::vector<TrackPiece> path_tracks(const cspace::Model& model, const cspace::GridFrame& frame,
                                     const std::vector<Pose>& poses, const std::vector<int>& relocalize,
                                     const Noise& noise, double k, double max_piece, double horizon) {
@@ -1212,19 +1257,20 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   st.k_paper = k_for(KRule::Paper, p, 1);
   const double k = k_for(options.k_rule, p, w.poses.size() - 1);
   // The error budget: at most 1 + max_rounds tests (the plain path's quick one, then one per
-  // round), each at kCertificateError / tests; the claim rests on the first one that certifies,
-  // so the chance that any certifies a path below p is at most kCertificateError.
-  const int tests = 1 + options.max_rounds;
-  const double alpha = kCertificateError / tests;
-  st.test_error = alpha;
+  // round): the quick one at kCertificateError / 8, the first round's at 5/8 (most paths are
+  // certified there), the later rounds sharing the last 2/8 (with one round, it takes 7/8). The
+  // claim rests on the first test that certifies, so the chance that any certifies a path below
+  // p is at most kCertificateError (the union bound).
   uint64_t next_seed = options.seed;
   std::optional<Work> best;  // the path with the best certified lower bound so far
   Certificate best_certificate;
-  const auto test = [&](const Work& path, int looks) {
+  // The quick test (one look, twice the fewest runs that can certify) or a round's test.
+  const auto test = [&](const Work& path, bool quick, unsigned threads) {
     const auto t = std::chrono::steady_clock::now();
+    const double alpha = test_error(st.tests, options.max_rounds);
     const Certificate c = certify_runs(world, path.poses, reloc_indices(path), options.noise, p,
-                                       looks == 1 ? 2 * fewest_runs(p, alpha) : options.certificate_runs, next_seed,
-                                       stop, alpha, looks);
+                                       quick ? 2 * fewest_runs(p, alpha) : options.certificate_runs, next_seed, stop,
+                                       alpha, quick ? 1 : kLooks, threads);
     next_seed += 1'000'003;
     ++st.tests;
     st.certificate_ms += ms_since(t);
@@ -1232,24 +1278,44 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     return c.certified;
   };
   bool certified = false;
-  // Stage 0: the plain path as it is, one quick look (twice the fewest runs that can certify).
-  if (options.certify) certified = test(w, 1);
+  // Step 2 (section 8.3): the tracks checked, the intermediate points and the risk re-plans
+  // move the path away from obstacles before any relocalisation is added.
+  // First without the Case 2 re-plans (they build a model without the risk codes and its
+  // cache); with them only when the first round is not certified.
+  const Work plain_path = w;
+  const auto shift = [&](bool replans, RobustStats& stats, std::vector<RiskNode>& risk) {
+    Work x = plain_path;
+    Step2 step2(cache, options, x, stats, risk);
+    const auto t1 = std::chrono::steady_clock::now();
+    step2.run(k, goal, replans);
+    stats.robust_ms += ms_since(t1);
+    return x;
+  };
+  Work shifted;
+  if (options.certify) {
+    // Stage 0, the plain path as it is, one quick look, on one core; beside it on the other,
+    // step 2's first pass, whose work (path, statistics, risk codes) is dropped when the plain
+    // path is certified. (Their times overlap: certificate_ms and step2_ms both count them.)
+    RobustStats step2_stats = st;
+    std::vector<RiskNode> step2_risk;
+    validation::on_threads(2, 2, [&](unsigned t) {
+      if (t == 1) {
+        certified = test(w, true, 1);
+      } else {
+        shifted = shift(false, step2_stats, step2_risk);
+      }
+    });
+    if (!certified) {
+      st.robust_ms = step2_stats.robust_ms, st.replan_ms = step2_stats.replan_ms;
+      std::copy(std::begin(step2_stats.cases), std::end(step2_stats.cases), std::begin(st.cases));
+      st.intermediate_points = step2_stats.intermediate_points, st.replans = step2_stats.replans;
+      st.unresolved_tracks = step2_stats.unresolved_tracks, st.limits_hit = step2_stats.limits_hit;
+      out.risk_nodes = std::move(step2_risk);
+    }
+  }
   if (!certified && !stop.reached()) {
-    // Step 2 (section 8.3): the tracks checked, the intermediate points and the risk re-plans
-    // move the path away from obstacles before any relocalisation is added.
-    // First without the Case 2 re-plans (they build a model without the risk codes and its
-    // cache); with them only when the first round is not certified.
-    const Work plain_path = w;
-    const auto shift = [&](bool replans) {
-      Work x = plain_path;
-      Step2 step2(cache, options, x, st, out.risk_nodes);
-      const auto t1 = std::chrono::steady_clock::now();
-      step2.run(k, goal, replans);
-      st.robust_ms += ms_since(t1);
-      return x;
-    };
     // (Uncertified, nothing decides between the two: the re-plans at once.)
-    Work shifted = shift(!options.certify);
+    if (!options.certify) shifted = shift(true, st, out.risk_nodes);
     const auto centre = [&](Work& x) {
       const auto t3 = std::chrono::steady_clock::now();
       st.positions_moved = Centring(world, cache.model(), cache.frame()).run(x, options.centre_below, stop);
@@ -1309,7 +1375,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       st.estimated_success = choice.estimated;
       st.relocalisations_one_per_turn = choice.one_per_turn;
       if (!options.certify || stop.reached()) break;
-      certified = test(w, kLooks);
+      certified = test(w, false, 0);
       if (certified) break;
       if (placed_by_covariance) {  // refused: the next round places by the Monte Carlo profiles
         covariance_refused = true;
@@ -1317,7 +1383,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
       }
       if (!replanned) {  // the next round on the path the re-plans change
         replanned = true;
-        shifted = shift(true);
+        shifted = shift(true, st, out.risk_nodes);
         if (centred) centre(shifted);
         continue;
       }

@@ -356,6 +356,7 @@ nlohmann::ordered_json robust_stats_json(const RobustResult& r) {
                       {"lower_bound", s.certificate.lower_bound},
                       {"error", s.certificate.alpha},
                       {"looks", s.certificate.looks},
+                      {"look_error", s.certificate.look_error},
                       {"seed", s.certificate.seed},
                       {"rounds", s.rounds},
                       {"tests", s.tests}};

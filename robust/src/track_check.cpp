@@ -48,15 +48,23 @@ const uint64_t* SectorLookup::mask(int i, int j) {
   return bits_.data() + it->second;
 }
 
-bool SectorLookup::free_for_headings(int i, int j, double theta_lo, double theta_hi) {
-  if (i < 0 || j < 0 || i >= frame_.side() || j >= frame_.side()) return false;
-  const int n = frame_.sectors;
-  const double w = frame_.sector_width();
+std::pair<int64_t, int64_t> SectorLookup::sectors_touching(double theta_lo, double theta_hi) const {
   // Every sector whose closed interval meets [theta_lo, theta_hi] (a boundary heading belongs
   // to both neighbours; the small slack keeps this a superset).
-  const auto s_lo = static_cast<int64_t>(std::floor((theta_lo + w / 2) / w - 1e-9));
-  const auto s_hi = static_cast<int64_t>(std::floor((theta_hi + w / 2) / w + 1e-9));
+  const double w = frame_.sector_width();
+  return {static_cast<int64_t>(std::floor((theta_lo + w / 2) / w - 1e-9)),
+          static_cast<int64_t>(std::floor((theta_hi + w / 2) / w + 1e-9))};
+}
+
+bool SectorLookup::free_for_headings(int i, int j, double theta_lo, double theta_hi) {
+  const auto [s_lo, s_hi] = sectors_touching(theta_lo, theta_hi);
+  return free_for_sectors(i, j, s_lo, s_hi);
+}
+
+bool SectorLookup::free_for_sectors(int i, int j, int64_t s_lo, int64_t s_hi) {
+  if (i < 0 || j < 0 || i >= frame_.side() || j >= frame_.side()) return false;
   if (cache_) return cache_->sectors_free(i, j, s_lo, s_hi);
+  const int n = frame_.sectors;
   const uint64_t* m = mask(i, j);
   const auto all_set = [&](int64_t a, int64_t b) {
     for (int64_t s = a; s <= b; ++s) {
@@ -81,47 +89,61 @@ TrackCheck check_track_on_model(SectorLookup& lookup, const std::vector<Vec2>& r
                                 const std::array<Vec2, 2>& t2, double theta_lo, double theta_hi) {
   const cspace::GridFrame& frame = lookup.frame();
   TrackCheck out;
+  const auto [s_lo, s_hi] = lookup.sectors_touching(theta_lo, theta_hi);
   std::vector<Vec2> cells;
+  cells.reserve(region.size());
   for (Vec2 p : region) cells.push_back(frame.to_cells(p));
   double y0 = 1e300, y1 = -1e300;
   for (Vec2 v : cells) y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   // Row by row: the closed cells of row j that meet the convex region are those whose x-range
-  // meets the x-extent of the region clipped to the row's strip [j, j + 1] (each cell spans the
-  // strip's height). Near-touching counts as meeting (the slack eps), as a superset.
+  // meets the x-extent of the region's part in the row's strip [j, j + 1] (each cell spans the
+  // strip's height): the extent of the vertices inside the strip and of the edges' crossings
+  // of its two lines, gathered edge by edge over the rows each edge spans. Near-touching counts
+  // as meeting (the slack eps), as a superset.
   constexpr double eps = 1e-9;
-  std::vector<Vec2> clipped, next;
-  for (int j = static_cast<int>(std::floor(y0 - eps)); j <= static_cast<int>(std::floor(y1 + eps)); ++j) {
-    const double lo = j - eps, hi = j + 1 + eps;
-    clipped = cells;
-    for (const auto& [bound, keep_above] : {std::pair{lo, true}, std::pair{hi, false}}) {
-      next.clear();
-      const auto inside = [&](Vec2 v) { return keep_above ? v.y >= bound : v.y <= bound; };
-      for (std::size_t k = 0; k < clipped.size(); ++k) {
-        const Vec2 a = clipped[k], b = clipped[(k + 1) % clipped.size()];
-        if (inside(a)) next.push_back(a);
-        if (inside(a) != inside(b) && a.y != b.y) {
-          const double t = (bound - a.y) / (b.y - a.y);
-          next.push_back({a.x + t * (b.x - a.x), bound});
-        }
-      }
-      clipped.swap(next);
+  const int row0 = static_cast<int>(std::floor(y0 - eps)), row1 = static_cast<int>(std::floor(y1 + eps));
+  std::vector<std::pair<double, double>> extent(static_cast<std::size_t>(row1 - row0 + 1), {1e300, -1e300});
+  const auto extend = [&](int j, double x) {
+    if (j < row0 || j > row1) return;
+    auto& [lo, hi] = extent[static_cast<std::size_t>(j - row0)];
+    lo = std::min(lo, x), hi = std::max(hi, x);
+  };
+  const std::size_t n = cells.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = cells[k], b = cells[(k + 1) % n];
+    // Vertex a is in the strips [j - eps, j + 1 + eps] holding its y.
+    for (int j = static_cast<int>(std::floor(a.y - 1 - eps)); j <= static_cast<int>(std::floor(a.y + eps)); ++j) {
+      if (a.y >= j - eps && a.y <= j + 1 + eps) extend(j, a.x);
     }
-    if (clipped.empty()) continue;
-    double x0 = 1e300, x1 = -1e300;
-    for (Vec2 v : clipped) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
+    // The edge's crossings of the lines y = j - eps (row j's lower line) and y = j + 1 + eps
+    // (its upper line).
+    const double ylo = std::min(a.y, b.y), yhi = std::max(a.y, b.y);
+    for (int j = static_cast<int>(std::floor(ylo - 1 - eps)); j <= static_cast<int>(std::floor(yhi + eps)) + 1; ++j) {
+      for (const double bound : {j - eps, j + 1 + eps}) {
+        if ((a.y < bound) != (b.y < bound)) extend(j, a.x + (bound - a.y) / (b.y - a.y) * (b.x - a.x));
+      }
+    }
+  }
+  for (int j = row0; j <= row1; ++j) {
+    const auto [x0, x1] = extent[static_cast<std::size_t>(j - row0)];
+    if (x0 > x1) continue;
     for (int i = static_cast<int>(std::ceil(x0 - eps - 1)); i <= static_cast<int>(std::floor(x1 + eps)); ++i) {
-      if (!lookup.free_for_headings(i, j, theta_lo, theta_hi)) out.blocked_cells.emplace_back(i, j);
+      if (!lookup.free_for_sectors(i, j, s_lo, s_hi)) out.blocked_cells.emplace_back(i, j);
     }
   }
   out.region_free = out.blocked_cells.empty();
-  // Ray tracing of T1 and T2 (sampled at a quarter cell: every cell the segment crosses is met).
+  // Ray tracing of T1 and T2 (sampled at a quarter cell: every cell the segment crosses is met;
+  // each cell asked once).
   const auto trace = [&](const std::array<Vec2, 2>& t, bool& hit, double& first, Vec2& point) {
     const Vec2 a = frame.to_cells(t[0]), b = frame.to_cells(t[1]);
     const int steps = std::max(1, static_cast<int>(std::ceil(4 * std::hypot(b.x - a.x, b.y - a.y))));
+    int last_i = 0, last_j = 0;
     for (int s = 0; s <= steps; ++s) {
       const double u = static_cast<double>(s) / steps;
       const int i = static_cast<int>(std::floor(a.x + u * (b.x - a.x))), j = static_cast<int>(std::floor(a.y + u * (b.y - a.y)));
-      if (!lookup.free_for_headings(i, j, theta_lo, theta_hi)) {
+      if (s > 0 && i == last_i && j == last_j) continue;
+      last_i = i, last_j = j;
+      if (!lookup.free_for_sectors(i, j, s_lo, s_hi)) {
         hit = true;
         first = u;
         point = {frame.x_of(i + 0.5), frame.y_of(j + 0.5)};

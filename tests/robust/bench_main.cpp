@@ -242,8 +242,8 @@ int main(int argc, char** argv) {
       rule.push_back(r.stats.relocalisations_one_per_turn);
       inter.push_back(r.stats.intermediate_points);
       overhead.push_back(r.stats.plain_length_m > 0 ? r.stats.length_m / r.stats.plain_length_m - 1 : 0);
-      std::fprintf(stderr, "%s query %d: %.1f m, plain %.1f ms MC %.3f; robust %.1f ms (step 2 %.1f of which re-plans %.1f, centring %.1f, "
-                   "relocalisation %.1f, certificate %.1f) MC %.3f claim %.3f, +%zu poses, %d relocalisations (rule %d); %d rounds, %d tests, %d profiles of %llu runs, %llu certificate runs\n",
+      std::fprintf(stderr, "%s query %d: %.1f m, plain %.2f ms MC %.3f; robust %.2f ms (step 2 %.2f of which re-plans %.2f, centring %.2f, "
+                   "relocalisation %.2f, certificate %.2f) MC %.3f claim %.3f, +%zu poses, %d relocalisations (rule %d); %d rounds, %d tests, %d profiles of %llu runs, %llu certificate runs\n",
                    spec.name.c_str(), made, r.stats.plain_length_m, r.stats.plain_ms, mc_plain.success_rate, r.stats.time_ms,
                    r.stats.robust_ms, r.stats.replan_ms, r.stats.centring_ms, r.stats.relocalisation_ms, r.stats.certificate_ms, mc_robust.success_rate,
                    r.claimed_probability, r.poses.size() - r.stats.plain_poses, r.stats.relocalisations,

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -62,6 +63,19 @@ TEST(Certificate, WrongCertificationsAtMostTheStatedError) {
   std::printf("upper-bound check: %llu of %d wrong (95 %% lower bound %.1f %%)\n", static_cast<unsigned long long>(naive_wrong), kNaive,
               100 * naive[0]);
   EXPECT_GT(naive[0], kCertificateError);
+}
+
+// The union bound over a query's tests: their errors sum to the stated error for any number of
+// rounds (plan_robust makes at least one round), each positive.
+TEST(Certificate, TestErrorsShareTheStatedError) {
+  for (int max_rounds = 0; max_rounds <= 6; ++max_rounds) {
+    double sum = 0;
+    for (int index = 0; index <= std::max(1, max_rounds); ++index) {
+      EXPECT_GT(test_error(index, max_rounds), 0) << "max_rounds " << max_rounds << ", test " << index;
+      sum += test_error(index, max_rounds);
+    }
+    EXPECT_NEAR(sum, kCertificateError, 1e-15) << "max_rounds " << max_rounds;
+  }
 }
 
 }  // namespace

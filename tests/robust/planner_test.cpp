@@ -269,7 +269,8 @@ TEST(RobustPlanner, RelocalisationsChosenForTheClaim) {
     EXPECT_GE(r.stats.estimated_success, 0.9) << "seed " << seed;
     EXPECT_GE(r.stats.tests, 1);
     EXPECT_LE(r.stats.tests, 1 + options.max_rounds);
-    EXPECT_DOUBLE_EQ(r.stats.certificate.alpha, kCertificateError / (1 + options.max_rounds));
+    // The claim rests on the last test made, at its share of the error budget.
+    EXPECT_DOUBLE_EQ(r.stats.certificate.alpha, test_error(r.stats.tests - 1, options.max_rounds));
     EXPECT_TRUE(validation::check_path(a.world, r.poses).valid) << "seed " << seed;
     const auto mc = validation::simulate(a.world, r.poses, r.relocalize, options.noise, 2000, 4242 + seed);
     EXPECT_GE(mc.wilson95[0], r.claimed_probability - kClaimTolerance) << "seed " << seed << ": " << mc.successes << "/2000";

@@ -216,6 +216,10 @@ void on_threads(unsigned n, const std::function<void(unsigned)>& work) {
 
 }  // namespace
 
+void on_threads(unsigned threads, uint64_t tasks, const std::function<void(unsigned)>& work) {
+  on_threads(thread_count(threads, tasks), work);
+}
+
 MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
                           const NoiseModel& noise, uint64_t runs, uint64_t seed, unsigned threads, uint64_t first_run) {
   const Executor exec(world, poses, relocalize, noise);

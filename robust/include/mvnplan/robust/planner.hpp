@@ -119,9 +119,10 @@ struct Certificate {
   uint64_t runs = 0, successes = 0, seed = 0;
   double success_rate = 0;
   std::array<double, 2> wilson95{0, 0};  ///< 95 % Wilson interval of all runs made
-  double alpha = 0;        ///< the test's error (kCertificateError split over the tests made)
-  int looks = 0;           ///< looks allowed (each at alpha / looks)
-  double lower_bound = 0;  ///< Clopper-Pearson lower bound at alpha / looks of the runs made
+  double alpha = 0;        ///< the test's error (its share of kCertificateError)
+  int looks = 0;           ///< looks allowed (the first at alpha / 2, the others sharing the rest)
+  double look_error = 0;   ///< the error of the last look made
+  double lower_bound = 0;  ///< Clopper-Pearson lower bound at look_error of the runs made
 };
 
 /// Limits of step 2 that ended or skipped something (named in RobustResult::message).
@@ -148,7 +149,6 @@ struct RobustStats {
   double centring_ms = 0;   ///< time of centre_positions
   int rounds = 0;           ///< rounds of the relocalisation step
   int tests = 0;            ///< certificates made (the quick one of the plain path included)
-  double test_error = 0;    ///< the error of each test (kCertificateError / (1 + max_rounds))
   int profiles = 0;         ///< segment profiles of the relocalisation step (Monte Carlo)
   int covariance_profiles = 0;  ///< segment estimates of the covariance placement
   bool placed_by_covariance = false;  ///< the last placement is the covariance estimate's
@@ -192,9 +192,16 @@ struct RobustResult {
 /// probability is below the one asked (split over its tests), or that certify_path certifies one.
 inline constexpr double kCertificateError = 0.025;
 
-/// The certificate alone: `simulate` in up to 5 sequential looks (n0, 2 n0, 4 n0, 8 n0 runs, then
-/// max(runs, n0), at most 200000; n0 the fewest runs that can certify), certified when the
-/// Clopper-Pearson lower bound at kCertificateError / 5 reaches `probability`.
+/// The error of plan_robust's test `index` (0: the plain path's quick test; 1, 2, ...: the
+/// rounds'): kCertificateError / 8, then 5/8 for the first round, the last 2/8 shared by the
+/// other rounds (7/8 for the first when max_rounds <= 1). They sum to kCertificateError.
+[[nodiscard]] double test_error(int index, int max_rounds);
+
+/// The certificate alone: `simulate` in up to 8 sequential looks, after n0, 1.5 n0, 1.5^2 n0, ...
+/// runs and the last after max(runs, the one before) (at most 200000; n0 the fewest runs that can
+/// certify at the first look's error), certified when the Clopper-Pearson lower bound at the
+/// look's error (the first kCertificateError / 2, the others kCertificateError / 14) reaches
+/// `probability`.
 [[nodiscard]] Certificate certify_path(const validation::ExactWorld& world, const std::vector<planners::Pose>& poses,
                                        const std::vector<int>& relocalize, const Noise& noise, double probability,
                                        uint64_t runs, uint64_t seed, const planners::StopCondition& stop = {});

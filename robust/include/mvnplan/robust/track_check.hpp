@@ -42,6 +42,11 @@ class SectorLookup {
   explicit SectorLookup(const planners::ModelCache& cache);
   /// Is cell (i, j) free for every sector touching [theta_lo, theta_hi]?
   [[nodiscard]] bool free_for_headings(int i, int j, double theta_lo, double theta_hi);
+  /// The sectors (unwrapped: s_lo <= s_hi, each taken modulo the sector count) whose closed
+  /// intervals meet [theta_lo, theta_hi], with a small slack that keeps them a superset.
+  [[nodiscard]] std::pair<int64_t, int64_t> sectors_touching(double theta_lo, double theta_hi) const;
+  /// Is cell (i, j) free for every sector s_lo..s_hi (as sectors_touching gives them)?
+  [[nodiscard]] bool free_for_sectors(int i, int j, int64_t s_lo, int64_t s_hi);
   [[nodiscard]] const cspace::Model& model() const { return model_; }
   [[nodiscard]] const cspace::GridFrame& frame() const { return frame_; }
 
