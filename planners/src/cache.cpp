@@ -23,4 +23,9 @@ bool ModelCache::sectors_free(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) 
   return data_->free_range(i, j, s_lo, s_hi);
 }
 
+void ModelCache::blocked_in_row(int64_t j, int64_t i0, int64_t i1, int64_t s_lo, int64_t s_hi,
+                                std::vector<std::pair<int, int>>& blocked) const {
+  data_->blocked_in_row(j, i0, i1, s_lo, s_hi, blocked);
+}
+
 }  // namespace mvnplan::planners

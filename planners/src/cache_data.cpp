@@ -246,6 +246,37 @@ bool CacheData::free_range(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) con
   return all_set(a, sectors_ - 1) && all_set(0, b - sectors_);
 }
 
+void CacheData::blocked_in_row(int64_t j, int64_t i0, int64_t i1, int64_t s_lo, int64_t s_hi,
+                               std::vector<std::pair<int, int>>& blocked) const {
+  const auto block = [&](int64_t i) { blocked.emplace_back(static_cast<int>(i), static_cast<int>(j)); };
+  const bool all = s_hi - s_lo + 1 >= sectors_;
+  // The sectors asked as a mask over a cell's words (wrapped modulo N).
+  std::vector<uint64_t> mask(all ? 0 : words_, 0);
+  if (!all) {
+    for (int64_t s = s_lo; s <= s_hi; ++s) {
+      const int w = idx_.wrap_sector(s);
+      mask[static_cast<size_t>(w >> 6)] |= uint64_t{1} << (w & 63);
+    }
+  }
+  for (int64_t i = i0; i <= i1; ++i) {
+    if (i < 0 || j < 0 || i >= side_ || j >= side_) {
+      block(i);
+      continue;
+    }
+    if (all) {
+      if (!full_cell(i, j)) block(i);
+      continue;
+    }
+    const uint64_t* m = bits_.data() + cell_word(i, j);
+    for (size_t w = 0; w < words_; ++w) {
+      if ((m[w] & mask[w]) != mask[w]) {
+        block(i);
+        break;
+      }
+    }
+  }
+}
+
 void CacheData::build_components() const {
   const size_t cells = static_cast<size_t>(side_) * static_cast<size_t>(side_);
   run_begin_.assign(cells + 1, 0);

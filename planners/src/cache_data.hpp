@@ -78,6 +78,10 @@ class CacheData {
   }
   /// Sectors s_lo..s_hi (not wrapped; any count, wrapping modulo N) all free in cell (i, j).
   [[nodiscard]] bool free_range(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) const;
+  /// free_range for the cells i0..i1 of row j, the sector mask made once: appends (i, j) of each
+  /// cell not free to `blocked`.
+  void blocked_in_row(int64_t j, int64_t i0, int64_t i1, int64_t s_lo, int64_t s_hi,
+                      std::vector<std::pair<int, int>>& blocked) const;
 
   /// The S component of voxel (i, j, s), or kNoComponent when it is not free.
   static constexpr uint32_t kNoComponent = 0xFFFFFFFFu;

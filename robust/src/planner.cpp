@@ -780,9 +780,12 @@ class CovarianceProfile {
       if (!samples_[m]) todo.push_back(m);
     }
     std::atomic<std::size_t> next{0};
-    validation::on_threads(0, todo.size(), [&](unsigned) {
-      for (std::size_t i = next++; i < todo.size(); i = next++) make_samples(todo[i]);
-    });
+    validation::on_threads(
+        0, todo.size(),
+        [&](unsigned) {
+          for (std::size_t i = next++; i < todo.size(); i = next++) make_samples(todo[i]);
+        },
+        validation::Helpers::Optional);
   }
 
  private:

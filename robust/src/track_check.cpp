@@ -61,6 +61,17 @@ bool SectorLookup::free_for_headings(int i, int j, double theta_lo, double theta
   return free_for_sectors(i, j, s_lo, s_hi);
 }
 
+void SectorLookup::blocked_in_row(int j, int i0, int i1, int64_t s_lo, int64_t s_hi,
+                                  std::vector<std::pair<int, int>>& blocked) {
+  if (cache_) {
+    cache_->blocked_in_row(j, i0, i1, s_lo, s_hi, blocked);
+    return;
+  }
+  for (int i = i0; i <= i1; ++i) {
+    if (!free_for_sectors(i, j, s_lo, s_hi)) blocked.emplace_back(i, j);
+  }
+}
+
 bool SectorLookup::free_for_sectors(int i, int j, int64_t s_lo, int64_t s_hi) {
   if (i < 0 || j < 0 || i >= frame_.side() || j >= frame_.side()) return false;
   if (cache_) return cache_->sectors_free(i, j, s_lo, s_hi);
@@ -127,9 +138,8 @@ TrackCheck check_track_on_model(SectorLookup& lookup, const std::vector<Vec2>& r
   for (int j = row0; j <= row1; ++j) {
     const auto [x0, x1] = extent[static_cast<std::size_t>(j - row0)];
     if (x0 > x1) continue;
-    for (int i = static_cast<int>(std::ceil(x0 - eps - 1)); i <= static_cast<int>(std::floor(x1 + eps)); ++i) {
-      if (!lookup.free_for_sectors(i, j, s_lo, s_hi)) out.blocked_cells.emplace_back(i, j);
-    }
+    lookup.blocked_in_row(j, static_cast<int>(std::ceil(x0 - eps - 1)), static_cast<int>(std::floor(x1 + eps)), s_lo, s_hi,
+                          out.blocked_cells);
   }
   out.region_free = out.blocked_cells.empty();
   // Ray tracing of T1 and T2 (sampled at a quarter cell: every cell the segment crosses is met;

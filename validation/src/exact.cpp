@@ -40,13 +40,17 @@ struct Piece {
 
 enum class Gap { Separated, Overlapping, Unclear };
 
+// |(x, y)| by the square root (std::hypot guards against overflow, which map coordinates never
+// reach, at several times the cost; the two differ by an ulp or so, far below the tolerance).
+inline double length(double x, double y) { return std::sqrt(x * x + y * y); }
+
 // Separating axes in double precision, with the tolerance scaled to the coordinates.
 Gap double_sat(const std::vector<Vec2>& a, const std::vector<Vec2>& b, double scale) {
   bool unclear = false;
   const auto axes = [&](const std::vector<Vec2>& p, const std::vector<Vec2>& q) {
     for (size_t i = 0; i < p.size(); ++i) {
       const Vec2 u = p[i], v = p[(i + 1) % p.size()];
-      const double len = std::hypot(v.x - u.x, v.y - u.y);
+      const double len = length(v.x - u.x, v.y - u.y);
       if (len == 0) continue;
       // Signed distances of q's vertices to the left of edge uv (p's interior side).
       double most_left = -1e300;
@@ -652,7 +656,7 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b, double cos_a, double si
     // Tighter: the enclosed sweep lies within |b - a| + grow of the footprint at a (the hull of
     // two copies of a convex set is its sweep along the segment), so inside the covering discs
     // grown by that much.
-    if (impl_->discs_clear(a, std::hypot(b.x - a.x, b.y - a.y) + grow, c, s)) return true;
+    if (impl_->discs_clear(a, length(b.x - a.x, b.y - a.y) + grow, c, s)) return true;
     // Tighter still: the enclosed sweep lies within `grow` of the translation sweep of the
     // footprint at a.theta from a to b, so inside the hull of that footprint, its edges moved
     // outward by grow, at a and at b.
@@ -667,7 +671,7 @@ bool ExactWorld::step_free(const Pose& a, const Pose& b, double cos_a, double si
       }
       impl_->sweep_polygon(grown, b.x - a.x, b.y - a.y, pts);
       if (impl_->convex_region_free(pts)) return true;
-    } else if (impl_->grown_box_free(a, std::hypot(b.x - a.x, b.y - a.y) + grow)) {
+    } else if (impl_->grown_box_free(a, length(b.x - a.x, b.y - a.y) + grow)) {
       return true;
     }
   }
@@ -775,11 +779,15 @@ std::vector<ExactWorld::Contact> ExactWorld::contacts(const Pose& pose, double w
     for (int i = w.bucket_x(x0 - within); i <= w.bucket_x(x1 + within); ++i) {
       for (uint32_t id : w.bucket[static_cast<size_t>(j * w.buckets + i)]) {
         const Piece& p = w.pieces[id];
-        if (p.x0 > x1 + within || p.x1 < x0 - within || p.y0 > y1 + within || p.y1 < y0 - within) continue;
+        // The gap between the boxes bounds the distance from below: none nearer than `within`.
+        const double gx = std::max({p.x0 - x1, x0 - p.x1, 0.0}), gy = std::max({p.y0 - y1, y0 - p.y1, 0.0});
+        if (gx * gx + gy * gy > within * within) continue;
         if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
         seen.push_back(id);
         Contact best{1e300, {}, {}};
-        if (double_sat(foot, p.vertices, w.scale) != Gap::Separated) {
+        // Boxes apart by more than the tolerance: the polygons are apart (no overlap test).
+        const bool apart = std::max(gx, gy) > 4 * kTolerance * w.scale;
+        if (!apart && double_sat(foot, p.vertices, w.scale) != Gap::Separated) {
           best.distance = 0;  // overlapping or touching: no direction
         } else {
           nearest(foot, p.vertices, true, best);

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
-#include <latch>
+#include <memory>
 #include <mutex>
 #include <cmath>
 #include <thread>
@@ -83,12 +83,38 @@ struct Executor {
   double step;
   double radius;  // the footprint's largest distance from P
 
+  // The nominal poses' free margins (ExactWorld::step_margin at the pose before each step of each
+  // drive, as commanded), each made when a run first needs it (-1 until then; any thread may
+  // make it: always the same value), rounded down to float.
+  std::vector<size_t> first_step;  // per primitive: its first step's index in nominal_margin
+  std::unique_ptr<std::atomic<float>[]> nominal_margin;
+
   Executor(const ExactWorld& w, const std::vector<Pose>& p, const std::vector<int>& relocalize, const NoiseModel& n)
       : world(w), poses(p), prims(primitives(p)), reset(p.size(), 0), noise(n), step(std::clamp(n.step, 1e-4, 0.05)),
         radius(w.footprint_radius()) {
     for (int i : relocalize) {
       if (i > 0 && static_cast<size_t>(i) < poses.size()) reset[static_cast<size_t>(i)] = 1;
     }
+    size_t steps = 0;
+    for (const Primitive& m : prims) {
+      first_step.push_back(steps);
+      if (!m.rotate) steps += static_cast<size_t>(steps_of(m));
+    }
+    nominal_margin = std::make_unique<std::atomic<float>[]>(steps);
+    for (size_t i = 0; i < steps; ++i) nominal_margin[i].store(-1.0F, std::memory_order_relaxed);
+  }
+
+  int steps_of(const Primitive& m) const { return std::max(1, static_cast<int>(std::ceil(m.amount / step - 1e-12))); }
+
+  double margin_at_nominal(size_t index, const Pose& nominal) const {
+    float v = nominal_margin[index].load(std::memory_order_relaxed);
+    if (v < 0) {
+      const double m = world.step_margin(nominal);
+      v = static_cast<float>(m);
+      if (static_cast<double>(v) > m) v = std::nextafter(v, 0.0F);
+      nominal_margin[index].store(v, std::memory_order_relaxed);
+    }
+    return static_cast<double>(v);
   }
 
   static constexpr size_t kStopped = SIZE_MAX - 1;
@@ -119,8 +145,10 @@ struct Executor {
       // heading (x_n = x_{n-1} + dD cos(theta_{n-1} + dtheta/2)).
       // Steps are checked one by one only beyond the free margin around the last checked pose
       // (ExactWorld::step_margin: within it step_free would say free; same outcomes).
-      const int n = std::max(1, static_cast<int>(std::ceil(m.amount / step - 1e-12)));
+      const int n = steps_of(m);
       const double piece = m.amount / n;
+      const Pose& from = poses[m.pose];
+      const double cos_from = std::cos(from.theta), sin_from = std::sin(from.theta);
       const double sigma_piece = noise.sigma_d * std::sqrt(piece), drift_piece = noise.sigma_drift * std::sqrt(piece);
       // The heading's cosine and sine carried from step to step by the half-step turns (one
       // sin/cos at the drive's start, not one per step).
@@ -133,10 +161,20 @@ struct Executor {
         const double cos_mid = cos_at * ch - sin_at * sh, sin_mid = sin_at * ch + cos_at * sh;
         const Pose next{at.x + dd * cos_mid, at.y + dd * sin_mid, at.theta + dt};
         const double cos_next = cos_mid * ch - sin_mid * sh, sin_next = sin_mid * ch + cos_mid * sh;
-        moved += (std::abs(dd) + radius * std::abs(dt)) * (1 + 1e-9);
+        const double step_move = (std::abs(dd) + radius * std::abs(dt)) * (1 + 1e-9);
+        moved += step_move;
         if (moved >= margin) {
-          if (!world.step_free(at, next, cos_at, sin_at)) return k;
-          margin = world.step_margin(next, cos_next, sin_next), moved = 0;
+          // Else the nominal pose before this step: its margin holds the chain nominal -> at
+          // (each footprint point within |at - nominal| + R |heading difference| of its place
+          // there) -> next.
+          const Pose nominal{from.x + s * piece * cos_from, from.y + s * piece * sin_from, from.theta};
+          const double ex = at.x - nominal.x, ey = at.y - nominal.y;
+          const double off = (std::sqrt(ex * ex + ey * ey) +
+                              radius * std::abs(wrap_angle(at.theta - nominal.theta))) * (1 + 1e-9);
+          if (off + step_move >= margin_at_nominal(first_step[k] + static_cast<size_t>(s), nominal)) {
+            if (!world.step_free(at, next, cos_at, sin_at)) return k;
+            margin = world.step_margin(next, cos_next, sin_next), moved = 0;
+          }
         }
         cos_at = cos_next, sin_at = sin_next;
         at = next;
@@ -162,8 +200,10 @@ unsigned thread_count(unsigned threads, uint64_t runs) {
 // pool kept for the process (starting and joining a thread costs about 60 us here, and a query
 // calls the Monte Carlo of a short path dozens of times). A pool made before a fork has no
 // threads in the child, which makes its own; while the pool serves another caller, threads of
-// their own.
-void on_threads(unsigned n, const std::function<void(unsigned)>& work) {
+// their own. Helpers::Optional: work that shares its items dynamically (each thread takes the
+// next item left) lets the caller, once its work(0) ends, drop the helpers that have not begun
+// (a worker woken late then finds nothing to do, and the caller does not wait for it).
+void on_threads(unsigned n, const std::function<void(unsigned)>& work, Helpers helpers = Helpers::Required) {
   if (n <= 1) {
     work(0);
     return;
@@ -196,15 +236,30 @@ void on_threads(unsigned n, const std::function<void(unsigned)>& work) {
     }
   };
   if (mine.owns_lock()) {
-    std::latch done(static_cast<std::ptrdiff_t>(n - 1));
+    // Each helper's state, shared with its worker (which may run after this call returned when
+    // dropped): 0 not begun, 1 begun, 2 dropped; `done` once a begun helper has ended.
+    struct Helper {
+      std::atomic<int> state{0};
+      std::atomic<bool> done{false};
+    };
+    const auto states = std::shared_ptr<Helper[]>(new Helper[n - 1]);
     for (unsigned t = 1; t < n; ++t) {
-      boost::asio::post(p->threads, [&, t] {
+      boost::asio::post(p->threads, [&guarded, states, t] {
+        Helper& h = states[t - 1];
+        int idle = 0;
+        if (!h.state.compare_exchange_strong(idle, 1)) return;  // dropped: the caller has gone on
         guarded(t);
-        done.count_down();
+        h.done.store(true);
+        h.done.notify_one();
       });
     }
     guarded(0);
-    done.wait();
+    for (unsigned t = 1; t < n; ++t) {
+      Helper& h = states[t - 1];
+      int idle = 0;
+      if (helpers == Helpers::Optional && h.state.compare_exchange_strong(idle, 2)) continue;
+      h.done.wait(false);
+    }
   } else {
     std::vector<std::thread> own;
     for (unsigned t = 1; t < n; ++t) own.emplace_back(guarded, t);
@@ -216,8 +271,8 @@ void on_threads(unsigned n, const std::function<void(unsigned)>& work) {
 
 }  // namespace
 
-void on_threads(unsigned threads, uint64_t tasks, const std::function<void(unsigned)>& work) {
-  on_threads(thread_count(threads, tasks), work);
+void on_threads(unsigned threads, uint64_t tasks, const std::function<void(unsigned)>& work, Helpers helpers) {
+  on_threads(thread_count(threads, tasks), work, helpers);
 }
 
 MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& poses, const std::vector<int>& relocalize,
@@ -234,9 +289,12 @@ MonteCarloReport simulate(const ExactWorld& world, const std::vector<Pose>& pose
   report.first_collision_at.assign(prims.size(), 0);
   std::vector<size_t> outcome(runs);
   std::atomic<uint64_t> next{0};
-  on_threads(thread_count(threads, runs), [&](unsigned) {
-    for (uint64_t r = next++; r < runs; r = next++) outcome[r] = one_run(r);
-  });
+  on_threads(
+      thread_count(threads, runs),
+      [&](unsigned) {
+        for (uint64_t r = next++; r < runs; r = next++) outcome[r] = one_run(r);
+      },
+      Helpers::Optional);
   for (size_t o : outcome) {
     if (o == prims.size()) {
       ++report.successes;

@@ -18,6 +18,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "mvnplan/cspace/cspace.hpp"
 #include "mvnplan/cspace/frame.hpp"
@@ -50,6 +52,10 @@ class ModelCache {
   /// or more means every sector) of cell (i, j) all in the model? False outside the grid. One
   /// look at the eager bitset (the same answer as asking the model's tree).
   [[nodiscard]] bool sectors_free(int64_t i, int64_t j, int64_t s_lo, int64_t s_hi) const;
+  /// sectors_free for the cells i0..i1 of row j: appends (i, j) of each cell whose sectors are
+  /// not all in the model to `blocked`, in order of i.
+  void blocked_in_row(int64_t j, int64_t i0, int64_t i1, int64_t s_lo, int64_t s_hi,
+                      std::vector<std::pair<int, int>>& blocked) const;
 
   /// Internal (the planners' implementation).
   [[nodiscard]] const detail::CacheData& data() const { return *data_; }

@@ -47,6 +47,8 @@ class SectorLookup {
   [[nodiscard]] std::pair<int64_t, int64_t> sectors_touching(double theta_lo, double theta_hi) const;
   /// Is cell (i, j) free for every sector s_lo..s_hi (as sectors_touching gives them)?
   [[nodiscard]] bool free_for_sectors(int i, int j, int64_t s_lo, int64_t s_hi);
+  /// free_for_sectors for the cells i0..i1 of row j: appends (i, j) of each cell not free.
+  void blocked_in_row(int j, int i0, int i1, int64_t s_lo, int64_t s_hi, std::vector<std::pair<int, int>>& blocked);
   [[nodiscard]] const cspace::Model& model() const { return model_; }
   [[nodiscard]] const cspace::GridFrame& frame() const { return frame_; }
 

@@ -56,10 +56,17 @@ struct SegmentProfile {
                                           uint64_t max_failures, unsigned threads = 0,
                                           const std::function<bool()>& stop = {});
 
+/// Whether on_threads must make every work(t) (Required) or may drop, once work(0) has ended,
+/// the helpers that have not begun (Optional: for work whose threads take the next item left,
+/// so that work(0) alone ends with every item done).
+enum class Helpers { Required, Optional };
+
 /// work(0), ..., work(n - 1) at once, n = threads (0: one per core, at most 16), no more than
 /// `tasks`: work(0) on the caller, the others on the Monte Carlo's pool of threads (kept for the
-/// process). Returns when all have; an exception thrown by one is thrown again here.
-void on_threads(unsigned threads, uint64_t tasks, const std::function<void(unsigned)>& work);
+/// process). Returns when all have (or were dropped, Helpers::Optional); an exception thrown by
+/// one is thrown again here.
+void on_threads(unsigned threads, uint64_t tasks, const std::function<void(unsigned)>& work,
+                Helpers helpers = Helpers::Required);
 
 /// The 95 % Wilson score interval for k successes in n runs.
 [[nodiscard]] std::array<double, 2> wilson_interval(uint64_t successes, uint64_t runs);
