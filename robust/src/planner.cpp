@@ -14,6 +14,7 @@
 #include <map>
 #include <optional>
 #include <span>
+#include <thread>
 #include <tuple>
 #include <stdexcept>
 
@@ -164,11 +165,77 @@ int treated_side(const Piece& p, const std::vector<Local>& cells, const Pose& a)
   }
 }
 
+// The next motion's track pieces made on a second thread while step 2 checks the current one
+// (the pieces depend only on the motion's poses and the covariance at its start, so those made
+// ahead are the ones step 2 would make). One job at a time: step 2 posts the motion that follows
+// with the covariance it will start from if the current motion is free, and takes the result
+// when it reaches that motion with the same poses and covariance; else (the path changed, or the
+// helper has not begun the job) it makes the pieces itself.
+class PiecesAhead {
+ public:
+  PiecesAhead(const planners::ModelCache& cache, const Noise& noise, double max_piece)
+      : lookup_(cache), noise_(noise), max_piece_(max_piece) {}
+
+  // The helper's loop, until quit(): it makes each job posted that step 2 has not taken back.
+  void serve() {
+    while (!quit_.load(std::memory_order_acquire)) {
+      int posted = kPosted;
+      if (!state_.compare_exchange_strong(posted, kRunning, std::memory_order_acq_rel)) {
+        std::this_thread::yield();
+        continue;
+      }
+      pieces_ = motion_pieces(lookup_, a_, b_, c_, noise_, k_, max_piece_, &c_end_);
+      state_.store(kDone, std::memory_order_release);
+    }
+  }
+  void quit() { quit_.store(true, std::memory_order_release); }
+
+  // Step 2's side. post: the motion a -> b from covariance c (the last job is dropped first).
+  void post(const Pose& a, const Pose& b, const Covariance& c, double k) {
+    drop();
+    a_ = a, b_ = b, c_ = c, k_ = k;
+    state_.store(kPosted, std::memory_order_release);
+  }
+  // The posted job's pieces when it is a -> b from c (waiting while the helper makes them).
+  std::optional<std::vector<Piece>> take(const Pose& a, const Pose& b, const Covariance& c, double k, Covariance* c_end) {
+    int posted = kPosted;
+    if (state_.load(std::memory_order_acquire) == kIdle) return std::nullopt;
+    const bool same = a_.x == a.x && a_.y == a.y && a_.theta == a.theta && b_.x == b.x && b_.y == b.y &&
+                      b_.theta == b.theta && c_ == c && k_ == k;
+    if (!same) return std::nullopt;
+    if (state_.compare_exchange_strong(posted, kIdle, std::memory_order_acq_rel)) return std::nullopt;  // not begun
+    while (state_.load(std::memory_order_acquire) != kDone) std::this_thread::yield();
+    state_.store(kIdle, std::memory_order_release);
+    *c_end = c_end_;
+    return std::move(pieces_);
+  }
+
+ private:
+  // A job not begun is taken back; one begun is waited for.
+  void drop() {
+    int posted = kPosted;
+    if (state_.compare_exchange_strong(posted, kIdle, std::memory_order_acq_rel)) return;
+    while (state_.load(std::memory_order_acquire) == kRunning) std::this_thread::yield();
+    state_.store(kIdle, std::memory_order_release);
+  }
+  static constexpr int kIdle = 0, kPosted = 1, kRunning = 2, kDone = 3;
+  SectorLookup lookup_;  // the helper's own (answers from the cache: read only)
+  const Noise& noise_;
+  double max_piece_;
+  std::atomic<int> state_{kIdle};
+  std::atomic<bool> quit_{false};
+  Pose a_{}, b_{};
+  Covariance c_ = Covariance::Zero(), c_end_ = Covariance::Zero();
+  double k_ = 0;
+  std::vector<Piece> pieces_;
+};
+
 class Step2 {
  public:
   Step2(const planners::ModelCache& cache, const RobustOptions& o, Work& work, RobustStats& stats,
-        std::vector<RiskNode>& risk)
-      : model_(cache.model()), frame_(cache.frame()), lookup_(cache), o_(o), w_(work), stats_(stats), risk_(risk) {}
+        std::vector<RiskNode>& risk, PiecesAhead* ahead = nullptr)
+      : model_(cache.model()), frame_(cache.frame()), lookup_(cache), o_(o), w_(work), stats_(stats), risk_(risk),
+        ahead_(ahead) {}
 
   // Section 8.3 step 2 over the whole path with radius k.
   // replans: whether Case 2 may run A* again from the prefix (else the risk is recorded only).
@@ -191,7 +258,15 @@ class Step2 {
       if ((guard & 15) == 0 && o_.mvn.limits.stop.reached()) break;  // plan_robust reports the timeout
       if (m > 0 && (w_.reloc[m] || travelled >= o_.step2_horizon)) c = initial, travelled = 0;
       Covariance c_end;
-      const auto pieces = pieces_of(m, c, &c_end);
+      std::optional<std::vector<Piece>> made;
+      if (ahead_) made = ahead_->take(w_.poses[m], w_.poses[m + 1], c, k_, &c_end);
+      if (ahead_ && m + 2 < w_.poses.size()) {
+        // The next motion from the covariance it starts from when this one is free.
+        Covariance next = propagate(w_.poses[m], w_.poses[m + 1], c, o_.noise, o_.max_piece);
+        if (w_.reloc[m + 1] || travelled + drive_length(m) >= o_.step2_horizon) next = initial;
+        ahead_->post(w_.poses[m + 1], w_.poses[m + 2], next, k_);
+      }
+      const auto pieces = made ? std::move(*made) : pieces_of(m, c, &c_end);
       const auto first = std::find_if(pieces.begin(), pieces.end(), [](const Piece& p) { return p.blocked(); });
       if (first == pieces.end()) {
         ++stats_.cases[static_cast<int>(TrackCase::Free)];
@@ -410,6 +485,7 @@ class Step2 {
   std::vector<RiskNode>& risk_;
   double k_ = 1;
   bool replans_ = true;
+  PiecesAhead* ahead_ = nullptr;
 };
 
 // Positions moved away from obstacles (an extension, RobustOptions::centre_positions; section
@@ -720,9 +796,13 @@ class CovarianceProfile {
       // the footprint's radius; measured again farther when this error reaches beyond them.
       const double reach = 4 * (std::sqrt(std::max(cc(0, 0) + cc(1, 1), 0.0)) +
                                 world_.footprint_radius() * std::sqrt(std::max(cc(2, 2), 0.0)));
-      if (reach > sample.within) measure(sample, std::min(std::max(reach, 2 * sample.within), kFarthest));
+      if (reach > sample.within) {
+        sample.within = std::min(std::max(reach, 2 * sample.within), kFarthest);
+        if (sample.within > sample.measured) measure(sample, sample.within);
+      }
       for (std::size_t i = 0; i < sample.contacts.size(); ++i) {
         const auto& k = sample.contacts[i];
+        if (k.distance > sample.within) continue;  // measured farther than this fold looks
         const std::size_t side = sample.side[i];
         double z2 = 0;  // (d / sigma)^2 / 2; touching: no direction, an even chance (z = 0)
         if (k.distance > 0) {
@@ -791,11 +871,13 @@ class CovarianceProfile {
  private:
   // The sides of the robot a contact's obstacle lies on (in the robot's frame at the sample).
   static constexpr std::size_t kSides = 2;
-  static constexpr double kWithin = 0.6;     // contacts measured first within this (m)
+  static constexpr double kWithin = 0.6;     // contacts looked at first within this (m)
+  static constexpr double kMeasured = 1.2;   // and measured first within this (most samples need it)
   static constexpr double kFarthest = 20.0;  // and never beyond this
   struct Sample {
     Pose pose;
-    double within = 0;
+    double within = 0;    // the folds look at the contacts within this
+    double measured = 0;  // contacts holds every contact within this (>= within)
     std::vector<validation::ExactWorld::Contact> contacts;
     std::vector<uint8_t> side;
   };
@@ -803,13 +885,14 @@ class CovarianceProfile {
   Sample sample_at(const Pose& p) const {
     Sample s;
     s.pose = p;
-    measure(s, kWithin);
+    measure(s, kMeasured);
+    s.within = kWithin;
     return s;
   }
 
   // The sample's contacts within `within` m.
   void measure(Sample& s, double within) const {
-    s.within = within;
+    s.measured = within;
     s.contacts.clear();
     s.side.clear();
     const Pose& p = s.pose;
@@ -1272,7 +1355,7 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     const auto t = std::chrono::steady_clock::now();
     const double alpha = test_error(st.tests, options.max_rounds);
     const Certificate c = certify_runs(world, path.poses, reloc_indices(path), options.noise, p,
-                                       quick ? 2 * fewest_runs(p, alpha) : options.certificate_runs, next_seed, stop,
+                                       quick ? fewest_runs(p, alpha) : options.certificate_runs, next_seed, stop,
                                        alpha, quick ? 1 : kLooks, threads);
     next_seed += 1'000'003;
     ++st.tests;
@@ -1286,9 +1369,9 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   // First without the Case 2 re-plans (they build a model without the risk codes and its
   // cache); with them only when the first round is not certified.
   const Work plain_path = w;
-  const auto shift = [&](bool replans, RobustStats& stats, std::vector<RiskNode>& risk) {
+  const auto shift = [&](bool replans, RobustStats& stats, std::vector<RiskNode>& risk, PiecesAhead* ahead = nullptr) {
     Work x = plain_path;
-    Step2 step2(cache, options, x, stats, risk);
+    Step2 step2(cache, options, x, stats, risk, ahead);
     const auto t1 = std::chrono::steady_clock::now();
     step2.run(k, goal, replans);
     stats.robust_ms += ms_since(t1);
@@ -1299,13 +1382,20 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
     // Stage 0, the plain path as it is, one quick look, on one core; beside it on the other,
     // step 2's first pass, whose work (path, statistics, risk codes) is dropped when the plain
     // path is certified. (Their times overlap: certificate_ms and step2_ms both count them.)
+    // Once the quick look has ended, its core makes step 2's next track pieces ahead.
     RobustStats step2_stats = st;
     std::vector<RiskNode> step2_risk;
+    PiecesAhead ahead(cache, options.noise, options.max_piece);
     validation::on_threads(2, 2, [&](unsigned t) {
       if (t == 1) {
         certified = test(w, true, 1);
+        ahead.serve();
       } else {
-        shifted = shift(false, step2_stats, step2_risk);
+        struct Quit {
+          PiecesAhead& ahead;
+          ~Quit() { ahead.quit(); }  // also when step 2 throws: the helper must not wait on
+        } quit{ahead};
+        shifted = shift(false, step2_stats, step2_risk, &ahead);
       }
     });
     if (!certified) {

@@ -6,6 +6,8 @@
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
+#include <tuple>
+#include <utility>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -79,12 +81,28 @@ std::vector<Vec2> Ellipse::outer_polygon(int n) const {
   // The vertices of a regular n-gon circumscribed about the unit circle (radius 1/cos(pi/n)),
   // mapped by the ellipse's affine map: the image circumscribes the ellipse.
   std::vector<Vec2> out;
+  out.reserve(static_cast<std::size_t>(std::max(n, 0)));
   const double r = 1.0 / std::cos(std::numbers::pi / n) * (1 + 1e-12);
   const double ca = std::cos(angle), sa = std::sin(angle);
   const double a = std::max(semi_major, 1e-12), b = std::max(semi_minor, 1e-12);
+  // The unit polygon's cosines and sines, made once for the default n (the same values).
+  static const std::vector<std::pair<double, double>> kDefault = [] {
+    std::vector<std::pair<double, double>> cs;
+    for (int i = 0; i < 24; ++i) {
+      const double t = 2 * std::numbers::pi * (i + 0.5) / 24;
+      cs.emplace_back(std::cos(t), std::sin(t));
+    }
+    return cs;
+  }();
   for (int i = 0; i < n; ++i) {
-    const double t = 2 * std::numbers::pi * (i + 0.5) / n;
-    const double u = a * r * std::cos(t), v = b * r * std::sin(t);
+    double ct = 0, st = 0;
+    if (n == 24) {
+      std::tie(ct, st) = kDefault[static_cast<std::size_t>(i)];
+    } else {
+      const double t = 2 * std::numbers::pi * (i + 0.5) / n;
+      ct = std::cos(t), st = std::sin(t);
+    }
+    const double u = a * r * ct, v = b * r * st;
     out.push_back({centre.x + ca * u - sa * v, centre.y + sa * u + ca * v});
   }
   return out;
@@ -93,9 +111,7 @@ std::vector<Vec2> Ellipse::outer_polygon(int n) const {
 Track track_between(const Ellipse& from, const Ellipse& to) {
   Track track;
   const auto p0 = from.outer_polygon(), p1 = to.outer_polygon();
-  std::vector<Vec2> all = p0;
-  all.insert(all.end(), p1.begin(), p1.end());
-  track.hull = geometry::convex_hull(all);
+  track.hull = geometry::convex_hull_of_two(p0, p1);
   // The travel axis; for a rotation in place (same centre) the larger ellipse's major axis.
   Vec2 u{to.centre.x - from.centre.x, to.centre.y - from.centre.y};
   double len = std::hypot(u.x, u.y);

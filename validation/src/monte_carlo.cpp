@@ -1,13 +1,13 @@
 #include "mvnplan/core/random.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
 
-#include <boost/asio/post.hpp>
-#include <boost/asio/thread_pool.hpp>
 #include <boost/random/normal_distribution.hpp>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <deque>
 #include <cstdint>
 #include <exception>
 #include <functional>
@@ -196,6 +196,62 @@ unsigned thread_count(unsigned threads, uint64_t runs) {
   return static_cast<unsigned>(std::max<uint64_t>(1, std::min<uint64_t>(n, runs)));
 }
 
+// Worker threads taking tasks from one queue. A worker that has run out of tasks keeps looking
+// for new ones for kSpin (yielding its core to any other thread that wants it) before it sleeps:
+// a query calls the Monte Carlo and the other parallel parts every millisecond or so, and a
+// sleeping thread woke here only 0.05 to 0.25 ms after being asked (longer than many of those
+// calls take on one core).
+class SpinningPool {
+ public:
+  static constexpr std::chrono::microseconds kSpin{3000};
+  explicit SpinningPool(unsigned workers) {
+    for (unsigned i = 0; i < workers; ++i) std::thread([this] { loop(); }).detach();
+  }
+  void post(std::function<void()> task) {
+    {
+      const std::lock_guard<std::mutex> lock(queue_lock_);
+      queue_.push_back(std::move(task));
+    }
+    pending_.fetch_add(1, std::memory_order_release);
+    pending_.notify_one();
+  }
+
+ private:
+  bool take(std::function<void()>& task) {
+    const std::lock_guard<std::mutex> lock(queue_lock_);
+    if (queue_.empty()) return false;
+    task = std::move(queue_.front());
+    queue_.pop_front();
+    pending_.fetch_sub(1, std::memory_order_relaxed);
+    return true;
+  }
+  [[noreturn]] void loop() {
+    std::function<void()> task;
+    for (;;) {
+      if (take(task)) {
+        task();
+        task = nullptr;
+        continue;
+      }
+      const auto until = std::chrono::steady_clock::now() + kSpin;
+      bool found = false;
+      while (!found && std::chrono::steady_clock::now() < until) {
+        found = pending_.load(std::memory_order_acquire) > 0 && take(task);
+        if (!found) std::this_thread::yield();
+      }
+      if (found) {
+        task();
+        task = nullptr;
+        continue;
+      }
+      pending_.wait(0, std::memory_order_acquire);  // asleep until a task is posted
+    }
+  }
+  std::mutex queue_lock_;
+  std::deque<std::function<void()>> queue_;
+  std::atomic<uint64_t> pending_{0};
+};
+
 // work(0), ..., work(n - 1) at once: work(0) on the caller, the others on the workers of one
 // pool kept for the process (starting and joining a thread costs about 60 us here, and a query
 // calls the Monte Carlo of a short path dozens of times). A pool made before a fork has no
@@ -211,7 +267,7 @@ void on_threads(unsigned n, const std::function<void(unsigned)>& work, Helpers h
   struct Pool {
     explicit Pool(unsigned workers) : pid(::getpid()), threads(workers) {}
     pid_t pid;
-    boost::asio::thread_pool threads;
+    SpinningPool threads;
     std::mutex busy;
   };
   static std::mutex made;
@@ -244,7 +300,7 @@ void on_threads(unsigned n, const std::function<void(unsigned)>& work, Helpers h
     };
     const auto states = std::shared_ptr<Helper[]>(new Helper[n - 1]);
     for (unsigned t = 1; t < n; ++t) {
-      boost::asio::post(p->threads, [&guarded, states, t] {
+      p->threads.post([&guarded, states, t] {
         Helper& h = states[t - 1];
         int idle = 0;
         if (!h.state.compare_exchange_strong(idle, 1)) return;  // dropped: the caller has gone on

@@ -17,4 +17,9 @@ namespace mvnplan::geometry {
 /// It keeps only input points, so it holds what they enclose up to rounding.
 [[nodiscard]] std::vector<Vec2> convex_hull(std::vector<Vec2> points);
 
+/// convex_hull of the vertices of two convex polygons (each counter-clockwise): the same
+/// result, their vertices put in order by merging the polygons' x-monotone chains instead of
+/// sorting (sorted after all when rounding has left a chain out of order).
+[[nodiscard]] std::vector<Vec2> convex_hull_of_two(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
+
 }  // namespace mvnplan::geometry
