@@ -20,6 +20,7 @@
 
 #include "mvnplan/core/angle.hpp"
 #include "mvnplan/core/number_text.hpp"
+#include "mvnplan/core/spin.hpp"
 #include "mvnplan/core/stopwatch.hpp"
 #include "mvnplan/mvn/code.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
@@ -178,10 +179,11 @@ class PiecesAhead {
 
   // The helper's loop, until quit(): it makes each job posted that step 2 has not taken back.
   void serve() {
+    unsigned turns = 0;
     while (!quit_.load(std::memory_order_acquire)) {
       int posted = kPosted;
       if (!state_.compare_exchange_strong(posted, kRunning, std::memory_order_acq_rel)) {
-        std::this_thread::yield();
+        spin_pause(turns);
         continue;
       }
       pieces_ = motion_pieces(lookup_, a_, b_, c_, noise_, k_, max_piece_, &c_end_);
@@ -204,7 +206,7 @@ class PiecesAhead {
                       b_.theta == b.theta && c_ == c && k_ == k;
     if (!same) return std::nullopt;
     if (state_.compare_exchange_strong(posted, kIdle, std::memory_order_acq_rel)) return std::nullopt;  // not begun
-    while (state_.load(std::memory_order_acquire) != kDone) std::this_thread::yield();
+    for (unsigned turns = 0; state_.load(std::memory_order_acquire) != kDone;) spin_pause(turns);
     state_.store(kIdle, std::memory_order_release);
     *c_end = c_end_;
     return std::move(pieces_);
@@ -215,7 +217,7 @@ class PiecesAhead {
   void drop() {
     int posted = kPosted;
     if (state_.compare_exchange_strong(posted, kIdle, std::memory_order_acq_rel)) return;
-    while (state_.load(std::memory_order_acquire) == kRunning) std::this_thread::yield();
+    for (unsigned turns = 0; state_.load(std::memory_order_acquire) == kRunning;) spin_pause(turns);
     state_.store(kIdle, std::memory_order_release);
   }
   static constexpr int kIdle = 0, kPosted = 1, kRunning = 2, kDone = 3;

@@ -755,8 +755,12 @@ std::vector<ExactWorld::Contact> ExactWorld::contacts(const Pose& pose, double w
   side([&](Vec2 v) { return w.bounds.ymax - v.y; }, {0, -1});
   // The nearest points of two disjoint convex polygons: a vertex of one and a point of an edge
   // of the other. `robot_first`: p is the footprint.
-  const auto nearest = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q, bool robot_first, Contact& best) {
+  // (q's box: a vertex of p farther from it than the best so far has no nearer point on q.)
+  const auto nearest = [](const std::vector<Vec2>& p, const std::vector<Vec2>& q, bool robot_first, Contact& best,
+                          double qx0, double qx1, double qy0, double qy1) {
     for (const Vec2& v : p) {
+      const double bx = std::max({qx0 - v.x, 0.0, v.x - qx1}), by = std::max({qy0 - v.y, 0.0, v.y - qy1});
+      if (bx * bx + by * by > best.distance * best.distance * (1 + 1e-9)) continue;
       for (std::size_t k = 0; k < q.size(); ++k) {
         const Vec2 a = q[k], b = q[(k + 1) % q.size()];
         const double ex = b.x - a.x, ey = b.y - a.y, px = v.x - a.x, py = v.y - a.y;
@@ -790,8 +794,8 @@ std::vector<ExactWorld::Contact> ExactWorld::contacts(const Pose& pose, double w
         if (!apart && double_sat(foot, p.vertices, w.scale) != Gap::Separated) {
           best.distance = 0;  // overlapping or touching: no direction
         } else {
-          nearest(foot, p.vertices, true, best);
-          nearest(p.vertices, foot, false, best);
+          nearest(foot, p.vertices, true, best, p.x0, p.x1, p.y0, p.y1);
+          nearest(p.vertices, foot, false, best, x0, x1, y0, y1);
         }
         if (best.distance > within) continue;
         best.arm = {best.arm.x - pose.x, best.arm.y - pose.y};

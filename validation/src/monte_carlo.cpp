@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "mvnplan/core/angle.hpp"
+#include "mvnplan/core/spin.hpp"
 
 namespace mvnplan::validation {
 namespace {
@@ -235,9 +236,10 @@ class SpinningPool {
       }
       const auto until = std::chrono::steady_clock::now() + kSpin;
       bool found = false;
+      unsigned turns = 0;
       while (!found && std::chrono::steady_clock::now() < until) {
         found = pending_.load(std::memory_order_acquire) > 0 && take(task);
-        if (!found) std::this_thread::yield();
+        if (!found) spin_pause(turns);
       }
       if (found) {
         task();
