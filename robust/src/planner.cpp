@@ -898,8 +898,6 @@ class CovarianceProfile {
     s.contacts.clear();
     s.side.clear();
     const Pose& p = s.pose;
-    // The clearance grid's bound first: nothing within reach, no contact to measure.
-    if (world_.step_margin(p) > within) return;
     s.contacts = world_.contacts(p, within);
     const double c = std::cos(p.theta), sn = std::sin(p.theta);
     for (const auto& k : s.contacts) {
