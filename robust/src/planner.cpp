@@ -893,12 +893,13 @@ class CovarianceProfile {
   }
 
   // The sample's contacts within `within` m.
-  void measure(Sample& s, double within) const {
+  void measure(Sample& s, double within) const { set_contacts(s, world_.contacts(s.pose, within), within); }
+
+  void set_contacts(Sample& s, std::vector<validation::ExactWorld::Contact> contacts, double within) const {
     s.measured = within;
-    s.contacts.clear();
+    s.contacts = std::move(contacts);
     s.side.clear();
     const Pose& p = s.pose;
-    s.contacts = world_.contacts(p, within);
     const double c = std::cos(p.theta), sn = std::sin(p.theta);
     for (const auto& k : s.contacts) {
       // The normal points from the obstacle toward the robot: an obstacle on the left, a normal
@@ -921,14 +922,13 @@ class CovarianceProfile {
   }
 
   void make_samples(std::size_t m) {
-    auto& s = samples_[m];
-    s.emplace();
     const Pose& a = poses_[m];
     const Pose& b = poses_[m + 1];
+    std::vector<Pose> at;
     if (is_rotation(a, b)) {
       const double d = wrap_angle(b.theta - a.theta);
       const int n = std::max(1, static_cast<int>(std::ceil(std::abs(d) / 0.1)));
-      for (int i = 1; i <= n; ++i) s->push_back(sample_at({a.x, a.y, a.theta + d * i / n}));
+      for (int i = 1; i <= n; ++i) at.push_back({a.x, a.y, a.theta + d * i / n});
     } else {
       // The poses after each odometry step (after_drive's steps).
       const double dist = std::hypot(b.x - a.x, b.y - a.y);
@@ -936,8 +936,19 @@ class CovarianceProfile {
       const int n = std::max(1, static_cast<int>(std::ceil(dist / step - 1e-12)));
       for (int i = 1; i <= n; ++i) {
         const double t = static_cast<double>(i) / n;
-        s->push_back(sample_at({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta}));
+        at.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta});
       }
+    }
+    // The contacts of the motion's samples together (the pieces near the motion found once).
+    auto contacts = world_.contacts_along(at, kMeasured);
+    auto& s = samples_[m];
+    s.emplace();
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      Sample sample;
+      sample.pose = at[i];
+      set_contacts(sample, std::move(contacts[i]), kMeasured);
+      sample.within = kWithin;
+      s->push_back(std::move(sample));
     }
   }
 

@@ -6,12 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "mvnplan/geometry/geometry.hpp"
 
@@ -174,6 +176,38 @@ TEST(ExactWorld, ContactsAreTheNearestPoints) {
     EXPECT_FALSE(world.pose_free(moved(nearest->distance + 1e-4))) << p.x << " " << p.y << " " << p.theta;
   }
   EXPECT_EQ(checked, 200);
+}
+
+// contacts_along (the pieces near a whole motion gathered once) gives each pose the contacts
+// contacts gives it, as a set.
+TEST(ExactWorld, ContactsAlongAMotionAreEachPosesContacts) {
+  const auto map = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  const auto robot = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  const ExactWorld world(map, robot);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> ux(map.bounds().xmin, map.bounds().xmax), uy(map.bounds().ymin, map.bounds().ymax),
+      ut(-kPi, kPi), ud(-1.5, 1.5);
+  const auto key = [](const ExactWorld::Contact& c) {
+    return std::tuple{c.distance, c.normal.x, c.normal.y, c.arm.x, c.arm.y};
+  };
+  for (int trial = 0; trial < 60; ++trial) {
+    const Pose a{ux(rng), uy(rng), ut(rng)};
+    const double dx = ud(rng), dy = ud(rng), within = trial % 3 == 0 ? 0.3 : 1.2;
+    std::vector<Pose> poses;
+    for (int i = 1; i <= 20; ++i) poses.push_back({a.x + dx * i / 20, a.y + dy * i / 20, a.theta + 0.05 * i * (trial % 2)});
+    const auto along = world.contacts_along(poses, within);
+    ASSERT_EQ(along.size(), poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      auto one = world.contacts(poses[i], within), got = along[i];
+      ASSERT_EQ(got.size(), one.size()) << "trial " << trial << ", pose " << i;
+      std::vector<decltype(key(one[0]))> want_keys, got_keys;
+      for (const auto& c : one) want_keys.push_back(key(c));
+      for (const auto& c : got) got_keys.push_back(key(c));
+      std::sort(want_keys.begin(), want_keys.end());
+      std::sort(got_keys.begin(), got_keys.end());
+      EXPECT_EQ(got_keys, want_keys) << "trial " << trial << ", pose " << i;
+    }
+  }
 }
 
 TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {

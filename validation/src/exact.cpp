@@ -728,6 +728,39 @@ double ExactWorld::step_margin(const Pose& pose, double cos_theta, double sin_th
 }
 
 std::vector<ExactWorld::Contact> ExactWorld::contacts(const Pose& pose, double within) const {
+  return contacts_among(pose, within, nullptr);
+}
+
+std::vector<std::vector<ExactWorld::Contact>> ExactWorld::contacts_along(const std::vector<Pose>& poses, double within) const {
+  const Impl& w = *impl_;
+  std::vector<std::vector<Contact>> out;
+  if (poses.empty()) return out;
+  // The pieces of the buckets that the poses' footprint boxes, grown by `within`, meet: every
+  // piece any of them could find (each pose then looks at these only).
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Pose& pose : poses) {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    for (const Vec2& v : w.footprint) {
+      const double x = pose.x + c * v.x - s * v.y, y = pose.y + s * v.x + c * v.y;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  std::vector<uint32_t> candidates;
+  std::vector<uint8_t> listed(w.pieces.size(), 0);
+  for (int j = w.bucket_y(y0 - within); j <= w.bucket_y(y1 + within); ++j) {
+    for (int i = w.bucket_x(x0 - within); i <= w.bucket_x(x1 + within); ++i) {
+      for (uint32_t id : w.bucket[static_cast<size_t>(j * w.buckets + i)]) {
+        if (!listed[id]) listed[id] = 1, candidates.push_back(id);
+      }
+    }
+  }
+  out.reserve(poses.size());
+  for (const Pose& pose : poses) out.push_back(contacts_among(pose, within, &candidates));
+  return out;
+}
+
+std::vector<ExactWorld::Contact> ExactWorld::contacts_among(const Pose& pose, double within,
+                                                            const std::vector<uint32_t>* candidates) const {
   const Impl& w = *impl_;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   std::vector<Vec2> foot;
@@ -778,28 +811,36 @@ std::vector<ExactWorld::Contact> ExactWorld::contacts(const Pose& pose, double w
       }
     }
   };
+  // One piece: its contact when within reach.
+  const auto piece = [&](uint32_t id) {
+    const Piece& p = w.pieces[id];
+    // The gap between the boxes bounds the distance from below: none nearer than `within`.
+    const double gx = std::max({p.x0 - x1, x0 - p.x1, 0.0}), gy = std::max({p.y0 - y1, y0 - p.y1, 0.0});
+    if (gx * gx + gy * gy > within * within) return;
+    Contact best{1e300, {}, {}};
+    // Boxes apart by more than the tolerance: the polygons are apart (no overlap test).
+    const bool apart = std::max(gx, gy) > 4 * kTolerance * w.scale;
+    if (!apart && double_sat(foot, p.vertices, w.scale) != Gap::Separated) {
+      best.distance = 0;  // overlapping or touching: no direction
+    } else {
+      nearest(foot, p.vertices, true, best, p.x0, p.x1, p.y0, p.y1);
+      nearest(p.vertices, foot, false, best, x0, x1, y0, y1);
+    }
+    if (best.distance > within) return;
+    best.arm = {best.arm.x - pose.x, best.arm.y - pose.y};
+    out.push_back(best);
+  };
+  if (candidates) {
+    for (uint32_t id : *candidates) piece(id);
+    return out;
+  }
   std::vector<uint32_t> seen;
   for (int j = w.bucket_y(y0 - within); j <= w.bucket_y(y1 + within); ++j) {
     for (int i = w.bucket_x(x0 - within); i <= w.bucket_x(x1 + within); ++i) {
       for (uint32_t id : w.bucket[static_cast<size_t>(j * w.buckets + i)]) {
-        const Piece& p = w.pieces[id];
-        // The gap between the boxes bounds the distance from below: none nearer than `within`.
-        const double gx = std::max({p.x0 - x1, x0 - p.x1, 0.0}), gy = std::max({p.y0 - y1, y0 - p.y1, 0.0});
-        if (gx * gx + gy * gy > within * within) continue;
         if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
         seen.push_back(id);
-        Contact best{1e300, {}, {}};
-        // Boxes apart by more than the tolerance: the polygons are apart (no overlap test).
-        const bool apart = std::max(gx, gy) > 4 * kTolerance * w.scale;
-        if (!apart && double_sat(foot, p.vertices, w.scale) != Gap::Separated) {
-          best.distance = 0;  // overlapping or touching: no direction
-        } else {
-          nearest(foot, p.vertices, true, best, p.x0, p.x1, p.y0, p.y1);
-          nearest(p.vertices, foot, false, best, x0, x1, y0, y1);
-        }
-        if (best.distance > within) continue;
-        best.arm = {best.arm.x - pose.x, best.arm.y - pose.y};
-        out.push_back(best);
+        piece(id);
       }
     }
   }

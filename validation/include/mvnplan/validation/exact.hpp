@@ -80,6 +80,10 @@ class ExactWorld {
     geometry::Vec2 arm;
   };
   [[nodiscard]] std::vector<Contact> contacts(const geometry::Pose& pose, double within) const;
+  /// contacts at each of `poses` (the same contacts, possibly in another order): the pieces
+  /// near them all gathered once (for the samples along one motion).
+  [[nodiscard]] std::vector<std::vector<Contact>> contacts_along(const std::vector<geometry::Pose>& poses,
+                                                                double within) const;
   /// The footprint's largest distance from P.
   [[nodiscard]] double footprint_radius() const;
   /// How many region tests needed the exact kernel so far (the rest were decided in double).
@@ -88,6 +92,7 @@ class ExactWorld {
   struct Impl;
 
  private:
+  std::vector<Contact> contacts_among(const geometry::Pose& pose, double within, const std::vector<uint32_t>* candidates) const;
   std::unique_ptr<Impl> impl_;
 };
 
