@@ -1361,7 +1361,8 @@ RobustResult plan_robust(const planners::ModelCache& cache, const validation::Ex
   uint64_t next_seed = options.seed;
   std::optional<Work> best;  // the path with the best certified lower bound so far
   Certificate best_certificate;
-  // The quick test (one look, twice the fewest runs that can certify) or a round's test.
+  // The quick test (one look, the fewest runs that can certify: every run must succeed) or a
+  // round's test.
   const auto test = [&](const Work& path, bool quick, unsigned threads) {
     const auto t = std::chrono::steady_clock::now();
     const double alpha = test_error(st.tests, options.max_rounds);
