@@ -145,7 +145,8 @@ struct Executor {
       // and N(0, sigma_drift^2 d/n) to the heading; the position advances along the mid-step
       // heading (x_n = x_{n-1} + dD cos(theta_{n-1} + dtheta/2)).
       // Steps are checked one by one only beyond the free margin around the last checked pose
-      // (ExactWorld::step_margin: within it step_free would say free; same outcomes).
+      // and beyond the commanded pose's margin (ExactWorld::step_margin: within either,
+      // step_free would say free; same outcomes).
       const int n = steps_of(m);
       const double piece = m.amount / n;
       const Pose& from = poses[m.pose];
