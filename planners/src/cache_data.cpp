@@ -604,6 +604,49 @@ void DistanceField::settle(size_t k) const {
   ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The descent steps to the lowest of the 8 neighbours while that is lower: the field is the
+// length of a shortest 8-connected chain, so some neighbour of every reached block but the
+// goal's is lower, and the descent ends in the goal's block.
+size_t DistanceField::make_guide(V2 p, int radius) {
+  ensure();
+  const int b = cache->field_block(fine);
+  const int64_t n = cache->field_side(fine);
+  auto value = [&](int64_t i, int64_t j) {
+    const auto k = static_cast<size_t>(j * n + i);
+    if (!flood.done && (flood.value(d, k) == CacheData::kFar || d[k] > flood.level + 1)) settle(k);
+    return flood.value(d, k);
+  };
+  int64_t i = std::clamp(static_cast<int64_t>(std::floor(p.x)) / b, int64_t{0}, n - 1);
+  int64_t j = std::clamp(static_cast<int64_t>(std::floor(p.y)) / b, int64_t{0}, n - 1);
+  uint32_t v = value(i, j);
+  if (v == CacheData::kFar) return 0;
+  tube.assign(static_cast<size_t>(n * n), 0);
+  size_t steps = 0;
+  auto stamp = [&] {
+    for (int64_t y = std::max<int64_t>(0, j - radius); y <= std::min(n - 1, j + radius); ++y) {
+      std::fill_n(tube.begin() + static_cast<ptrdiff_t>(y * n + std::max<int64_t>(0, i - radius)),
+                  std::min(n - 1, i + radius) - std::max<int64_t>(0, i - radius) + 1, uint8_t{1});
+    }
+  };
+  stamp();
+  while (v > 0) {
+    int64_t bi = i, bj = j;
+    uint32_t bv = v;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int64_t x = i + di, y = j + dj;
+        if ((di == 0 && dj == 0) || x < 0 || y < 0 || x >= n || y >= n) continue;
+        const uint32_t w = value(x, y);
+        if (w < bv) bv = w, bi = x, bj = y;
+      }
+    }
+    if (bv >= v) break;
+    i = bi, j = bj, v = bv;
+    if (++steps % static_cast<size_t>(std::max(1, radius / 2)) == 0 || v == 0) stamp();
+  }
+  return steps;
+}
+
 size_t CacheData::bytes() const {
   return bits_.size() * sizeof(uint64_t) + full_.size() + any_.size() +
          turn_points_.size() * sizeof(TurnPoint) +

@@ -227,6 +227,20 @@ struct DistanceField {
   DistanceField& operator=(const DistanceField&) = delete;
   ~DistanceField();
   void ensure();
+  /// MvnOptions::guide: marks the blocks within `radius` blocks (Chebyshev distance) of the
+  /// steepest descent on the field from the point `p` (cell units) to the goal: the corridor a
+  /// point taking the shortest 8-connected chain of free cells follows. Returns the descent's
+  /// steps (0, and no guide, when p's block is not reached).
+  size_t make_guide(V2 p, int radius);
+  /// True when p's block (p clamped into r) is in the guide, or when there is no guide.
+  [[nodiscard]] bool in_guide(V2 p, const Rect& r) const {
+    if (tube.empty()) return true;
+    const int b = cache->field_block(fine);
+    const auto i = static_cast<int64_t>(std::clamp(std::floor(p.x), r.x0, r.x1 - 1)) / b;
+    const auto j = static_cast<int64_t>(std::clamp(std::floor(p.y), r.y0, r.y1 - 1)) / b;
+    return tube[static_cast<size_t>(j) * static_cast<size_t>(cache->field_side(fine)) + static_cast<size_t>(i)] != 0;
+  }
+  std::vector<uint8_t> tube;  ///< per block: 1 in the guide (empty: no guide)
   /// Cells from the point p (cell units) to the goal, p's cell clamped into the rectangle.
   [[nodiscard]] double at(V2 p, const Rect& r) const {
     if (!ready) return norm(p - goal);

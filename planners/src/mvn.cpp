@@ -215,7 +215,14 @@ class WindowSearch {
 
   WindowSearch(const CacheData& data, const Engine& engine, const Pose& goal, const MvnOptions& options,
                const DistanceField& field, ImageStore& nodes, PlanStats& stats)
-      : data_(data), engine_(engine), goal_(goal), options_(options), field_(field), nodes_(nodes), stats_(stats) {}
+      : data_(data),
+        engine_(engine),
+        goal_(goal),
+        options_(options),
+        field_(field),
+        guide_penalty_(options.guide ? 4.0 * options.guide_radius : 0.0),
+        nodes_(nodes),
+        stats_(stats) {}
 
   // "O = {S}; /* Initialize an Open list O with the code S */  Compute f*(S);"
   void seed(const std::vector<uint32_t>& start_codes, double start_theta, Search& search) {
@@ -253,7 +260,32 @@ class WindowSearch {
  private:
   // h*(i): the length of the shortest 8-connected chain of cells free in some sector from the
   // crossing point's cell to the goal's (the distance field).
-  [[nodiscard]] double h(uint32_t code, V2 p) const { return field_.at(p, engine_.info(code).rect); }
+  // MvnOptions::guide: plus the penalty outside the guide's corridor.
+  [[nodiscard]] double h(uint32_t code, V2 p) const {
+    const Rect& r = engine_.info(code).rect;
+    return field_.at(p, r) + (field_.in_guide(p, r) ? 0.0 : guide_penalty_);
+  }
+
+  // The crossing point of a candidate window: its middle (a segment; the paper's "x at the face,
+  // y at the middle"), the vertex mean of a region. With the guide, a segment whose middle lies
+  // outside the corridor takes the point of kCrossingSamples + 1 evenly spaced along it with the
+  // least distance from n's crossing point plus weighted heuristic (7.3 leaves it open).
+  [[nodiscard]] V2 crossing_of(const Candidate& cand, const WindowNode& n, const Rect& rect) const {
+    if (cand.window.size() != 2) return centroid(cand.window);
+    const V2 a = cand.window[0], b = cand.window[1];
+    const V2 middle = 0.5 * (a + b);
+    if (!options_.guide || field_.in_guide(middle, rect)) return middle;
+    const double hw = options_.limits.heuristic_weight;
+    V2 best = middle;
+    double best_value = norm(middle - n.crossing) + hw * h(cand.code, middle);
+    for (int k = 0; k <= kCrossingSamples; ++k) {
+      const V2 q = a + (static_cast<double>(k) / kCrossingSamples) * (b - a);
+      const double v = norm(q - n.crossing) + hw * h(cand.code, q);
+      if (v < best_value) best_value = v, best = q;
+    }
+    return best;
+  }
+  static constexpr int kCrossingSamples = 8;
 
   void store(WindowNode&& n, Search& search) {
     const double f = n.f;
@@ -278,7 +310,7 @@ class WindowSearch {
       // can no longer cross the windows with a heading every code crossed allows (the turn
       // the straight drawing will make there; a THETA window is a turn unless the line's
       // headings reach the new sectors).
-      const V2 cp = cand.window.size() == 2 ? 0.5 * (cand.window[0] + cand.window[1]) : centroid(cand.window);
+      const V2 cp = crossing_of(cand, n, to.rect);
       V2 anchor = n.anchor;
       Arcs cone;
       double turn = 0.0;
@@ -431,6 +463,7 @@ class WindowSearch {
   const Pose& goal_;
   const MvnOptions& options_;
   const DistanceField& field_;
+  const double guide_penalty_;  ///< cells: 4 x guide_radius with the guide, else 0
   ImageStore& nodes_;
   PlanStats& stats_;
   std::vector<Candidate> children_;
@@ -538,6 +571,12 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   if (finished_by_components(options.component_split, engine, result, clock)) return result;
   field.ensure();
   clock.lap("field");
+  if (options.guide) {
+    const int block = data.field_block();
+    stats.guide_steps = field.make_guide(engine.start_point(),
+                                         static_cast<int>(std::ceil(options.guide_radius / block)));
+    clock.lap("guide");
+  }
 
   // PLANNING(S, G), S = the image codes holding the source configuration; "C = {∅};" (the
   // search's closed set). "WHILE O ≠ ∅ DO" ... "Return(NO SOLUTION);"

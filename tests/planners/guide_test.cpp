@@ -1,0 +1,156 @@
+// The guide (MvnOptions::guide, docs/planners.md "The guide"): it only ranks the window search's
+// nodes, so the guided search solves exactly what the plain one solves on random models; every
+// guided path passes the model check, the exact check and the project's independent checker;
+// and on the street map where the windows' middles lead the plain search into another corridor,
+// the guided path takes the shorter one.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "helpers.hpp"
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/planners/planners.hpp"
+#include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/path_file.hpp"
+
+namespace mvnplan::planners {
+namespace {
+
+using namespace testing;
+namespace fs = std::filesystem;
+
+const std::string kData = std::string(MVNPLAN_SOURCE_DIR) + "/data";
+
+MvnOptions guided(MvnOptions o = {}) {
+  o.guide = true;
+  return o;
+}
+
+TEST(planners_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
+  std::mt19937 rng(9191);
+  int solved = 0, compared = 0;
+  for (int trial = 0; trial < 18; ++trial) {
+    const int log2_side = 4 + trial % 3;
+    const int sectors = 8 << (trial % 3);
+    const auto grid = trial % 2 == 0 ? random_grid(rng, log2_side, 3 + trial % 3, (1 << log2_side) / 2)
+                                     : rooms_grid(rng, log2_side, 3, 1, 3 + trial % 3, trial % 4);
+    const auto masks = trial % 3 == 0 ? random_masks(rng, sectors, 1.0 + trial % 2)
+                                      : rectangle_masks(sectors, 0.3, 1.2 + 0.2 * (trial % 3), 0.6);
+    const auto frame = frame_for(log2_side, sectors, -0.7 + 0.3 * trial, 0.2, 0.05 + 0.025 * (trial % 3));
+    const cspace::Model model = cspace::build(grid, masks);
+    const ModelCache cache(model, frame);
+    const Voxels vox = brute_voxels(grid, masks);
+    for (int q = 0; q < 10; ++q) {
+      const Pose start = random_free_pose(rng, vox, frame);
+      const Pose goal = random_free_pose(rng, vox, frame);
+      if (voxels_holding(vox, frame, start).empty() || voxels_holding(vox, frame, goal).empty()) continue;
+      const std::string who = "trial " + std::to_string(trial) + " query " + std::to_string(q);
+      const PlanResult plain = plan_mvn(cache, start, goal, MvnOptions{});
+      const PlanResult led = plan_mvn(cache, start, goal, guided());
+      ++compared;
+      EXPECT_EQ(plain.status, led.status) << who;
+      if (!led.solved()) continue;
+      ++solved;
+      const PathCheck c = check_path_on_model(model, frame, led.poses);
+      EXPECT_TRUE(c) << who << ": " << c.reason;
+      EXPECT_EQ(led.poses.front(), start) << who;
+      EXPECT_EQ(led.poses.back(), goal) << who;
+      // The descent moves one cell (one block: these grids have fewer than 1024 x 1024 cells)
+      // per step, so it takes at least the Chebyshev distance between the two cells.
+      const double si = std::floor((start.x - frame.x0) / frame.resolution);
+      const double sj = std::floor((start.y - frame.y0) / frame.resolution);
+      const double gi = std::floor((goal.x - frame.x0) / frame.resolution);
+      const double gj = std::floor((goal.y - frame.y0) / frame.resolution);
+      EXPECT_GE(static_cast<double>(led.stats.guide_steps), std::max(std::abs(si - gi), std::abs(sj - gj)) - 1)
+          << who;
+      EXPECT_EQ(plain.stats.guide_steps, 0u) << who;
+    }
+  }
+  EXPECT_GE(compared, 120);
+  EXPECT_GE(solved, 60);
+}
+
+// The independent checker on one path file (docs/checker.md).
+bool independent_check(const std::string& map_file, const std::vector<Pose>& poses, const std::string& tag) {
+  const fs::path dir = fs::temp_directory_path() / ("mvnplan_guide_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path path_file = dir / (tag + ".json");
+  {
+    validation::PathDoc doc;
+    doc.poses = poses;
+    std::ofstream(path_file) << validation::path_file_json(doc, true);
+  }
+  const std::string cmd = std::string(MVNPLAN_CHECKER) + " --map " + map_file + " --robot " + kData +
+                          "/wheelchair.json --path " + path_file.string() + " > /dev/null 2>&1";
+  const int raw = std::system(cmd.c_str());
+  fs::remove_all(dir);
+  return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
+}
+
+// The 20 queries of the generated apartments at the benchmarks' models (0.05 m, 64 sectors).
+TEST(planners_guide, GeneratedApartmentsPassEveryCheck) {
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  std::ifstream f(kData + "/generated/queries.json");
+  const nlohmann::json queries = nlohmann::json::parse(f);
+  int solved = 0;
+  for (const auto& [name, list] : queries.items()) {
+    const std::string map_file = kData + "/generated/" + name + ".json";
+    const geometry::Map map = geometry::Map::load(map_file);
+    const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
+    const ModelCache cache(built.model, built.frame);
+    const validation::ExactWorld world(map, robot);
+    int q = 0;
+    for (const auto& item : list) {
+      auto pose = [](const nlohmann::json& p) { return Pose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; };
+      const Pose start = pose(item[0]), goal = pose(item[1]);
+      const std::string who = name + " query " + std::to_string(q++);
+      const PlanResult plain = plan_mvn(cache, start, goal, MvnOptions{});
+      const PlanResult led = plan_mvn(cache, start, goal, guided());
+      ASSERT_EQ(plain.status, led.status) << who;
+      if (!led.solved()) continue;
+      ++solved;
+      EXPECT_TRUE(check_path_on_model(built.model, built.frame, led.poses)) << who;
+      const validation::PathReport exact = validation::check_path(world, led.poses);
+      EXPECT_TRUE(exact.valid) << who;
+      EXPECT_TRUE(independent_check(map_file, led.poses, name + "_" + std::to_string(q))) << who;
+    }
+  }
+  EXPECT_GE(solved, 18);
+}
+
+// Bench-MR's Denver_1_256 (1.2 m cells, the default suite's 0.3 m model, 64 sectors), the
+// scenario's query the default suite numbers 3: the plain search's windows' middles lead it
+// north of the large block (about 400 m), the field's descent, and with it the guided search,
+// south-east of it.
+TEST(planners_guide, TakesTheFieldsCorridorOnAStreetMap) {
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const std::string map_file = kData + "/maps/bench-mr/moving_ai_scenarios/Denver_1_256.map";
+  const geometry::Map map = geometry::Map::load(map_file, {.cell_size = 1.2});
+  const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.3});
+  const ModelCache cache(built.model, built.frame);
+  const Pose start{65.4, 51.0, 0.8178192315128775}, goal{280.2, 280.2, 0.8178192315128775};
+  const PlanResult plain = plan_mvn(cache, start, goal, MvnOptions{});
+  const PlanResult led = plan_mvn(cache, start, goal, guided());
+  ASSERT_TRUE(plain.solved());
+  ASSERT_TRUE(led.solved());
+  EXPECT_TRUE(check_path_on_model(built.model, built.frame, led.poses));
+  const validation::ExactWorld world(map, robot);
+  EXPECT_TRUE(validation::check_path(world, led.poses).valid);
+  // The straight line is 314 m; the corridor north of the block about 400 m, the other 335 m.
+  EXPECT_LT(led.stats.length_m, 0.9 * plain.stats.length_m)
+      << "guided " << led.stats.length_m << " m, plain " << plain.stats.length_m << " m";
+  EXPECT_GT(led.stats.guide_steps, 0u);
+}
+
+}  // namespace
+}  // namespace mvnplan::planners
