@@ -5,7 +5,7 @@ first path; then per planner the queries within 1.02x, the worst ratio, the medi
 --against, the queries where it turns more than the planner it is compared with and its median
 time over that planner's. Prints Markdown.
 
-    scripts/length_table.py docs/results/data mvn+guide+exact-pull mvn+exact-pull --against mvn+exact-pull
+    scripts/length_table.py docs/results/data mvn+field-guide+exact-pull mvn+exact-pull --against mvn+exact-pull
 """
 import argparse
 import json

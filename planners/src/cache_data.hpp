@@ -227,7 +227,7 @@ struct DistanceField {
   DistanceField& operator=(const DistanceField&) = delete;
   ~DistanceField();
   void ensure();
-  /// MvnOptions::guide: marks the blocks within `radius` blocks (Chebyshev distance) of the
+  /// MvnOptions::field_guide: marks the blocks within `radius` blocks (Chebyshev distance) of the
   /// steepest descent on the field from the point `p` (cell units) to the goal: the corridor a
   /// point taking the shortest 8-connected chain of free cells follows. Returns the descent's
   /// steps (0, and no guide, when p's block is not reached).

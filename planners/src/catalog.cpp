@@ -151,7 +151,7 @@ nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& 
   st["codes"] = built.model.codes.size();
   st["codes_visited"] = result.stats.codes_visited;
   st["image_codes"] = result.stats.image_codes;
-  if (result.stats.guide_steps > 0) st["guide_steps"] = result.stats.guide_steps;
+  if (result.stats.field_guide_steps > 0) st["field_guide_steps"] = result.stats.field_guide_steps;
   st["rotations"] = result.stats.rotations;
   st["rotation_rad"] = result.stats.rotation_rad;
   st["length_m"] = result.stats.length_m;

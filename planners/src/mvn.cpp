@@ -220,7 +220,7 @@ class WindowSearch {
         goal_(goal),
         options_(options),
         field_(field),
-        guide_penalty_(options.guide ? 4.0 * options.guide_radius : 0.0),
+        field_guide_penalty_(options.field_guide ? 4.0 * options.field_guide_radius : 0.0),
         nodes_(nodes),
         stats_(stats) {}
 
@@ -260,10 +260,10 @@ class WindowSearch {
  private:
   // h*(i): the length of the shortest 8-connected chain of cells free in some sector from the
   // crossing point's cell to the goal's (the distance field).
-  // MvnOptions::guide: plus the penalty outside the guide's corridor.
+  // MvnOptions::field_guide: plus the penalty outside the guide's corridor.
   [[nodiscard]] double h(uint32_t code, V2 p) const {
     const Rect& r = engine_.info(code).rect;
-    return field_.at(p, r) + (field_.in_guide(p, r) ? 0.0 : guide_penalty_);
+    return field_.at(p, r) + (field_.in_guide(p, r) ? 0.0 : field_guide_penalty_);
   }
 
   // The crossing point of a candidate window: its middle (a segment; the paper's "x at the face,
@@ -274,7 +274,7 @@ class WindowSearch {
     if (cand.window.size() != 2) return centroid(cand.window);
     const V2 a = cand.window[0], b = cand.window[1];
     const V2 middle = 0.5 * (a + b);
-    if (!options_.guide || field_.in_guide(middle, rect)) return middle;
+    if (!options_.field_guide || field_.in_guide(middle, rect)) return middle;
     const double hw = options_.limits.heuristic_weight;
     V2 best = middle;
     double best_value = norm(middle - n.crossing) + hw * h(cand.code, middle);
@@ -463,7 +463,7 @@ class WindowSearch {
   const Pose& goal_;
   const MvnOptions& options_;
   const DistanceField& field_;
-  const double guide_penalty_;  ///< cells: 4 x guide_radius with the guide, else 0
+  const double field_guide_penalty_;  ///< cells: 4 x field_guide_radius with the field guide, else 0
   ImageStore& nodes_;
   PlanStats& stats_;
   std::vector<Candidate> children_;
@@ -571,11 +571,11 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   if (finished_by_components(options.component_split, engine, result, clock)) return result;
   field.ensure();
   clock.lap("field");
-  if (options.guide) {
+  if (options.field_guide) {
     const int block = data.field_block();
-    stats.guide_steps = field.make_guide(engine.start_point(),
-                                         static_cast<int>(std::ceil(options.guide_radius / block)));
-    clock.lap("guide");
+    stats.field_guide_steps = field.make_guide(engine.start_point(),
+                                         static_cast<int>(std::ceil(options.field_guide_radius / block)));
+    clock.lap("field-guide");
   }
 
   // PLANNING(S, G), S = the image codes holding the source configuration; "C = {∅};" (the

@@ -107,7 +107,7 @@ void add_counts(PlanStats& into, const PlanStats& from) {
   into.corridor_codes += from.corridor_codes;
   into.turn_layer_expanded += from.turn_layer_expanded;
   into.turn_layer_edges += from.turn_layer_edges;
-  into.guide_steps += from.guide_steps;
+  into.field_guide_steps += from.field_guide_steps;
   into.smoothed += from.smoothed;
   into.shortened += from.shortened;
   // The searches that made the pieces ("windows", "turn-points"), each once.

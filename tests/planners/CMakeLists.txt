@@ -18,6 +18,6 @@ find_package(nlohmann_json REQUIRED)
 mvnplan_add_test(NAME planners_shorten_test SOURCES shorten_test.cpp
                  LIBS mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
                       nlohmann_json::nlohmann_json LABELS planners)
-mvnplan_add_test(NAME planners_guide_test SOURCES guide_test.cpp
+mvnplan_add_test(NAME planners_field_guide_test SOURCES field_guide_test.cpp
                  LIBS mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
                       nlohmann_json::nlohmann_json LABELS planners)

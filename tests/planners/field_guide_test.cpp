@@ -1,4 +1,4 @@
-// The guide (MvnOptions::guide, docs/planners.md "The guide"): it only ranks the window search's
+// The guide (MvnOptions::field_guide, docs/planners.md "The field guide"): it only ranks the window search's
 // nodes, so the guided search solves exactly what the plain one solves on random models; every
 // guided path passes the model check, the exact check and the project's independent checker;
 // and on the street map where the windows' middles lead the plain search into another corridor,
@@ -32,11 +32,11 @@ namespace fs = std::filesystem;
 const std::string kData = std::string(MVNPLAN_SOURCE_DIR) + "/data";
 
 MvnOptions guided(MvnOptions o = {}) {
-  o.guide = true;
+  o.field_guide = true;
   return o;
 }
 
-TEST(planners_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
+TEST(planners_field_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
   std::mt19937 rng(9191);
   int solved = 0, compared = 0;
   for (int trial = 0; trial < 18; ++trial) {
@@ -71,9 +71,9 @@ TEST(planners_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
       const double sj = std::floor((start.y - frame.y0) / frame.resolution);
       const double gi = std::floor((goal.x - frame.x0) / frame.resolution);
       const double gj = std::floor((goal.y - frame.y0) / frame.resolution);
-      EXPECT_GE(static_cast<double>(led.stats.guide_steps), std::max(std::abs(si - gi), std::abs(sj - gj)) - 1)
+      EXPECT_GE(static_cast<double>(led.stats.field_guide_steps), std::max(std::abs(si - gi), std::abs(sj - gj)) - 1)
           << who;
-      EXPECT_EQ(plain.stats.guide_steps, 0u) << who;
+      EXPECT_EQ(plain.stats.field_guide_steps, 0u) << who;
     }
   }
   EXPECT_GE(compared, 120);
@@ -98,7 +98,7 @@ bool independent_check(const std::string& map_file, const std::vector<Pose>& pos
 }
 
 // The 20 queries of the generated apartments at the benchmarks' models (0.05 m, 64 sectors).
-TEST(planners_guide, GeneratedApartmentsPassEveryCheck) {
+TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
   std::ifstream f(kData + "/generated/queries.json");
   const nlohmann::json queries = nlohmann::json::parse(f);
@@ -132,7 +132,7 @@ TEST(planners_guide, GeneratedApartmentsPassEveryCheck) {
 // scenario's query the default suite numbers 3: the plain search's windows' middles lead it
 // north of the large block (about 400 m), the field's descent, and with it the guided search,
 // south-east of it.
-TEST(planners_guide, TakesTheFieldsCorridorOnAStreetMap) {
+TEST(planners_field_guide, TakesTheFieldsCorridorOnAStreetMap) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
   const std::string map_file = kData + "/maps/bench-mr/moving_ai_scenarios/Denver_1_256.map";
   const geometry::Map map = geometry::Map::load(map_file, {.cell_size = 1.2});
@@ -149,7 +149,7 @@ TEST(planners_guide, TakesTheFieldsCorridorOnAStreetMap) {
   // The straight line is 314 m; the corridor north of the block about 400 m, the other 335 m.
   EXPECT_LT(led.stats.length_m, 0.9 * plain.stats.length_m)
       << "guided " << led.stats.length_m << " m, plain " << plain.stats.length_m << " m";
-  EXPECT_GT(led.stats.guide_steps, 0u);
+  EXPECT_GT(led.stats.field_guide_steps, 0u);
 }
 
 }  // namespace
