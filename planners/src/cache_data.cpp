@@ -611,13 +611,14 @@ size_t DistanceField::make_guide(V2 p, int radius) {
   ensure();
   const int b = cache->field_block(fine);
   const int64_t n = cache->field_side(fine);
-  auto value = [&](int64_t i, int64_t j) {
-    const auto k = static_cast<size_t>(j * n + i);
-    if (!flood.done && (flood.value(d, k) == CacheData::kFar || d[k] > flood.level + 1)) settle(k);
-    return flood.value(d, k);
-  };
+  // Only p's block is settled: once a block's value v is final, every value below v is final
+  // too (levels below v - 1 are processed), so a neighbour read below v needs no settling, and
+  // settling a blocked neighbour (never reached) would run the flood to its end.
+  auto value = [&](int64_t i, int64_t j) { return flood.value(d, static_cast<size_t>(j * n + i)); };
   int64_t i = std::clamp(static_cast<int64_t>(std::floor(p.x)) / b, int64_t{0}, n - 1);
   int64_t j = std::clamp(static_cast<int64_t>(std::floor(p.y)) / b, int64_t{0}, n - 1);
+  const auto k0 = static_cast<size_t>(j * n + i);
+  if (!flood.done && (flood.value(d, k0) == CacheData::kFar || d[k0] > flood.level + 1)) settle(k0);
   uint32_t v = value(i, j);
   if (v == CacheData::kFar) return 0;
   tube.assign(static_cast<size_t>(n * n), 0);
