@@ -1,33 +1,26 @@
-// The guide (MvnOptions::field_guide, docs/planners.md "The field guide"): it only ranks the window search's
-// nodes, so the guided search solves exactly what the plain one solves on random models; every
+// The field guide (MvnOptions::field_guide, docs/planners.md "The field guide"): it only changes
+// the order of the window search's expansions, so on random models the guided search solves
+// exactly what the plain one solves; every
 // guided path passes the model check, the exact check and the project's independent checker;
 // and on the street map where the windows' middles lead the plain search into another corridor,
 // the guided path takes the shorter one.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <random>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
+#include "apartments.hpp"
 #include "helpers.hpp"
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/geometry.hpp"
 #include "mvnplan/planners/planners.hpp"
 #include "mvnplan/validation/exact.hpp"
-#include "mvnplan/validation/path_file.hpp"
 
 namespace mvnplan::planners {
 namespace {
 
 using namespace testing;
-namespace fs = std::filesystem;
 
 const std::string kData = std::string(MVNPLAN_SOURCE_DIR) + "/data";
 
@@ -80,49 +73,26 @@ TEST(planners_field_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
   EXPECT_GE(solved, 60);
 }
 
-// The independent checker on one path file (docs/checker.md).
-bool independent_check(const std::string& map_file, const std::vector<Pose>& poses, const std::string& tag) {
-  const fs::path dir = fs::temp_directory_path() / ("mvnplan_guide_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path path_file = dir / (tag + ".json");
-  {
-    validation::PathDoc doc;
-    doc.poses = poses;
-    std::ofstream(path_file) << validation::path_file_json(doc, true);
-  }
-  const std::string cmd = std::string(MVNPLAN_CHECKER) + " --map " + map_file + " --robot " + kData +
-                          "/wheelchair.json --path " + path_file.string() + " > /dev/null 2>&1";
-  const int raw = std::system(cmd.c_str());
-  fs::remove_all(dir);
-  return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
-}
-
 // The 20 queries of the generated apartments at the benchmarks' models (0.05 m, 64 sectors).
 TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
-  std::ifstream f(kData + "/generated/queries.json");
-  const nlohmann::json queries = nlohmann::json::parse(f);
   int solved = 0;
-  for (const auto& [name, list] : queries.items()) {
-    const std::string map_file = kData + "/generated/" + name + ".json";
-    const geometry::Map map = geometry::Map::load(map_file);
+  for (const ApartmentQueries& apartment : generated_apartments()) {
+    const geometry::Map map = geometry::Map::load(apartment.map_file);
     const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
     const ModelCache cache(built.model, built.frame);
     const validation::ExactWorld world(map, robot);
     int q = 0;
-    for (const auto& item : list) {
-      auto pose = [](const nlohmann::json& p) { return Pose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; };
-      const Pose start = pose(item[0]), goal = pose(item[1]);
-      const std::string who = name + " query " + std::to_string(q++);
+    for (const auto& [start, goal] : apartment.queries) {
+      const std::string who = apartment.name + " query " + std::to_string(q++);
       const PlanResult plain = plan_mvn(cache, start, goal, MvnOptions{});
       const PlanResult led = plan_mvn(cache, start, goal, guided());
       ASSERT_EQ(plain.status, led.status) << who;
       if (!led.solved()) continue;
       ++solved;
       EXPECT_TRUE(check_path_on_model(built.model, built.frame, led.poses)) << who;
-      const validation::PathReport exact = validation::check_path(world, led.poses);
-      EXPECT_TRUE(exact.valid) << who;
-      EXPECT_TRUE(independent_check(map_file, led.poses, name + "_" + std::to_string(q))) << who;
+      EXPECT_TRUE(validation::check_path(world, led.poses).valid) << who;
+      EXPECT_TRUE(independent_check(apartment.map_file, led.poses, apartment.name + "_" + std::to_string(q))) << who;
     }
   }
   EXPECT_GE(solved, 18);

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apartments.hpp"
 #include "helpers.hpp"
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/geometry.hpp"
@@ -88,40 +89,19 @@ TEST(planners_shorten, NeverLongerNoMoreTurnsOnRandomModels) {
   EXPECT_GT(pulled, solved / 4);
 }
 
-// The independent checker on one path file (docs/checker.md).
-bool independent_check(const std::string& map_file, const std::vector<Pose>& poses, const std::string& tag) {
-  const fs::path dir = fs::temp_directory_path() / ("mvnplan_shorten_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path path_file = dir / (tag + ".json");
-  {
-    validation::PathDoc doc;
-    doc.poses = poses;
-    std::ofstream(path_file) << validation::path_file_json(doc, true);
-  }
-  const std::string cmd = std::string(MVNPLAN_CHECKER) + " --map " + map_file + " --robot " + kData +
-                          "/wheelchair.json --path " + path_file.string() + " > /dev/null 2>&1";
-  const int raw = std::system(cmd.c_str());
-  return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
-}
-
 // The 20 queries of the generated apartments (data/generated/queries.json) at the models the
 // benchmarks use (0.05 m cells, 64 sectors).
 TEST(planners_shorten, GeneratedApartmentsPassEveryCheck) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
-  std::ifstream f(kData + "/generated/queries.json");
-  const nlohmann::json queries = nlohmann::json::parse(f);
   int solved = 0;
-  for (const auto& [name, list] : queries.items()) {
-    const std::string map_file = kData + "/generated/" + name + ".json";
-    const geometry::Map map = geometry::Map::load(map_file);
+  for (const ApartmentQueries& apartment : generated_apartments()) {
+    const geometry::Map map = geometry::Map::load(apartment.map_file);
     const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
     const ModelCache cache(built.model, built.frame);
     const validation::ExactWorld world(map, robot);
     int q = 0;
-    for (const auto& item : list) {
-      auto pose = [](const nlohmann::json& p) { return Pose{p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}; };
-      const Pose start = pose(item[0]), goal = pose(item[1]);
-      const std::string who = name + " query " + std::to_string(q++);
+    for (const auto& [start, goal] : apartment.queries) {
+      const std::string who = apartment.name + " query " + std::to_string(q++);
       MvnOptions off;
       off.shorten = false;
       const PlanResult a = plan_mvn(cache, start, goal, off);
@@ -132,7 +112,7 @@ TEST(planners_shorten, GeneratedApartmentsPassEveryCheck) {
       EXPECT_TRUE(check_path_on_model(built.model, built.frame, b.poses)) << who;
       const validation::PathReport exact = validation::check_path(world, b.poses);
       EXPECT_TRUE(exact.valid) << who;
-      EXPECT_TRUE(independent_check(map_file, b.poses, name + "_" + std::to_string(q))) << who;
+      EXPECT_TRUE(independent_check(apartment.map_file, b.poses, apartment.name + "_" + std::to_string(q))) << who;
     }
   }
   EXPECT_GE(solved, 18);
