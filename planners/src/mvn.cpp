@@ -573,8 +573,8 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   clock.lap("field");
   if (options.field_guide) {
     const int block = data.field_block();
-    stats.field_guide_steps = field.make_guide(engine.start_point(),
-                                         static_cast<int>(std::ceil(options.field_guide_radius / block)));
+    const auto radius = static_cast<int>(std::ceil(options.field_guide_radius / block));
+    stats.field_guide_steps = field.make_guide(engine.start_point(), radius);
     clock.lap("field-guide");
   }
 

@@ -225,7 +225,8 @@ void declare_parameters(ParamSet& ps, MvnOptions& o, const MvnParamScope& scope)
   if (scope.windows || all) {
     declare_flag(ps, "line_cost", "1: window cost = the straight line from the last turn, 0: the chain of middles",
                  o.line_cost);
-    declare_flag(ps, "field_guide", "1: the search led along the distance field's descent from the start, 0: not", o.field_guide);
+    declare_flag(ps, "field_guide", "1: the search led along the distance field's descent from the start, 0: not",
+                 o.field_guide);
     ps.add_double("field_guide_radius", "field_guide: half-width of the corridor, cells", 1, 4096,
                   [&o] { return o.field_guide_radius; }, [&o](double v) { o.field_guide_radius = v; });
   }
