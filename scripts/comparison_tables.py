@@ -7,18 +7,15 @@ ended (status counts). Prints Markdown.
     scripts/comparison_tables.py docs/results/data
 """
 import collections
-import json
 import statistics
 import sys
 
+from bench_runs import best_lengths, load_runs
+
 
 def main(folder):
-    runs = [json.loads(line) for line in open(f"{folder}/runs.jsonl")]
-    best = {}
-    for r in runs:
-        if r["success"] and r["length_m"] and not r["reference"]:
-            key = (r["map"], r["query"])
-            best[key] = min(best.get(key, float("inf")), r["length_m"])
+    runs = load_runs(folder)
+    best = best_lengths(runs)
     planners = list(dict.fromkeys(r["planner"] for r in runs))
     maps = list(dict.fromkeys(r["map"] for r in runs))
     print("| map | planner | queries solved | first path ms (median) | length / best (median; worst) "

@@ -5,9 +5,10 @@ the fastest RRTConnect (RS-, TIP-, Dubins-) and every OMPL planner. Prints Markd
 
     scripts/comparison_targets.py docs/results/data [planner ...]
 """
-import json
 import statistics
 import sys
+
+from bench_runs import best_lengths, load_runs
 
 
 def med(v, fmt="%.1f"):
@@ -15,14 +16,10 @@ def med(v, fmt="%.1f"):
 
 
 def main(folder, mine):
-    runs = [json.loads(line) for line in open(f"{folder}/runs.jsonl")]
+    runs = load_runs(folder)
     ompl = sorted({r["planner"] for r in runs if r["kind"] == "ompl"})
-    best, anyone = {}, set()
-    for r in runs:
-        if r["success"] and r["length_m"] and not r["reference"]:
-            key = (r["map"], r["query"])
-            best[key] = min(best.get(key, float("inf")), r["length_m"])
-            anyone.add(key)
+    best = best_lengths(runs)
+    anyone = set(best)
     maps = list(dict.fromkeys(r["map"] for r in runs))
     head = ["map", "queries some planner solved"]
     for p in mine:

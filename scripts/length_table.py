@@ -8,8 +8,9 @@ time over that planner's. Prints Markdown.
     scripts/length_table.py docs/results/data mvn+field-guide+exact-pull mvn+exact-pull --against mvn+exact-pull
 """
 import argparse
-import json
 import statistics
+
+from bench_runs import best_lengths, load_runs
 
 
 def main():
@@ -19,12 +20,8 @@ def main():
     ap.add_argument("--against", help="planner id the others are compared with (rotations, time)")
     ap.add_argument("--within", type=float, default=1.02, help="length ratio counted (default 1.02)")
     args = ap.parse_args()
-    runs = [json.loads(line) for line in open(f"{args.results}/runs.jsonl")]
-    best = {}
-    for r in runs:
-        if r["success"] and r["length_m"] and not r["reference"]:
-            key = (r["map"], r["query"])
-            best[key] = min(best.get(key, float("inf")), r["length_m"])
+    runs = load_runs(args.results)
+    best = best_lengths(runs)
     mine = {p: {} for p in args.planners + ([args.against] if args.against else [])}
     for r in runs:
         if r["planner"] in mine:

@@ -326,4 +326,22 @@ inline cspace::GridFrame frame_for(int log2_side, int sectors, double x0, double
   return f;
 }
 
+/// The random model of trial `trial` of the shorten and field-guide tests: 16 to 64 cells a side,
+/// 8 to 32 sectors, random rectangles or rooms, random or rectangle masks.
+struct RandomTrial {
+  cspace::BlockedGrid grid;
+  std::vector<cspace::SectorMask> masks;
+  cspace::GridFrame frame;
+};
+inline RandomTrial random_trial(std::mt19937& rng, int trial) {
+  const int log2_side = 4 + trial % 3;
+  const int sectors = 8 << (trial % 3);
+  auto grid = trial % 2 == 0 ? random_grid(rng, log2_side, 3 + trial % 3, (1 << log2_side) / 2)
+                             : rooms_grid(rng, log2_side, 3, 1, 3 + trial % 3, trial % 4);
+  auto masks = trial % 3 == 0 ? random_masks(rng, sectors, 1.0 + trial % 2)
+                              : rectangle_masks(sectors, 0.3, 1.2 + 0.2 * (trial % 3), 0.6);
+  const auto frame = frame_for(log2_side, sectors, -0.7 + 0.3 * trial, 0.2, 0.05 + 0.025 * (trial % 3));
+  return {std::move(grid), std::move(masks), frame};
+}
+
 }  // namespace mvnplan::planners::testing

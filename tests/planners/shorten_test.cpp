@@ -49,13 +49,7 @@ TEST(planners_shorten, NeverLongerNoMoreTurnsOnRandomModels) {
   int solved = 0, pulled = 0;
   double saved = 0, total = 0;
   for (int trial = 0; trial < 18; ++trial) {
-    const int log2_side = 4 + trial % 3;
-    const int sectors = 8 << (trial % 3);
-    const auto grid = trial % 2 == 0 ? random_grid(rng, log2_side, 3 + trial % 3, (1 << log2_side) / 2)
-                                     : rooms_grid(rng, log2_side, 3, 1, 3 + trial % 3, trial % 4);
-    const auto masks = trial % 3 == 0 ? random_masks(rng, sectors, 1.0 + trial % 2)
-                                      : rectangle_masks(sectors, 0.3, 1.2 + 0.2 * (trial % 3), 0.6);
-    const auto frame = frame_for(log2_side, sectors, -0.7 + 0.3 * trial, 0.2, 0.05 + 0.025 * (trial % 3));
+    const auto [grid, masks, frame] = random_trial(rng, trial);
     const cspace::Model model = cspace::build(grid, masks);
     const ModelCache cache(model, frame);
     const Voxels vox = brute_voxels(grid, masks);
