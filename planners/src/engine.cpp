@@ -183,6 +183,9 @@ std::optional<std::vector<Pose>> Engine::draw_segment(const std::vector<const No
     const Arc& arc = info(code[j]).arc;
     if (norm(q2 - q) > (to_goal ? 1e-12 : 1e-7)) {
       double phi = std::isnan(want) ? std::atan2(q2.y - q.y, q2.x - q.x) : want;
+      // The current heading where the direction differs from it by rounding only (no turn of
+      // rounding size; a drive straight on stays straight on).
+      if (std::abs(wrap_angle(phi - th)) <= 1e-12) phi = th;
       // Regions are exact up to kEps (1e-10 cells): over a short drive that can turn the
       // direction by more than the arcs' tolerance. Such a direction is taken onto the nearest
       // end of the code's arc; the drive then leaves its line by at most about kEps.

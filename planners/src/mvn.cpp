@@ -220,7 +220,7 @@ class WindowSearch {
         goal_(goal),
         options_(options),
         field_(field),
-        field_guide_penalty_(options.field_guide ? 4.0 * options.field_guide_radius : 0.0),
+        field_guide_penalty_(options.field_guide ? options.field_guide_penalty : 0.0),
         nodes_(nodes),
         stats_(stats) {}
 

@@ -229,6 +229,8 @@ void declare_parameters(ParamSet& ps, MvnOptions& o, const MvnParamScope& scope)
                  o.field_guide);
     ps.add_double("field_guide_radius", "field_guide: half-width of the corridor, cells", 1, 4096,
                   [&o] { return o.field_guide_radius; }, [&o](double v) { o.field_guide_radius = v; });
+    ps.add_double("field_guide_penalty", "field_guide: what the heuristic adds outside the corridor, cells", 0, 1e6,
+                  [&o] { return o.field_guide_penalty; }, [&o](double v) { o.field_guide_penalty = v; });
   }
   declare_flag(ps, "shorten", "1: then pull it taut (turn points moved for length, strict, checked), 0: not", o.shorten);
   declare_limits(ps, o.limits, scope.windows || all);

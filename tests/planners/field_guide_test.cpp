@@ -116,5 +116,26 @@ TEST(planners_field_guide, TakesTheFieldsCorridorOnAStreetMap) {
   EXPECT_GT(led.stats.field_guide_steps, 0u);
 }
 
+// MovingAI's arena2 (1.6 m cells, the default suite's 0.4 m model), the scenario's query the
+// default suite numbers 0: the goal lies straight ahead of the start, at the start's heading.
+// The guided crossing points put the drive's direction within rounding of that heading; the path
+// is the one drive, with no turn of rounding size at either end.
+TEST(planners_field_guide, DrivesStraightAheadWithoutRoundingTurns) {
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  const geometry::Map map = geometry::Map::load(kData + "/maps/movingai/arena2.map", {.cell_size = 1.6});
+  const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.4});
+  const ModelCache cache(built.model, built.frame);
+  const double heading = 2.3249546567620767;
+  const Pose start{239.20000000000002, 143.20000000000002, heading}, goal{189.60000000000002, 196.0, heading};
+  for (const MvnOptions& options : {MvnOptions{}, guided()}) {
+    const PlanResult r = plan_mvn(cache, start, goal, options);
+    ASSERT_TRUE(r.solved()) << r.message;
+    EXPECT_EQ(r.stats.rotations, 0u) << "field_guide " << options.field_guide;
+    ASSERT_EQ(r.poses.size(), 2u) << "field_guide " << options.field_guide;
+    EXPECT_EQ(r.poses[1].theta, heading);
+    EXPECT_TRUE(check_path_on_model(built.model, built.frame, r.poses));
+  }
+}
+
 }  // namespace
 }  // namespace mvnplan::planners

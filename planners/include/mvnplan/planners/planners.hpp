@@ -121,13 +121,15 @@ struct MvnOptions {
   /// An extension for length, not the paper's (docs/planners.md, "The field guide"): before the window
   /// search, the steepest descent on the distance field from the start (the corridor of a
   /// shortest chain of free cells) and the cells within `field_guide_radius` of it; the heuristic
-  /// adds 4 x guide_radius outside them, and a face window whose middle lies outside takes as
+  /// adds `field_guide_penalty` outside them, and a face window whose middle lies outside takes as
   /// its crossing point the one of 9 points along it with the least distance plus weighted
   /// heuristic (7.3 leaves the crossing point open). The search stays complete: the guide only
   /// ranks nodes. false: the distance field alone and the windows' middles.
   bool field_guide = false;
   /// The guide's half-width, cells (rounded up to the field's blocks).
-  double field_guide_radius = 32.0;
+  double field_guide_radius = 8.0;
+  /// What the heuristic adds outside the guide, cells.
+  double field_guide_penalty = 128.0;
   /// heuristic_weight 3 here (both stages): the turn costs are in g but not in h, so plain
   /// A* would widen toward the turns the goal still needs.
   SearchLimits limits{.heuristic_weight = 3.0};
