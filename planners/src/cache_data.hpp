@@ -100,8 +100,9 @@ class CacheData {
   /// Blocks of field_block() x field_block() cells (1 up to 1024 x 1024 cells, then coarser so
   /// that at most 1024 x 1024 blocks) with some cell free in some sector (the reference point's
   /// projection of CONFIG): their distance to the blocks holding the point `goal`, 8-connected,
-  /// in half blocks (2 per side step, 3 per diagonal step: octile, within 6 % of the Euclidean
-  /// length; block units, so a lower bound of the cells' distance up to one block per step).
+  /// in half blocks (2 per side step, 3 per diagonal step: 1 to 1.118 x the Euclidean length of
+  /// a straight chain, 1.06 x on the diagonals; block units, so a lower bound of the cells'
+  /// distance up to one block per step).
   /// The search stops at twice the distance of `from` plus 32 blocks; blocks it did not reach
   /// are kFar, and the returned limit is a lower bound of their distance. `out` has
   /// field_side()^2 entries.
