@@ -13,7 +13,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mvnplan/cspace/from_geometry.hpp"
+#include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/planners/planners.hpp"
 #include "mvnplan/planners/types.hpp"
+#include "mvnplan/validation/exact.hpp"
 #include "mvnplan/validation/path_file.hpp"
 
 namespace mvnplan::planners::testing {
@@ -38,6 +42,33 @@ inline std::vector<ApartmentQueries> generated_apartments() {
     out.push_back(std::move(a));
   }
   return out;
+}
+
+/// One query of a generated apartment, with the models of the benchmarks (0.05 m cells, 64
+/// sectors) and the exact checker; `who` names it in messages, `tag` in file names.
+struct ApartmentQuery {
+  const ApartmentQueries& apartment;
+  std::string who, tag;
+  const cspace::BuiltModel& built;
+  const ModelCache& cache;
+  const validation::ExactWorld& world;
+  Pose start, goal;
+};
+
+/// Calls fn(const ApartmentQuery&) for every query of generated_apartments(), in order.
+template <class Fn>
+void for_each_apartment_query(const geometry::Robot& robot, Fn&& fn) {
+  for (const ApartmentQueries& apartment : generated_apartments()) {
+    const geometry::Map map = geometry::Map::load(apartment.map_file);
+    const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
+    const ModelCache cache(built.model, built.frame);
+    const validation::ExactWorld world(map, robot);
+    int q = 0;
+    for (const auto& [start, goal] : apartment.queries) {
+      const std::string who = apartment.name + " query " + std::to_string(q++);
+      fn(ApartmentQuery{apartment, who, apartment.name + "_" + std::to_string(q), built, cache, world, start, goal});
+    }
+  }
 }
 
 /// The independent checker on the path (written to a temporary path file) against the map and

@@ -71,24 +71,16 @@ TEST(planners_field_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
 TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
   int solved = 0;
-  for (const ApartmentQueries& apartment : generated_apartments()) {
-    const geometry::Map map = geometry::Map::load(apartment.map_file);
-    const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
-    const ModelCache cache(built.model, built.frame);
-    const validation::ExactWorld world(map, robot);
-    int q = 0;
-    for (const auto& [start, goal] : apartment.queries) {
-      const std::string who = apartment.name + " query " + std::to_string(q++);
-      const PlanResult plain = plan_mvn(cache, start, goal, MvnOptions{});
-      const PlanResult led = plan_mvn(cache, start, goal, guided());
-      ASSERT_EQ(plain.status, led.status) << who;
-      if (!led.solved()) continue;
-      ++solved;
-      EXPECT_TRUE(check_path_on_model(built.model, built.frame, led.poses)) << who;
-      EXPECT_TRUE(validation::check_path(world, led.poses).valid) << who;
-      EXPECT_TRUE(independent_check(apartment.map_file, led.poses, apartment.name + "_" + std::to_string(q))) << who;
-    }
-  }
+  for_each_apartment_query(robot, [&](const ApartmentQuery& a) {
+    const PlanResult plain = plan_mvn(a.cache, a.start, a.goal, MvnOptions{});
+    const PlanResult led = plan_mvn(a.cache, a.start, a.goal, guided());
+    ASSERT_EQ(plain.status, led.status) << a.who;
+    if (!led.solved()) return;
+    ++solved;
+    EXPECT_TRUE(check_path_on_model(a.built.model, a.built.frame, led.poses)) << a.who;
+    EXPECT_TRUE(validation::check_path(a.world, led.poses).valid) << a.who;
+    EXPECT_TRUE(independent_check(a.apartment.map_file, led.poses, a.tag)) << a.who;
+  });
   EXPECT_GE(solved, 18);
 }
 

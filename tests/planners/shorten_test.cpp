@@ -88,27 +88,19 @@ TEST(planners_shorten, NeverLongerNoMoreTurnsOnRandomModels) {
 TEST(planners_shorten, GeneratedApartmentsPassEveryCheck) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
   int solved = 0;
-  for (const ApartmentQueries& apartment : generated_apartments()) {
-    const geometry::Map map = geometry::Map::load(apartment.map_file);
-    const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = 0.05});
-    const ModelCache cache(built.model, built.frame);
-    const validation::ExactWorld world(map, robot);
-    int q = 0;
-    for (const auto& [start, goal] : apartment.queries) {
-      const std::string who = apartment.name + " query " + std::to_string(q++);
-      MvnOptions off;
-      off.shorten = false;
-      const PlanResult a = plan_mvn(cache, start, goal, off);
-      const PlanResult b = plan_mvn(cache, start, goal, MvnOptions{});
-      expect_no_worse(a, b, who);
-      if (!b.solved()) continue;
-      ++solved;
-      EXPECT_TRUE(check_path_on_model(built.model, built.frame, b.poses)) << who;
-      const validation::PathReport exact = validation::check_path(world, b.poses);
-      EXPECT_TRUE(exact.valid) << who;
-      EXPECT_TRUE(independent_check(apartment.map_file, b.poses, apartment.name + "_" + std::to_string(q))) << who;
-    }
-  }
+  for_each_apartment_query(robot, [&](const ApartmentQuery& q) {
+    MvnOptions off;
+    off.shorten = false;
+    const PlanResult a = plan_mvn(q.cache, q.start, q.goal, off);
+    const PlanResult b = plan_mvn(q.cache, q.start, q.goal, MvnOptions{});
+    expect_no_worse(a, b, q.who);
+    if (!b.solved()) return;
+    ++solved;
+    EXPECT_TRUE(check_path_on_model(q.built.model, q.built.frame, b.poses)) << q.who;
+    const validation::PathReport exact = validation::check_path(q.world, b.poses);
+    EXPECT_TRUE(exact.valid) << q.who;
+    EXPECT_TRUE(independent_check(q.apartment.map_file, b.poses, q.tag)) << q.who;
+  });
   EXPECT_GE(solved, 18);
 }
 
