@@ -463,7 +463,7 @@ class WindowSearch {
   const Pose& goal_;
   const MvnOptions& options_;
   const DistanceField& field_;
-  const double field_guide_penalty_;  ///< cells: 4 x field_guide_radius with the field guide, else 0
+  const double field_guide_penalty_;  ///< cells: MvnOptions::field_guide_penalty with the field guide, else 0
   ImageStore& nodes_;
   PlanStats& stats_;
   std::vector<Candidate> children_;
