@@ -32,37 +32,28 @@ MvnOptions guided(MvnOptions o = {}) {
 TEST(planners_field_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
   std::mt19937 rng(9191);
   int solved = 0, compared = 0;
-  for (int trial = 0; trial < 18; ++trial) {
-    const auto [grid, masks, frame] = random_trial(rng, trial);
-    const cspace::Model model = cspace::build(grid, masks);
-    const ModelCache cache(model, frame);
-    const Voxels vox = brute_voxels(grid, masks);
-    for (int q = 0; q < 10; ++q) {
-      const Pose start = random_free_pose(rng, vox, frame);
-      const Pose goal = random_free_pose(rng, vox, frame);
-      if (voxels_holding(vox, frame, start).empty() || voxels_holding(vox, frame, goal).empty()) continue;
-      const std::string who = "trial " + std::to_string(trial) + " query " + std::to_string(q);
-      const PlanResult plain = plan_mvn(cache, start, goal, MvnOptions{});
-      const PlanResult led = plan_mvn(cache, start, goal, guided());
-      ++compared;
-      EXPECT_EQ(plain.status, led.status) << who;
-      if (!led.solved()) continue;
-      ++solved;
-      const PathCheck c = check_path_on_model(model, frame, led.poses);
-      EXPECT_TRUE(c) << who << ": " << c.reason;
-      EXPECT_EQ(led.poses.front(), start) << who;
-      EXPECT_EQ(led.poses.back(), goal) << who;
-      // The descent moves one cell (one block: these grids have fewer than 1024 x 1024 cells)
-      // per step, so it takes at least the Chebyshev distance between the two cells.
-      const double si = std::floor((start.x - frame.x0) / frame.resolution);
-      const double sj = std::floor((start.y - frame.y0) / frame.resolution);
-      const double gi = std::floor((goal.x - frame.x0) / frame.resolution);
-      const double gj = std::floor((goal.y - frame.y0) / frame.resolution);
-      EXPECT_GE(static_cast<double>(led.stats.field_guide_steps), std::max(std::abs(si - gi), std::abs(sj - gj)) - 1)
-          << who;
-      EXPECT_EQ(plain.stats.field_guide_steps, 0u) << who;
-    }
-  }
+  for_each_random_query(rng, 18, 10, [&](const RandomQuery& r) {
+    const PlanResult plain = plan_mvn(r.cache, r.start, r.goal, MvnOptions{});
+    const PlanResult led = plan_mvn(r.cache, r.start, r.goal, guided());
+    ++compared;
+    EXPECT_EQ(plain.status, led.status) << r.who;
+    if (!led.solved()) return;
+    ++solved;
+    const PathCheck c = check_path_on_model(r.model, r.frame, led.poses);
+    EXPECT_TRUE(c) << r.who << ": " << c.reason;
+    EXPECT_EQ(led.poses.front(), r.start) << r.who;
+    EXPECT_EQ(led.poses.back(), r.goal) << r.who;
+    // The descent moves one cell (one block: these grids have fewer than 1024 x 1024 cells)
+    // per step, so it takes at least the Chebyshev distance between the two cells.
+    const auto& f = r.frame;
+    const double si = std::floor((r.start.x - f.x0) / f.resolution);
+    const double sj = std::floor((r.start.y - f.y0) / f.resolution);
+    const double gi = std::floor((r.goal.x - f.x0) / f.resolution);
+    const double gj = std::floor((r.goal.y - f.y0) / f.resolution);
+    EXPECT_GE(static_cast<double>(led.stats.field_guide_steps), std::max(std::abs(si - gi), std::abs(sj - gj)) - 1)
+        << r.who;
+    EXPECT_EQ(plain.stats.field_guide_steps, 0u) << r.who;
+  });
   EXPECT_GE(compared, 120);
   EXPECT_GE(solved, 60);
 }

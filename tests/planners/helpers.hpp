@@ -13,6 +13,7 @@
 #include <deque>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "mvnplan/cspace/cspace.hpp"
@@ -342,6 +343,36 @@ inline RandomTrial random_trial(std::mt19937& rng, int trial) {
                               : rectangle_masks(sectors, 0.3, 1.2 + 0.2 * (trial % 3), 0.6);
   const auto frame = frame_for(log2_side, sectors, -0.7 + 0.3 * trial, 0.2, 0.05 + 0.025 * (trial % 3));
   return {std::move(grid), std::move(masks), frame};
+}
+
+/// One random query on a random_trial model: start and goal free in the brute-force voxels;
+/// `who` names it in messages.
+struct RandomQuery {
+  const cspace::Model& model;
+  const ModelCache& cache;
+  const cspace::GridFrame& frame;
+  Pose start, goal;
+  std::string who;
+};
+
+/// Calls fn(const RandomQuery&) on `trials` random_trial models, `queries` random pose pairs
+/// each (pairs with a pose in no free voxel skipped), drawing from `rng` in that order; stops at
+/// the first fatal failure.
+template <class Fn>
+void for_each_random_query(std::mt19937& rng, int trials, int queries, Fn&& fn) {
+  for (int trial = 0; trial < trials; ++trial) {
+    const auto [grid, masks, frame] = random_trial(rng, trial);
+    const cspace::Model model = cspace::build(grid, masks);
+    const ModelCache cache(model, frame);
+    const Voxels vox = brute_voxels(grid, masks);
+    for (int q = 0; q < queries; ++q) {
+      const Pose start = random_free_pose(rng, vox, frame);
+      const Pose goal = random_free_pose(rng, vox, frame);
+      if (voxels_holding(vox, frame, start).empty() || voxels_holding(vox, frame, goal).empty()) continue;
+      fn(RandomQuery{model, cache, frame, start, goal, "trial " + std::to_string(trial) + " query " + std::to_string(q)});
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
 }
 
 }  // namespace mvnplan::planners::testing

@@ -48,36 +48,26 @@ TEST(planners_shorten, NeverLongerNoMoreTurnsOnRandomModels) {
   std::mt19937 rng(4242);
   int solved = 0, pulled = 0;
   double saved = 0, total = 0;
-  for (int trial = 0; trial < 18; ++trial) {
-    const auto [grid, masks, frame] = random_trial(rng, trial);
-    const cspace::Model model = cspace::build(grid, masks);
-    const ModelCache cache(model, frame);
-    const Voxels vox = brute_voxels(grid, masks);
-    for (int q = 0; q < 10; ++q) {
-      const Pose start = random_free_pose(rng, vox, frame);
-      const Pose goal = random_free_pose(rng, vox, frame);
-      if (voxels_holding(vox, frame, start).empty() || voxels_holding(vox, frame, goal).empty()) continue;
-      for (const bool turns : {false, true}) {
-        MvnOptions on = turns ? MvnOptions::with_turn_points() : MvnOptions{};
-        MvnOptions off = on;
-        off.shorten = false;
-        const std::string who = "trial " + std::to_string(trial) + " query " + std::to_string(q) +
-                                (turns ? " turn-points+mvn" : " mvn");
-        const PlanResult a = plan_mvn(cache, start, goal, off);
-        const PlanResult b = plan_mvn(cache, start, goal, on);
-        expect_no_worse(a, b, who);
-        if (!b.solved()) continue;
-        ++solved;
-        pulled += b.stats.shortened > 0 ? 1 : 0;
-        saved += a.stats.length_m - b.stats.length_m;
-        total += a.stats.length_m;
-        const PathCheck c = check_path_on_model(model, frame, b.poses);
-        EXPECT_TRUE(c) << who << ": " << c.reason;
-        expect_contract_path(b.poses, start, goal, who);
-        if (::testing::Test::HasFatalFailure()) return;
-      }
+  for_each_random_query(rng, 18, 10, [&](const RandomQuery& r) {
+    for (const bool turns : {false, true}) {
+      MvnOptions on = turns ? MvnOptions::with_turn_points() : MvnOptions{};
+      MvnOptions off = on;
+      off.shorten = false;
+      const std::string who = r.who + (turns ? " turn-points+mvn" : " mvn");
+      const PlanResult a = plan_mvn(r.cache, r.start, r.goal, off);
+      const PlanResult b = plan_mvn(r.cache, r.start, r.goal, on);
+      expect_no_worse(a, b, who);
+      if (!b.solved()) continue;
+      ++solved;
+      pulled += b.stats.shortened > 0 ? 1 : 0;
+      saved += a.stats.length_m - b.stats.length_m;
+      total += a.stats.length_m;
+      const PathCheck c = check_path_on_model(r.model, r.frame, b.poses);
+      EXPECT_TRUE(c) << who << ": " << c.reason;
+      expect_contract_path(b.poses, r.start, r.goal, who);
+      if (::testing::Test::HasFatalFailure()) return;
     }
-  }
+  });
   std::printf("[ shorten ] %d solved, %d pulled, %.1f %% of the length saved\n", solved, pulled,
               total > 0 ? 100 * saved / total : 0.0);
   EXPECT_GT(pulled, solved / 4);
