@@ -84,7 +84,8 @@ std::vector<Pose> poses_of(const Taut& t, const Pose& goal) {
 
 class Puller {
  public:
-  Puller(const ExactWorld& world, Taut& t, PullStats& stats) : world_(world), t_(t), stats_(stats) {}
+  Puller(const ExactWorld& world, Taut& t, PullStats& stats, bool remember)
+      : world_(world), t_(t), stats_(stats), remember_(remember) {}
 
   // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter by more than `min_gain`, with at
   // most `extra_turns` more turns at the stations it touches, every changed motion exactly free. The rotations at a and b (and at the new points) take the
@@ -111,6 +112,10 @@ class Puller {
       if (std::abs(wrap_angle(phi[i] - phi[i - 1])) <= 1e-12) phi[i] = phi[i - 1];
     }
     if (std::abs(wrap_angle(h_out - phi.back())) <= 1e-12) phi.back() = h_out;
+    // ... and a new drive along one of the old ones at a or b (a station slid along it) keeps
+    // that drive's heading: its rotation there is the one made already.
+    if (std::abs(wrap_angle(phi.front() - t_.out(a))) <= 1e-12) phi.front() = t_.out(a);
+    if (std::abs(wrap_angle(t_.in(b) - phi.back())) <= 1e-12) phi.back() = t_.in(b);
     // Turns: the stations a..b before, a, the new points and b after.
     std::size_t before = 0, after = 0;
     for (std::size_t i = a; i <= b; ++i) before += t_.turn[i] != 0.0 ? 1 : 0;
@@ -122,8 +127,7 @@ class Puller {
     // The motions: drive i at phi[i], then (the costlier checks, only when every drive passed)
     // the rotation at chain[i] from heads[i] to heads[i + 1].
     for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
-      ++stats_.checks;
-      if (!world_.drive_free({chain[i].x, chain[i].y, phi[i]}, {chain[i + 1].x, chain[i + 1].y, phi[i]})) return false;
+      if (!drive(chain[i], chain[i + 1], phi[i])) return false;
     }
     std::vector<double> turn(chain.size());
     for (std::size_t i = 0; i < chain.size(); ++i) {
@@ -151,15 +155,87 @@ class Puller {
     if (to == from) return 0.0;
     const double short_way = wrap_angle(to - from);
     for (const double d : {short_way, short_way > 0 ? short_way - 2 * std::numbers::pi : short_way + 2 * std::numbers::pi}) {
-      ++stats_.checks;
-      if (world_.rotation_free(p.x, p.y, from, d)) return d;
+      if (rotation_free(p, from, d)) return d;
     }
     return std::nullopt;
   }
 
+  // The exact checks, remembered (PullOptions::remember): a motion inside one found free is free
+  // (a straight drive along a free one at its heading, a rotation through part of a free one's
+  // headings at its point), and one holding a blocked one is blocked. "Inside" allows 1e-11 m
+  // and 1e-12 rad of rounding, within the outward push (1e-9 of the footprint's radius) of the
+  // enclosures the checks decided; the final check_path checks the whole result afresh.
+  struct Drive {
+    Point a, b;
+    double phi;
+    bool free;
+  };
+  struct Turn {
+    Point p;
+    double lo, span;  // headings lo .. lo + span (span > 0)
+    bool free;
+  };
+  static constexpr double kOn = 1e-11, kAngle = 1e-12;
+
+  // p within kOn of the segment a b.
+  static bool on_segment(Point p, Point a, Point b) {
+    const double ux = b.x - a.x, uy = b.y - a.y, len = std::hypot(ux, uy);
+    if (len <= kSame) return std::hypot(p.x - a.x, p.y - a.y) <= kOn;
+    const double along = ((p.x - a.x) * ux + (p.y - a.y) * uy) / len, across = ((p.x - a.x) * uy - (p.y - a.y) * ux) / len;
+    return along >= -kOn && along <= len + kOn && std::abs(across) <= kOn;
+  }
+
+  bool drive(Point a, Point b, double phi) {
+    for (const Drive& d : drives_) {
+      if (std::abs(wrap_angle(phi - d.phi)) > kAngle) continue;
+      if ((d.free && on_segment(a, d.a, d.b) && on_segment(b, d.a, d.b)) ||
+          (!d.free && on_segment(d.a, a, b) && on_segment(d.b, a, b))) {
+        ++stats_.remembered;
+        return d.free;
+      }
+    }
+    ++stats_.checks;
+    const bool free = world_.drive_free({a.x, a.y, phi}, {b.x, b.y, phi});
+    if (remember_) drives_.push_back({a, b, phi, free});
+    return free;
+  }
+
+  bool rotation_free(Point p, double from, double d) {
+    const double lo = d >= 0 ? from : from + d, span = std::abs(d);
+    constexpr double kTurn = 2 * std::numbers::pi;
+    for (const Turn& t : turns_) {
+      if (t.p.x != p.x || t.p.y != p.y) continue;
+      if (t.free) {
+        // this one's start as seen from t's: offset in [-kAngle, 2 pi - kAngle)
+        double off = std::fmod(lo - t.lo, kTurn);
+        if (off < -kAngle) off += kTurn;
+        if (off >= kTurn - kAngle) off -= kTurn;
+        if (off + span <= t.span + kAngle) {
+          ++stats_.remembered;
+          return true;
+        }
+      } else {
+        double off = std::fmod(t.lo - lo, kTurn);
+        if (off < 0) off += kTurn;
+        if (off + t.span <= span) {
+          ++stats_.remembered;
+          return false;
+        }
+      }
+    }
+    ++stats_.checks;
+    const bool free = world_.rotation_free(p.x, p.y, from, d);
+    if (remember_) turns_.push_back({p, lo, span, free});
+    return free;
+  }
+
+  std::vector<Drive> drives_;
+  std::vector<Turn> turns_;
+
   const ExactWorld& world_;
   Taut& t_;
   PullStats& stats_;
+  const bool remember_;
 };
 
 }  // namespace
@@ -177,7 +253,7 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
   Taut t = std::move(*parsed);
   stats.length_before_m = stats.length_after_m = t.length();
   stats.turns_before = stats.turns_after = t.turns();
-  Puller puller(world, t, stats);
+  Puller puller(world, t, stats, options.remember);
   const double total0 = t.length();
   // Rounds over the stations; a station is tried again only when it or a neighbour changed.
   std::vector<uint8_t> dirty(t.at.size(), 1);

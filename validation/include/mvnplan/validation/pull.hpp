@@ -8,6 +8,8 @@
 // drives, the largest step of 1/2, 1/4, ... 1/128 whose changed motions (the drives in and
 // out, the rotations at the three stations) are exactly free. A move is kept only when it
 // shortens the path and adds no turn; the result passes validation::check_path as a whole.
+// The checks are remembered (PullOptions::remember): a motion inside one found free is not
+// checked again; the whole result is checked once more at the end.
 // With PullOptions::cut_corners (an extension of the pulling, off by default), a station that no
 // move shortens may also be cut: replaced by two points on its drives (at 1/2, 1/4, ... 1/64 of
 // each), its turn split in two, when that shortens the path by at least `cut_gain` and the path
@@ -30,6 +32,7 @@ namespace mvnplan::validation {
 struct PullStats {
   std::size_t moves = 0;        ///< accepted moves (drops, merges, shifts)
   std::size_t checks = 0;       ///< exact motion checks made
+  std::size_t remembered = 0;   ///< motions decided by earlier checks (PullOptions::remember)
   double length_before_m = 0, length_after_m = 0;
   std::size_t turns_before = 0, turns_after = 0;  ///< stations where the heading changes
   std::size_t cuts = 0;         ///< accepted corner cuts (of the moves; PullOptions::cut_corners)
@@ -37,6 +40,12 @@ struct PullStats {
 };
 
 struct PullOptions {
+  /// Decide a motion by the checks made so far when they decide it: a drive along a drive found
+  /// free (the same heading, within 1e-11 m of it) is free, a rotation through part of the
+  /// headings of one found free at the same point is free, and one that holds a blocked one is
+  /// blocked (false: every motion checked afresh). The answers are those of the checks but at
+  /// contact, where a motion inside a free one may be free while its own enclosures touch.
+  bool remember = true;
   bool cut_corners = false;  ///< also cut corners within the turns the path came with (above)
   double cut_gain = 0.1;     ///< m: the least shortening a cut (one more turn) must bring
 };
