@@ -257,6 +257,10 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
   const double total0 = t.length();
   // Rounds over the stations; a station is tried again only when it or a neighbour changed.
   std::vector<uint8_t> dirty(t.at.size(), 1);
+  // Per station: the largest fraction a shift tries first (1/2; after a shift by f, 4 f; after
+  // no shift at all, a quarter of it): a station pressed against an obstacle is not tried at
+  // the large steps that failed again each time a neighbour moves.
+  std::vector<double> first_step(t.at.size(), 0.5);
   for (int round = 0; round < 64; ++round) {
     const double before = t.length();
     bool tried = false;
@@ -273,6 +277,8 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
         const std::size_t removed = b - a - 1;
         dirty.erase(dirty.begin() + static_cast<std::ptrdiff_t>(a) + 1, dirty.begin() + static_cast<std::ptrdiff_t>(a + 1 + removed));
         dirty.insert(dirty.begin() + static_cast<std::ptrdiff_t>(a) + 1, added, 1);
+        first_step.erase(first_step.begin() + static_cast<std::ptrdiff_t>(a) + 1, first_step.begin() + static_cast<std::ptrdiff_t>(a + 1 + removed));
+        first_step.insert(first_step.begin() + static_cast<std::ptrdiff_t>(a) + 1, added, 0.5);
         for (std::size_t i = a > 0 ? a - 1 : 0; i <= std::min(dirty.size() - 1, a + added + 2); ++i) dirty[i] = 1;
       };
       // Dropped, when its neighbours see each other.
@@ -302,21 +308,24 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
       const double s = uu > 0 ? std::clamp(((c.x - a.x) * ux + (c.y - a.y) * uy) / uu, 0.0, 1.0) : 0.0;
       const Point targets[3] = {{a.x + s * ux, a.y + s * uy}, a, b};
       bool shifted = false;
+      const double first = first_step[k];
       for (const Point& target : targets) {
-        bool moved = false;
-        for (double f = 0.5; f >= 1.0 / 128; f *= 0.5) {
+        double moved = 0;
+        for (double f = first; f >= 1.0 / 128; f *= 0.5) {
           if (puller.try_replace(k - 1, k + 1, {{c.x + f * (target.x - c.x), c.y + f * (target.y - c.y)}})) {
-            moved = true;
+            moved = f;
             break;
           }
         }
-        if (moved) {
+        if (moved > 0) {
           changed(k - 1, k + 1, 1);
+          first_step[k] = std::min(0.5, 4 * moved);
           shifted = true;
           break;
         }
       }
       if (shifted) continue;
+      first_step[k] = std::max(1.0 / 128, first / 4);
       // Its corner cut (options.cut_corners): the station replaced by two on its drives, at the
       // same fraction f of each (1/2, 1/4, ... 1/64 of the drive), one turn split in two, while
       // the path has fewer turns than it came with, for at least cut_gain of length.

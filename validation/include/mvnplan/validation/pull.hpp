@@ -6,7 +6,9 @@
 // dropped when its neighbours see each other, two turns become one where their outer drives
 // meet, or it moves toward the straight line between its neighbours or along one of its
 // drives, the largest step of 1/2, 1/4, ... 1/128 whose changed motions (the drives in and
-// out, the rotations at the three stations) are exactly free. A move is kept only when it
+// out, the rotations at the three stations) are exactly free; a station tries first 4x the step
+// it last moved by, or a quarter of the first step it last tried in vain (a station pressed
+// against an obstacle is not tried again at the steps that failed). A move is kept only when it
 // shortens the path and adds no turn; the result passes validation::check_path as a whole.
 // The checks are remembered (PullOptions::remember): a motion inside one found free is not
 // checked again; the whole result is checked once more at the end.
