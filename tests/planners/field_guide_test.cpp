@@ -16,6 +16,7 @@
 #include "mvnplan/geometry/geometry.hpp"
 #include "mvnplan/planners/planners.hpp"
 #include "mvnplan/validation/exact.hpp"
+#include "mvnplan/validation/pull.hpp"
 
 namespace mvnplan::planners {
 namespace {
@@ -61,7 +62,7 @@ TEST(planners_field_guide, SolvesWhatThePlainSearchSolvesOnRandomModels) {
 // The 20 queries of the generated apartments at the benchmarks' models (0.05 m, 64 sectors).
 TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
-  int solved = 0;
+  int solved = 0, pulled_shorter = 0;
   for_each_apartment_query(robot, [&](const ApartmentQuery& a) {
     const PlanResult plain = plan_mvn(a.cache, a.start, a.goal, MvnOptions{});
     const PlanResult led = plan_mvn(a.cache, a.start, a.goal, guided());
@@ -71,8 +72,16 @@ TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
     EXPECT_TRUE(check_path_on_model(a.built.model, a.built.frame, led.poses)) << a.who;
     EXPECT_TRUE(validation::check_path(a.world, led.poses).valid) << a.who;
     EXPECT_TRUE(independent_check(a.apartment.map_file, led.poses, a.tag)) << a.who;
+    // Pulled taut under the exact checks (the catalog's exact_pull): it touches the walls at
+    // its corners, where the exact checks' enclosures are tightest.
+    validation::PullStats pull;
+    const auto pulled = validation::pull_taut(a.world, led.poses, &pull);
+    EXPECT_TRUE(validation::check_path(a.world, pulled).valid) << a.who;
+    EXPECT_TRUE(independent_check(a.apartment.map_file, pulled, a.tag + "-pulled")) << a.who;
+    pulled_shorter += pull.length_after_m < pull.length_before_m - 1e-3;
   });
   EXPECT_GE(solved, 18);
+  EXPECT_GE(pulled_shorter, 10);
 }
 
 // Bench-MR's Denver_1_256 (1.2 m cells, the default suite's 0.3 m model, 64 sectors), the

@@ -193,14 +193,19 @@ struct ExactWorld::Impl {
     build_clearance();
     build_discs();
     build_mitres();
+    piece_hull(0, zero_hull);
   }
+  std::vector<Vec2> zero_hull;  // piece_hull(0): the footprint's enclosure at heading 0
 
   // The hull of the convex polygon q (the footprint's vertex order) and q + (tx, ty), in linear
   // time: q's vertices counter-clockwise, those of its edges facing away from t kept, those of
   // the edges facing t moved by t (both copies of a vertex where the two chains meet).
   void sweep_polygon(const std::vector<Vec2>& q, double tx, double ty, std::vector<Vec2>& out) const {
+    sweep_polygon(q, ccw, tx, ty, out);
+  }
+  static void sweep_polygon(const std::vector<Vec2>& q, bool q_ccw, double tx, double ty, std::vector<Vec2>& out) {
     const std::size_t n = q.size();
-    const auto at = [&](std::size_t k) -> const Vec2& { return q[ccw ? k % n : n - 1 - k % n]; };
+    const auto at = [&](std::size_t k) -> const Vec2& { return q[q_ccw ? k % n : n - 1 - k % n]; };
     const auto faces_t = [&](std::size_t k) {  // edge k -> k + 1, its outward normal (ey, -ex)
       const Vec2 &a = at(k), &b = at(k + 1);
       return (b.y - a.y) * tx - (b.x - a.x) * ty > 0;
@@ -509,6 +514,20 @@ struct ExactWorld::Impl {
     }
   }
 
+  // The hull of enclose_rotation(0, w) (robot frame, counter-clockwise): turned by a and moved to
+  // P it encloses the turn through [a, a + w] as enclose_rotation(a, a + w) does. The turn's
+  // rounding (a few 1e-16 of a point's radius) is far inside the enclosure's push (1e-9 of each
+  // vertex's radius, plus 1e-12) and its widening by that many radians at each end.
+  void piece_hull(double w, std::vector<Vec2>& out) const {
+    std::vector<Vec2> pts;
+    enclose_rotation(0, w, pts);
+    out = geometry::convex_hull(std::move(pts));
+  }
+  static void turn_hull(const std::vector<Vec2>& hull, double c, double s, double x, double y, std::vector<Vec2>& out) {
+    out.resize(hull.size());
+    for (size_t i = 0; i < hull.size(); ++i) out[i] = {x + c * hull[i].x - s * hull[i].y, y + s * hull[i].x + c * hull[i].y};
+  }
+
   // Is the convex region (hull of `points`) inside the bounds and off every obstacle?
   bool region_free(const std::vector<Vec2>& points) const {
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -590,17 +609,31 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
   const double reach = (1 + 1e-8) / std::cos(0.5 * w.options.max_piece + 1e-6);
   const double push = w.max_radius * 4 * kPushRelative + 4 * kPushAbsolute + kTolerance * w.scale;
   if (w.options.clearance_fast_path && w.distance_at(x, y) > w.max_radius * reach + push) return true;
+  // The pieces' enclosures: the hull of one piece's enclosure at heading 0, turned to each piece
+  // (Impl::piece_hull; all pieces of one split have the same width but for rounding).
+  struct Hull {
+    std::vector<Vec2> points;
+    double width = -1;
+  } coarse_hull, fine_hull;
+  std::vector<Vec2> pts;
+  const auto piece_free = [&](Hull& h, double a, double b, double c, double s) {
+    if (std::abs((b - a) - h.width) > 1e-12) {
+      h.width = b - a;
+      w.piece_hull(h.width, h.points);
+    }
+    Impl::turn_hull(h.points, c, s, x, y, pts);
+    return w.convex_region_free(pts);
+  };
   const auto fine = [&](double lo, double span) {
     return w.for_pieces(lo, span, [&](double a, double b) {
       // Each point of a piece's enclosure lies within R ((b - a) + reach - 1) + push of the
       // footprint at heading a (an arc of b - a, the radial excess), so in its discs grown so.
-      if (w.options.clearance_fast_path && w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push)) {
+      const double c = std::cos(a), s = std::sin(a);
+      if (w.options.clearance_fast_path &&
+          w.discs_clear({x, y, a}, w.max_radius * ((b - a) * (1 + 1e-8) + reach - 1) + push, c, s)) {
         return true;
       }
-      std::vector<Vec2> pts;
-      w.enclose_rotation(a, b, pts);
-      Impl::translate(pts, 0, x, y);
-      return w.region_free(pts);
+      return piece_free(fine_hull, a, b, c, s);
     });
   };
   if (!w.options.clearance_fast_path) return fine(theta0, dtheta);
@@ -615,17 +648,21 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
     if (w.grown_box_free({x, y, a}, grow, c, s)) continue;
     // The enclosure of the whole coarse piece (the same construction over [a, b]) holds each
     // fine piece's enclosure: when it is free, so is every fine piece.
-    std::vector<Vec2> pts;
-    w.enclose_rotation(a, b, pts);
-    Impl::translate(pts, 0, x, y);
-    if (w.region_free(pts)) continue;
+    if (piece_free(coarse_hull, a, b, c, s)) continue;
     if (!fine(a, b - a)) return false;
   }
   return true;
 }
 
 bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
-  // The translation sweep of a convex set is the hull of its start and end copies.
+  // The translation sweep of a convex set is the hull of its start and end copies: the
+  // footprint's enclosure at heading 0 turned to a's heading, swept along b - a in linear time.
+  if (impl_->zero_hull.size() >= 3) {
+    std::vector<Vec2> q, pts;
+    Impl::turn_hull(impl_->zero_hull, std::cos(a.theta), std::sin(a.theta), a.x, a.y, q);
+    Impl::sweep_polygon(q, true, b.x - a.x, b.y - a.y, pts);
+    return impl_->convex_region_free(pts);
+  }
   std::vector<Vec2> pts;
   impl_->enclose_rotation(a.theta, a.theta, pts);
   const size_t n = pts.size();

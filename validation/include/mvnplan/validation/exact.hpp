@@ -5,7 +5,9 @@
 //
 // Every test is sound: a region called free is free. Swept areas are enclosed in convex
 // polygons (each footprint vertex's arc by its end points and the intersection of its end
-// tangents, over pieces of at most `max_piece` radians, pushed outward by 1e-9 relative),
+// tangents, over pieces of at most `max_piece` radians, pushed outward by 1e-9 relative; the
+// hull of one piece's enclosure is made at heading 0 and turned to each piece of that width,
+// the turn's rounding of a few 1e-16 far inside the push),
 // decided by separating axes in double precision where the gap is clear by far more than the
 // rounding, and with CGAL's exact kernel (on the exact values of those doubles) where it is
 // not. The enclosure overestimates a swept area by at most the arc bulge of a piece
