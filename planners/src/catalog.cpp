@@ -118,6 +118,7 @@ RefinedPlan run_planner(PlannerKind kind, const PlannerSettings& settings, const
   } else {
     MvnOptions options = settings.mvn;
     options.limits.stop = stop;
+    if (inputs.robot != nullptr) options.robot_diameter_m = inputs.robot->diameter();
     if (refines(kind) && settings.refine.levels > 0) {
       if (inputs.map == nullptr || inputs.robot == nullptr || inputs.built == nullptr) {
         throw std::invalid_argument(std::string("planners: ") + planner_name(kind) + " needs the map, the robot and the model");
@@ -152,6 +153,7 @@ nlohmann::ordered_json stats_json(const RefinedPlan& refined, const PlanResult& 
   st["codes_visited"] = result.stats.codes_visited;
   st["image_codes"] = result.stats.image_codes;
   if (result.stats.field_guide_steps > 0) st["field_guide_steps"] = result.stats.field_guide_steps;
+  if (result.stats.field_guide_radius > 0) st["field_guide_radius_cells"] = result.stats.field_guide_radius;
   st["rotations"] = result.stats.rotations;
   st["rotation_rad"] = result.stats.rotation_rad;
   st["length_m"] = result.stats.length_m;

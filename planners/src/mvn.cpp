@@ -573,8 +573,11 @@ PlanResult plan_mvn(const ModelCache& cache, const Pose& start, const Pose& goal
   clock.lap("field");
   if (options.field_guide) {
     const int block = data.field_block();
-    const auto radius = static_cast<int>(std::ceil(options.field_guide_radius / block));
+    const double cells = std::max(options.field_guide_radius,
+                                  options.field_guide_diameters * options.robot_diameter_m / cache.frame().resolution);
+    const auto radius = static_cast<int>(std::ceil(cells / block));
     stats.field_guide_steps = field.make_guide(engine.start_point(), radius);
+    stats.field_guide_radius = radius * block;
     clock.lap("field-guide");
   }
 

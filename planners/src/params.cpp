@@ -229,6 +229,8 @@ void declare_parameters(ParamSet& ps, MvnOptions& o, const MvnParamScope& scope)
                  o.field_guide);
     ps.add_double("field_guide_radius", "field_guide: half-width of the corridor, cells", 1, 4096,
                   [&o] { return o.field_guide_radius; }, [&o](double v) { o.field_guide_radius = v; });
+    ps.add_double("field_guide_diameters", "field_guide: the corridor's half-width at least this many robot diameters", 0, 64,
+                  [&o] { return o.field_guide_diameters; }, [&o](double v) { o.field_guide_diameters = v; });
     ps.add_double("field_guide_penalty", "field_guide: what the heuristic adds outside the corridor, cells", 0, 1e6,
                   [&o] { return o.field_guide_penalty; }, [&o](double v) { o.field_guide_penalty = v; });
   }

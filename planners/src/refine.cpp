@@ -108,6 +108,7 @@ void add_counts(PlanStats& into, const PlanStats& from) {
   into.turn_layer_expanded += from.turn_layer_expanded;
   into.turn_layer_edges += from.turn_layer_edges;
   into.field_guide_steps += from.field_guide_steps;
+  into.field_guide_radius = std::max(into.field_guide_radius, from.field_guide_radius);
   into.smoothed += from.smoothed;
   into.shortened += from.shortened;
   // The searches that made the pieces ("windows", "turn-points"), each once.

@@ -19,5 +19,5 @@ mvnplan_add_test(NAME planners_shorten_test SOURCES shorten_test.cpp
                  LIBS mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
                       nlohmann_json::nlohmann_json LABELS planners)
 mvnplan_add_test(NAME planners_field_guide_test SOURCES field_guide_test.cpp
-                 LIBS mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
+                 LIBS mvnplan::planners_refine mvnplan::planners mvnplan::cspace_geometry mvnplan::validation mvnplan::geometry
                       nlohmann_json::nlohmann_json LABELS planners)

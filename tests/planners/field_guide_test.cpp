@@ -14,6 +14,7 @@
 #include "helpers.hpp"
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/geometry.hpp"
+#include "mvnplan/planners/catalog.hpp"
 #include "mvnplan/planners/planners.hpp"
 #include "mvnplan/validation/exact.hpp"
 #include "mvnplan/validation/pull.hpp"
@@ -65,8 +66,12 @@ TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   int solved = 0, pulled_shorter = 0;
   for_each_apartment_query(robot, [&](const ApartmentQuery& a) {
     const PlanResult plain = plan_mvn(a.cache, a.start, a.goal, MvnOptions{});
-    const PlanResult led = plan_mvn(a.cache, a.start, a.goal, guided());
+    // (the robot's diameter, as planners::run_planner gives it: the corridor at least that wide)
+    MvnOptions options = guided();
+    options.robot_diameter_m = robot.diameter();
+    const PlanResult led = plan_mvn(a.cache, a.start, a.goal, options);
     ASSERT_EQ(plain.status, led.status) << a.who;
+    EXPECT_EQ(led.stats.field_guide_radius, 25) << a.who;  // ceil(1.234 m / 0.05 m)
     if (!led.solved()) return;
     ++solved;
     EXPECT_TRUE(check_path_on_model(a.built.model, a.built.frame, led.poses)) << a.who;
@@ -82,6 +87,41 @@ TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   });
   EXPECT_GE(solved, 18);
   EXPECT_GE(pulled_shorter, 10);
+}
+
+// The corridor's half-width: field_guide_radius cells, and at least field_guide_diameters robot
+// diameters (the wheelchair's 1.234 m: 25 cells of 0.05 m, 4.1 of 0.3 m), which run_planner
+// takes from the robot it is given.
+TEST(planners_field_guide, CorridorIsAtLeastTheRobotsDiameter) {
+  const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
+  ASSERT_NEAR(robot.diameter(), 1.234, 1e-3);
+  struct Case {
+    std::string map_file;
+    double cell_size, resolution;
+    Pose start, goal;
+    int radius;  // cells
+  };
+  const Case cases[] = {
+      {kData + "/apartment.json", 1.0, 0.05, {1.2, 1.6, 0.0}, {9.5, 4.0, 1.5708}, 25},  // the embedded default's query
+      {kData + "/maps/bench-mr/moving_ai_scenarios/Denver_1_256.map", 1.2, 0.3, {65.4, 51.0, 0.8178192315128775},
+       {280.2, 280.2, 0.8178192315128775}, 8}};
+  for (const Case& c : cases) {
+    const geometry::Map map = geometry::Map::load(c.map_file, {.cell_size = c.cell_size});
+    const cspace::BuiltModel built = cspace::build_model(map, robot, {.sectors = 64, .resolution = c.resolution});
+    const ModelCache cache(built.model, built.frame);
+    PlannerSettings settings = default_settings(PlannerKind::Mvn);
+    settings.mvn.field_guide = true;
+    const PlannerInputs inputs{.cache = &cache, .map = &map, .robot = &robot, .built = &built};
+    const PlanResult with_robot = run_planner(PlannerKind::Mvn, settings, inputs, c.start, c.goal, {}).result;
+    ASSERT_TRUE(with_robot.solved()) << c.map_file;
+    EXPECT_EQ(with_robot.stats.field_guide_radius, c.radius) << c.map_file;
+    settings.mvn.field_guide_diameters = 0;
+    const PlanResult cells_only = run_planner(PlannerKind::Mvn, settings, inputs, c.start, c.goal, {}).result;
+    EXPECT_EQ(cells_only.stats.field_guide_radius, 8) << c.map_file;
+    settings.mvn.field_guide_diameters = 1;
+    const PlanResult no_robot = run_planner(PlannerKind::Mvn, settings, {.cache = &cache}, c.start, c.goal, {}).result;
+    EXPECT_EQ(no_robot.stats.field_guide_radius, 8) << c.map_file;
+  }
 }
 
 // Bench-MR's Denver_1_256 (1.2 m cells, the default suite's 0.3 m model, 64 sectors), the

@@ -120,14 +120,21 @@ struct MvnOptions {
   bool line_cost = false;
   /// An extension for length, not the paper's (docs/planners.md, "The field guide"): before the window
   /// search, the steepest descent on the distance field from the start (the corridor of a
-  /// shortest chain of free cells) and the cells within `field_guide_radius` of it; the heuristic
+  /// shortest chain of free cells) and the cells within `field_guide_radius` (and
+  /// `field_guide_diameters` robot diameters) of it; the heuristic
   /// adds `field_guide_penalty` outside them, and a face window whose middle lies outside takes as
   /// its crossing point the one of 9 points along it with the least distance plus weighted
   /// heuristic (7.3 leaves the crossing point open). The search stays complete: the guide only
   /// ranks nodes. false: the distance field alone and the windows' middles.
   bool field_guide = false;
-  /// The guide's half-width, cells (rounded up to the field's blocks).
+  /// The guide's half-width, cells (rounded up to the field's blocks), and at least
+  /// `field_guide_diameters` times the robot's diameter (`robot_diameter_m`, on a fine grid: the
+  /// robot turns and lines up for a door within it).
   double field_guide_radius = 8.0;
+  double field_guide_diameters = 1.0;
+  /// The robot's diameter (geometry::Robot::diameter), m; set by planners::run_planner from the
+  /// workspace's robot (0: unknown, no floor on the guide's width).
+  double robot_diameter_m = 0.0;
   /// What the heuristic adds outside the guide, cells.
   double field_guide_penalty = 128.0;
   /// heuristic_weight 3 here (both stages): the turn costs are in g but not in h, so plain

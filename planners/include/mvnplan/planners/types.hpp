@@ -93,6 +93,7 @@ struct PlanStats {
   std::size_t turn_layer_expanded = 0;  ///< mvn: turn points closed by the turn-point layer
   std::size_t turn_layer_edges = 0;     ///< mvn: edges the turn-point layer checked (lazily)
   std::size_t field_guide_steps = 0;    ///< mvn, MvnOptions::field_guide: the descent's steps (0: none)
+  int field_guide_radius = 0;           ///< mvn, MvnOptions::field_guide: the corridor's half-width, cells
   std::size_t smoothed = 0;             ///< replacements made by the smoothing (0: raw output)
   std::size_t shortened = 0;            ///< moves made by the taut pulling (MvnOptions::shorten; 0: none)
   bool components_differ = false;       ///< the conservative voxel graph separates start and goal
