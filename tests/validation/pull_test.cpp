@@ -134,9 +134,9 @@ TEST(PullTaut, PlannedApartmentPathsStayExactlyFree) {
 }
 
 // The remembered checks (PullOptions::remember) decide as the checks themselves would but at
-// contact (a motion inside a free one is free, though its own enclosures may touch): on planned
-// apartment paths the pulling with and without them gives the same poses on almost every query,
-// exactly free paths of nearly the same length, with fewer exact checks in all.
+// contact (a drive holding a blocked one is blocked, though its own enclosures may not touch):
+// on planned apartment paths the pulling with and without them gives the same poses on almost
+// every query, exactly free paths of nearly the same length, with fewer exact checks in all.
 TEST(PullTaut, RememberedChecksGiveTheSamePathsButAtContact) {
   const Apartment apt;
   const auto paths = apt.planned_paths(17, 20, 2);

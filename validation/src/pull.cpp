@@ -160,11 +160,11 @@ class Puller {
     return std::nullopt;
   }
 
-  // The exact checks, remembered (PullOptions::remember): a motion inside one found free is free
-  // (a straight drive along a free one at its heading, a rotation through part of a free one's
-  // headings at its point), and one holding a blocked one is blocked. "Inside" allows 1e-11 m
-  // and 1e-12 rad of rounding, within the outward push (1e-9 of the footprint's radius) of the
-  // enclosures the checks decided; the final check_path checks the whole result afresh.
+  // The exact checks, remembered (PullOptions::remember): the same motion again (the same
+  // doubles) has the same answer, and a drive holding a blocked one at its heading is blocked
+  // ("holding" allows 1e-11 m and 1e-12 rad of rounding). A free answer is never taken for a
+  // motion inside a free one: its own enclosures may touch where the larger one's did not, and
+  // the final check_path, which checks each motion afresh, would refuse the whole result.
   struct Drive {
     Point a, b;
     double phi;
@@ -175,8 +175,9 @@ class Puller {
     double lo, span;  // headings lo .. lo + span (span > 0)
     bool free;
   };
-  static constexpr double kOn = 1e-11, kAngle = 1e-12;
+  static constexpr double kOn = 1e-11, kAngle = 1e-12;  // "holding"
 
+  static bool same(Point p, Point q) { return p.x == q.x && p.y == q.y; }
   // p within kOn of the segment a b.
   static bool on_segment(Point p, Point a, Point b) {
     const double ux = b.x - a.x, uy = b.y - a.y, len = std::hypot(ux, uy);
@@ -188,7 +189,7 @@ class Puller {
   bool drive(Point a, Point b, double phi) {
     for (const Drive& d : drives_) {
       if (std::abs(wrap_angle(phi - d.phi)) > kAngle) continue;
-      if ((d.free && on_segment(a, d.a, d.b) && on_segment(b, d.a, d.b)) ||
+      if ((d.free && same(a, d.a) && same(b, d.b) && phi == d.phi) ||
           (!d.free && on_segment(d.a, a, b) && on_segment(d.b, a, b))) {
         ++stats_.remembered;
         return d.free;
@@ -206,11 +207,7 @@ class Puller {
     for (const Turn& t : turns_) {
       if (t.p.x != p.x || t.p.y != p.y) continue;
       if (t.free) {
-        // this one's start as seen from t's: offset in [-kAngle, 2 pi - kAngle)
-        double off = std::fmod(lo - t.lo, kTurn);
-        if (off < -kAngle) off += kTurn;
-        if (off >= kTurn - kAngle) off -= kTurn;
-        if (off + span <= t.span + kAngle) {
+        if (lo == t.lo && span == t.span) {
           ++stats_.remembered;
           return true;
         }

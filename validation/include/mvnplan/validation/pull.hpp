@@ -10,8 +10,8 @@
 // it last moved by, or a quarter of the first step it last tried in vain (a station pressed
 // against an obstacle is not tried again at the steps that failed). A move is kept only when it
 // shortens the path and adds no turn; the result passes validation::check_path as a whole.
-// The checks are remembered (PullOptions::remember): a motion inside one found free is not
-// checked again; the whole result is checked once more at the end.
+// The checks are remembered (PullOptions::remember): a motion checked before is not checked
+// again, nor a drive holding one found blocked; the whole result is checked once more at the end.
 // With PullOptions::cut_corners (an extension of the pulling, off by default), a station that no
 // move shortens may also be cut: replaced by two points on its drives (at 1/2, 1/4, ... 1/64 of
 // each), its turn split in two, when that shortens the path by at least `cut_gain` and the path
@@ -42,11 +42,10 @@ struct PullStats {
 };
 
 struct PullOptions {
-  /// Decide a motion by the checks made so far when they decide it: a drive along a drive found
-  /// free (the same heading, within 1e-11 m of it) is free, a rotation through part of the
-  /// headings of one found free at the same point is free, and one that holds a blocked one is
-  /// blocked (false: every motion checked afresh). The answers are those of the checks but at
-  /// contact, where a motion inside a free one may be free while its own enclosures touch.
+  /// Decide a motion by the checks made so far when they decide it: the same motion (the same
+  /// doubles) as before has its answer, and a drive that holds one found blocked at its heading
+  /// (within 1e-11 m and 1e-12 rad) is blocked (false: every motion checked afresh). Free answers
+  /// are those of the checks; a blocked one may differ from a fresh check only at contact.
   bool remember = true;
   bool cut_corners = false;  ///< also cut corners within the turns the path came with (above)
   double cut_gain = 0.1;     ///< m: the least shortening a cut (one more turn) must bring
