@@ -1,8 +1,8 @@
 // Planner queries on the generated apartments (data/generated, scripts/make_apartment.py; the
 // wheelchair, 64 sectors, 0.05 m cells): `mvn`, the window search of paper sections 7.2-7.4
 // alone (the default MvnOptions), `turn-points+mvn` (the turn-point layer first,
-// MvnOptions::with_turn_points()), and OMPL's Reeds-Shepp RRTConnect (time to its first exact solution, one seed per
-// iteration). One case per query (the argument: the query's index over the maps in order); the
+// MvnOptions::with_turn_points()), OMPL's Reeds-Shepp RRTConnect (time to its first exact solution, one seed per
+// iteration), the Monte Carlo of the robust planner and the exact pulling of the plain paths. One case per query (the argument: the query's index over the maps in order); the
 // model and the per-model cache are built once per map, outside the timing, as the harness does.
 // Results and the commands: docs/performance.md, "Window search speed (sections 7.2-7.4)".
 #include <benchmark/benchmark.h>
@@ -22,6 +22,7 @@
 #include "mvnplan/planners/planners.hpp"
 #include "mvnplan/validation/exact.hpp"
 #include "mvnplan/validation/monte_carlo.hpp"
+#include "mvnplan/validation/pull.hpp"
 
 namespace mvnplan::bench {
 namespace {
@@ -172,6 +173,30 @@ void BM_MonteCarlo64(benchmark::State& state) {
   state.SetLabel(q.map);
 }
 
+// The exact pulling (validation::pull_taut, the planners' exact_pull) of the query's plain mvn
+// path, with the pieces' enclosures turned from one made at heading 0 (WorldOptions::turned_hulls,
+// argument 1) or built per piece (0). Counters: exact checks, metres saved.
+void BM_ExactPull(benchmark::State& state) {
+  const Query& q = queries()[static_cast<size_t>(state.range(0))];
+  MapData& m = map_data(q.map, true);
+  validation::WorldOptions options;
+  options.turned_hulls = state.range(1) != 0;
+  const validation::ExactWorld world(*m.map, robot(), options);
+  const planners::PlanResult plain = planners::plan_mvn(*m.cache, q.start, q.goal);
+  if (!plain.solved()) {
+    state.SkipWithError("the query has no plain path");
+    return;
+  }
+  validation::PullStats stats;
+  for (auto _ : state) {
+    const auto pulled = validation::pull_taut(world, plain.poses, &stats);
+    benchmark::DoNotOptimize(pulled.data());
+  }
+  state.counters["checks"] = static_cast<double>(stats.checks);
+  state.counters["saved_m"] = stats.length_before_m - stats.length_after_m;
+  state.SetLabel(q.map);
+}
+
 void all_queries(benchmark::internal::Benchmark* b) {
   for (size_t i = 0; i < queries().size(); ++i) b->Arg(static_cast<int64_t>(i));
 }
@@ -180,6 +205,14 @@ BENCHMARK(BM_Mvn)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.
 BENCHMARK(BM_MvnCold)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_TurnPointsMvn)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_MonteCarlo64)->Apply(all_queries)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_ExactPull)
+    ->Apply([](benchmark::internal::Benchmark* b) {
+      for (size_t i = 0; i < queries().size(); ++i) {
+        for (const int64_t turned : {0, 1}) b->Args({static_cast<int64_t>(i), turned});
+      }
+    })
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(0.2);
 BENCHMARK(BM_RrtConnectRs)
     ->Apply(all_queries)
     ->Unit(benchmark::kMillisecond)

@@ -246,6 +246,45 @@ TEST(ExactWorld, ClearanceFastPathGivesTheSameAnswers) {
   }
 }
 
+// WorldOptions::turned_hulls: the pieces' enclosures turned from one made at heading 0 decide
+// every rotation and drive as the enclosures built per piece do, with and without the fast
+// paths, on random motions (near walls often: the door frames, the apartment's rooms).
+TEST(ExactWorld, TurnedHullsGiveTheSameAnswers) {
+  const auto wheelchair = geometry::Robot::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/wheelchair.json");
+  const auto apartment = geometry::Map::load(std::string(MVNPLAN_SOURCE_DIR) + "/data/apartment.json");
+  for (const auto& [map, robot] : {std::pair{room_map(), small_robot()}, std::pair{apartment, wheelchair}}) {
+    for (const bool fast_paths : {true, false}) {
+      WorldOptions turned, built;
+      turned.clearance_fast_path = built.clearance_fast_path = fast_paths;
+      built.turned_hulls = false;
+      const ExactWorld a(map, robot, turned), b(map, robot, built);
+      const auto& box = map.bounds();
+      std::mt19937 rng(23);
+      std::uniform_real_distribution<double> ux(box.xmin, box.xmax), uy(box.ymin, box.ymax), ut(-kPi, kPi),
+          len(0.0, 3.0);
+      int rotations_free = 0, drives_free = 0;
+      const int n = fast_paths ? 3000 : 600;
+      for (int i = 0; i < n; ++i) {
+        const Pose p{ux(rng), uy(rng), ut(rng)};
+        const double dt = ut(rng), d = len(rng);
+        const Pose far{p.x + d * std::cos(p.theta), p.y + d * std::sin(p.theta), p.theta};
+        const bool rotation = a.rotation_free(p.x, p.y, p.theta, dt);
+        ASSERT_EQ(rotation, b.rotation_free(p.x, p.y, p.theta, dt)) << "rotation " << i;
+        const bool drive = a.drive_free(p, far);
+        ASSERT_EQ(drive, b.drive_free(p, far)) << "drive " << i;
+        ASSERT_EQ(a.pose_free(p), b.pose_free(p)) << "pose " << i;
+        rotations_free += rotation ? 1 : 0;
+        drives_free += drive ? 1 : 0;
+      }
+      // Both outcomes occur often enough for the comparison to mean something.
+      EXPECT_GT(rotations_free, n / 20) << map.name();
+      EXPECT_LT(rotations_free, n * 19 / 20) << map.name();
+      EXPECT_GT(drives_free, n / 20) << map.name();
+      EXPECT_LT(drives_free, n * 19 / 20) << map.name();
+    }
+  }
+}
+
 // step_margin: any chain of small motions from a pose whose summed |b - a| + R |turn| stays
 // within its margin is free by the separating-axis tests alone (the fast path off), and the margin
 // is often positive, so the Monte Carlo skips checks with it.

@@ -617,6 +617,12 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
   } coarse_hull, fine_hull;
   std::vector<Vec2> pts;
   const auto piece_free = [&](Hull& h, double a, double b, double c, double s) {
+    if (!w.options.turned_hulls) {
+      pts.clear();
+      w.enclose_rotation(a, b, pts);
+      Impl::translate(pts, 0, x, y);
+      return w.region_free(pts);
+    }
     if (std::abs((b - a) - h.width) > 1e-12) {
       h.width = b - a;
       w.piece_hull(h.width, h.points);
@@ -657,7 +663,7 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
 bool ExactWorld::drive_free(const Pose& a, const Pose& b) const {
   // The translation sweep of a convex set is the hull of its start and end copies: the
   // footprint's enclosure at heading 0 turned to a's heading, swept along b - a in linear time.
-  if (impl_->zero_hull.size() >= 3) {
+  if (impl_->options.turned_hulls && impl_->zero_hull.size() >= 3) {
     std::vector<Vec2> q, pts;
     Impl::turn_hull(impl_->zero_hull, std::cos(a.theta), std::sin(a.theta), a.x, a.y, q);
     Impl::sweep_polygon(q, true, b.x - a.x, b.y - a.y, pts);

@@ -34,6 +34,11 @@ struct WorldOptions {
   /// obstacle and to the outside of the bounds) shows a disc around it free; false: always the
   /// separating-axis tests (the answers are the same, tested).
   bool clearance_fast_path = true;
+  /// Rotations and drives enclose each piece by the hull of one piece's enclosure made at heading
+  /// 0 and turned (linear in the footprint); false: the enclosure built at the piece's own
+  /// headings and its hull sorted, per piece, as before (the answers are the same, tested;
+  /// BM_ExactPull measures both).
+  bool turned_hulls = true;
 };
 
 /// A map and a robot, ready for exact queries. Thread-compatible (const methods only).
