@@ -256,7 +256,6 @@ class CatalogPlanner final : public Planner {
     if (world != nullptr) {
       out.stats["exact_pull"] = {{"moves", pull.moves},
                                  {"checks", pull.checks},
-                                 {"remembered", pull.remembered},
                                  {"time_ms", pull_ms},
                                  {"length_before_m", pull.length_before_m},
                                  {"length_after_m", pull.length_after_m},

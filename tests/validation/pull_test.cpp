@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <random>
 #include <string>
@@ -131,40 +130,6 @@ TEST(PullTaut, PlannedApartmentPathsStayExactlyFree) {
     shorter += stats.length_after_m < stats.length_before_m - 1e-6;
   }
   EXPECT_GE(shorter, 10);
-}
-
-// The remembered checks (PullOptions::remember) decide as the checks themselves would but at
-// contact (a drive holding a blocked one is blocked, though its own enclosures may not touch):
-// on planned apartment paths the pulling with and without them gives the same poses on almost
-// every query, exactly free paths of nearly the same length, with fewer exact checks in all.
-TEST(PullTaut, RememberedChecksGiveTheSamePathsButAtContact) {
-  const Apartment apt;
-  const auto paths = apt.planned_paths(17, 20, 2);
-  ASSERT_EQ(paths.size(), 20U);
-  std::size_t with_checks = 0, without_checks = 0, remembered = 0;
-  double with_length = 0, without_length = 0;
-  int planned = 0, same = 0;
-  for (const auto& path : paths) {
-    ++planned;
-    PullStats with, without;
-    const auto remembering = pull_taut(apt.world, path, &with);
-    const auto afresh = pull_taut(apt.world, path, &without, {}, {.remember = false});
-    const auto report = check_path(apt.world, remembering);
-    EXPECT_TRUE(report.valid) << "query " << planned << ": " << report.problem;
-    EXPECT_EQ(without.remembered, 0U);
-    same += remembering == afresh;
-    with_checks += with.checks;
-    without_checks += without.checks;
-    remembered += with.remembered;
-    with_length += report.length_m;
-    without_length += check_path(apt.world, afresh).length_m;
-  }
-  EXPECT_GE(same, 18);
-  EXPECT_NEAR(with_length, without_length, 1e-3 * without_length);
-  EXPECT_GT(remembered, 0U);
-  EXPECT_LT(with_checks, without_checks);
-  std::printf("same %d of 20, length %.4f m against %.4f m, %zu checks (and %zu remembered) against %zu\n", same,
-              with_length, without_length, with_checks, remembered, without_checks);
 }
 
 // Corner cuts (PullOptions::cut_corners) on planned apartment paths: each result passes the exact

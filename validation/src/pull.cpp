@@ -84,8 +84,7 @@ std::vector<Pose> poses_of(const Taut& t, const Pose& goal) {
 
 class Puller {
  public:
-  Puller(const ExactWorld& world, Taut& t, PullStats& stats, bool remember)
-      : world_(world), t_(t), stats_(stats), remember_(remember) {}
+  Puller(const ExactWorld& world, Taut& t, PullStats& stats) : world_(world), t_(t), stats_(stats) {}
 
   // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter by more than `min_gain`, with at
   // most `extra_turns` more turns at the stations it touches, every changed motion exactly free. The rotations at a and b (and at the new points) take the
@@ -160,79 +159,19 @@ class Puller {
     return std::nullopt;
   }
 
-  // The exact checks, remembered (PullOptions::remember): the same motion again (the same
-  // doubles) has the same answer, and a drive holding a blocked one at its heading is blocked
-  // ("holding" allows 1e-11 m and 1e-12 rad of rounding). A free answer is never taken for a
-  // motion inside a free one: its own enclosures may touch where the larger one's did not, and
-  // the final check_path, which checks each motion afresh, would refuse the whole result.
-  struct Drive {
-    Point a, b;
-    double phi;
-    bool free;
-  };
-  struct Turn {
-    Point p;
-    double lo, span;  // headings lo .. lo + span (span > 0)
-    bool free;
-  };
-  static constexpr double kOn = 1e-11, kAngle = 1e-12;  // "holding"
-
-  static bool same(Point p, Point q) { return p.x == q.x && p.y == q.y; }
-  // p within kOn of the segment a b.
-  static bool on_segment(Point p, Point a, Point b) {
-    const double ux = b.x - a.x, uy = b.y - a.y, len = std::hypot(ux, uy);
-    if (len <= kSame) return std::hypot(p.x - a.x, p.y - a.y) <= kOn;
-    const double along = ((p.x - a.x) * ux + (p.y - a.y) * uy) / len, across = ((p.x - a.x) * uy - (p.y - a.y) * ux) / len;
-    return along >= -kOn && along <= len + kOn && std::abs(across) <= kOn;
-  }
-
   bool drive(Point a, Point b, double phi) {
-    for (const Drive& d : drives_) {
-      if (std::abs(wrap_angle(phi - d.phi)) > kAngle) continue;
-      if ((d.free && same(a, d.a) && same(b, d.b) && phi == d.phi) ||
-          (!d.free && on_segment(d.a, a, b) && on_segment(d.b, a, b))) {
-        ++stats_.remembered;
-        return d.free;
-      }
-    }
     ++stats_.checks;
-    const bool free = world_.drive_free({a.x, a.y, phi}, {b.x, b.y, phi});
-    if (remember_) drives_.push_back({a, b, phi, free});
-    return free;
+    return world_.drive_free({a.x, a.y, phi}, {b.x, b.y, phi});
   }
 
   bool rotation_free(Point p, double from, double d) {
-    const double lo = d >= 0 ? from : from + d, span = std::abs(d);
-    constexpr double kTurn = 2 * std::numbers::pi;
-    for (const Turn& t : turns_) {
-      if (t.p.x != p.x || t.p.y != p.y) continue;
-      if (t.free) {
-        if (lo == t.lo && span == t.span) {
-          ++stats_.remembered;
-          return true;
-        }
-      } else {
-        double off = std::fmod(t.lo - lo, kTurn);
-        if (off < 0) off += kTurn;
-        if (off + t.span <= span) {
-          ++stats_.remembered;
-          return false;
-        }
-      }
-    }
     ++stats_.checks;
-    const bool free = world_.rotation_free(p.x, p.y, from, d);
-    if (remember_) turns_.push_back({p, lo, span, free});
-    return free;
+    return world_.rotation_free(p.x, p.y, from, d);
   }
-
-  std::vector<Drive> drives_;
-  std::vector<Turn> turns_;
 
   const ExactWorld& world_;
   Taut& t_;
   PullStats& stats_;
-  const bool remember_;
 };
 
 }  // namespace
@@ -250,7 +189,7 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
   Taut t = std::move(*parsed);
   stats.length_before_m = stats.length_after_m = t.length();
   stats.turns_before = stats.turns_after = t.turns();
-  Puller puller(world, t, stats, options.remember);
+  Puller puller(world, t, stats);
   const double total0 = t.length();
   // Rounds over the stations; a station is tried again only when it or a neighbour changed.
   std::vector<uint8_t> dirty(t.at.size(), 1);

@@ -10,8 +10,6 @@
 // it last moved by, or a quarter of the first step it last tried in vain (a station pressed
 // against an obstacle is not tried again at the steps that failed). A move is kept only when it
 // shortens the path and adds no turn; the result passes validation::check_path as a whole.
-// The checks are remembered (PullOptions::remember): a motion checked before is not checked
-// again, nor a drive holding one found blocked; the whole result is checked once more at the end.
 // With PullOptions::cut_corners (an extension of the pulling, off by default), a station that no
 // move shortens may also be cut: replaced by two points on its drives (at 1/2, 1/4, ... 1/64 of
 // each), its turn split in two, when that shortens the path by at least `cut_gain` and the path
@@ -34,7 +32,6 @@ namespace mvnplan::validation {
 struct PullStats {
   std::size_t moves = 0;        ///< accepted moves (drops, merges, shifts)
   std::size_t checks = 0;       ///< exact motion checks made
-  std::size_t remembered = 0;   ///< motions decided by earlier checks (PullOptions::remember)
   double length_before_m = 0, length_after_m = 0;
   std::size_t turns_before = 0, turns_after = 0;  ///< stations where the heading changes
   std::size_t cuts = 0;         ///< accepted corner cuts (of the moves; PullOptions::cut_corners)
@@ -42,11 +39,6 @@ struct PullStats {
 };
 
 struct PullOptions {
-  /// Decide a motion by the checks made so far when they decide it: the same motion (the same
-  /// doubles) as before has its answer, and a drive that holds one found blocked at its heading
-  /// (within 1e-11 m and 1e-12 rad) is blocked (false: every motion checked afresh). Free answers
-  /// are those of the checks; a blocked one may differ from a fresh check only at contact.
-  bool remember = true;
   bool cut_corners = false;  ///< also cut corners within the turns the path came with (above)
   double cut_gain = 0.1;     ///< m: the least shortening a cut (one more turn) must bring
 };
