@@ -623,11 +623,12 @@ bool ExactWorld::rotation_free(double x, double y, double theta0, double dtheta)
       Impl::translate(pts, 0, x, y);
       return w.region_free(pts);
     }
-    if (std::abs((b - a) - h.width) > 1e-12) {
+    // (a piece of no width, pose_free's: the hull made with the world)
+    if (b - a > 0 && std::abs((b - a) - h.width) > 1e-12) {
       h.width = b - a;
       w.piece_hull(h.width, h.points);
     }
-    Impl::turn_hull(h.points, c, s, x, y, pts);
+    Impl::turn_hull(b - a > 0 ? h.points : w.zero_hull, c, s, x, y, pts);
     return w.convex_region_free(pts);
   };
   const auto fine = [&](double lo, double span) {
