@@ -208,8 +208,17 @@ class CatalogPlanner final : public Planner {
     params().add_bool("pull_cuts",
                       "1: the exact pulling (exact_pull, implied) also cuts corners (an extension of it: a turn split "
                       "in two on its drives where that shortens the path by 0.1 m or more, within the turns the "
-                      "planner's path had)",
+                      "planner's path had and pull_cut_turns more)",
                       [this] { return pull_cuts_; }, [this](bool v) { pull_cuts_ = v; });
+    params().add_bool("pull_pivots",
+                      "1: the exact pulling (exact_pull) also turns a drive between two interior stations about "
+                      "its middle (both stations moved together); 0: single stations only",
+                      [this] { return pull_pivots_; }, [this](bool v) { pull_pivots_ = v; });
+    params().add_int("pull_cut_turns",
+                     "pull_cuts: how many turns the cuts may add beyond those the planner's path had (0: none; each "
+                     "such cut is tried on a copy pulled again and kept when that is 0.1 m shorter)", 0, 64,
+                     [this] { return static_cast<double>(pull_cut_turns_); },
+                     [this](double v) { pull_cut_turns_ = static_cast<int>(v); });
   }
   [[nodiscard]] PlannerTraits traits() const override {
     return {.isolate = false, .deterministic = true, .reference = false, .uses_model = true};
@@ -244,7 +253,7 @@ class CatalogPlanner final : public Planner {
     if (result.solved() && world != nullptr) {
       const auto t2 = std::chrono::steady_clock::now();
       result.poses = validation::pull_taut(*world->world, result.poses, &pull, [&stop] { return stop.reached(); },
-                                           {.cut_corners = pull_cuts_});
+                                           {.pivots = pull_pivots_, .cut_corners = pull_cuts_, .cut_added_turns = static_cast<std::size_t>(pull_cut_turns_)});
       pull_ms = ms_since(t2);
       measure_path(result.poses, result.stats);
     }
@@ -261,6 +270,7 @@ class CatalogPlanner final : public Planner {
                                  {"length_after_m", pull.length_after_m},
                                  {"turns_before", pull.turns_before},
                                  {"turns_after", pull.turns_after},
+                                 {"pivots", pull.pivots},
                                  {"cuts", pull.cuts},
                                  {"stopped", pull.stopped}};
     }
@@ -310,6 +320,8 @@ class CatalogPlanner final : public Planner {
   bool shortcut_ = false;
   bool exact_pull_ = false;
   bool pull_cuts_ = false;
+  int pull_cut_turns_ = 0;
+  bool pull_pivots_ = true;
 };
 
 }  // namespace

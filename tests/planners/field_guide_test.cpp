@@ -71,7 +71,7 @@ TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
     options.robot_diameter_m = robot.diameter();
     const PlanResult led = plan_mvn(a.cache, a.start, a.goal, options);
     ASSERT_EQ(plain.status, led.status) << a.who;
-    EXPECT_EQ(led.stats.field_guide_radius, 25) << a.who;  // ceil(1.234 m / 0.05 m)
+    EXPECT_EQ(led.stats.field_guide_radius, 19) << a.who;  // ceil(0.75 x 1.234 m / 0.05 m)
     if (!led.solved()) return;
     ++solved;
     EXPECT_TRUE(check_path_on_model(a.built.model, a.built.frame, led.poses)) << a.who;
@@ -89,10 +89,10 @@ TEST(planners_field_guide, GeneratedApartmentsPassEveryCheck) {
   EXPECT_GE(pulled_shorter, 10);
 }
 
-// The corridor's half-width: field_guide_radius cells, and at least field_guide_diameters robot
-// diameters (the wheelchair's 1.234 m: 25 cells of 0.05 m, 4.1 of 0.3 m), which run_planner
-// takes from the robot it is given.
-TEST(planners_field_guide, CorridorIsAtLeastTheRobotsDiameter) {
+// The corridor's half-width: field_guide_radius cells, and at least field_guide_diameters (0.75)
+// robot diameters (of the wheelchair's 1.234 m: 19 cells of 0.05 m, 3.1 of 0.3 m), which
+// run_planner takes from the robot it is given.
+TEST(planners_field_guide, CorridorFollowsTheRobotsDiameter) {
   const geometry::Robot robot = geometry::Robot::load(kData + "/wheelchair.json");
   ASSERT_NEAR(robot.diameter(), 1.234, 1e-3);
   struct Case {
@@ -102,7 +102,7 @@ TEST(planners_field_guide, CorridorIsAtLeastTheRobotsDiameter) {
     int radius;  // cells
   };
   const Case cases[] = {
-      {kData + "/apartment.json", 1.0, 0.05, {1.2, 1.6, 0.0}, {9.5, 4.0, 1.5708}, 25},  // the embedded default's query
+      {kData + "/apartment.json", 1.0, 0.05, {1.2, 1.6, 0.0}, {9.5, 4.0, 1.5708}, 19},  // the embedded default's query
       {kData + "/maps/bench-mr/moving_ai_scenarios/Denver_1_256.map", 1.2, 0.3, {65.4, 51.0, 0.8178192315128775},
        {280.2, 280.2, 0.8178192315128775}, 8}};
   for (const Case& c : cases) {

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "mvnplan/cspace/from_geometry.hpp"
 #include "mvnplan/geometry/geometry.hpp"
@@ -160,6 +163,91 @@ TEST(PullTaut, CornerCutsStayExactlyFreeWithinTheTurnsTheyCameWith) {
   }
   EXPECT_GE(cut, 1);
   EXPECT_EQ(shorter, cut);
+}
+
+// Pivots (PullOptions::pivots, on by default): on planned apartment paths the pulling with them
+// passes the exact check, keeps start and goal and has no more turns; some paths take pivots,
+// none without them, and the pivots shorten the paths in all.
+TEST(PullTaut, PivotsStayExactlyFreeAndShortenThePaths) {
+  const Apartment apt;
+  const auto paths = apt.planned_paths(23, 30, 3);
+  ASSERT_EQ(paths.size(), 30U);
+  int planned = 0, pivoted = 0;
+  double with_m = 0, without_m = 0;
+  for (const auto& path : paths) {
+    ++planned;
+    PullStats with, without;
+    const auto pulled = pull_taut(apt.world, path, &with);
+    const auto plain = pull_taut(apt.world, path, &without, {}, {.pivots = false});
+    const auto report = check_path(apt.world, pulled);
+    EXPECT_TRUE(report.valid) << "query " << planned << ": " << report.problem;
+    EXPECT_EQ(pulled.front(), path.front());
+    EXPECT_EQ(pulled.back(), path.back());
+    EXPECT_LE(turns(pulled), turns(path)) << "query " << planned;
+    EXPECT_EQ(without.pivots, 0U);
+    pivoted += with.pivots > 0 ? 1 : 0;
+    with_m += report.length_m;
+    without_m += check_path(apt.world, plain).length_m;
+  }
+  EXPECT_GE(pivoted, 5);
+  EXPECT_LT(with_m, without_m);
+}
+
+// Cuts that add turns (PullOptions::cut_added_turns = 1): each result passes the exact check,
+// keeps start and goal and has at most one turn more than the planner's path; some queries
+// take the added turn, and each of them ends at least cut_gain shorter than the pulling without
+// cuts; with cut_added_turns = 0 no query has more turns than it came with.
+TEST(PullTaut, CutsAddAtMostTheirTurnsAndPayForThem) {
+  const Apartment apt;
+  const auto paths = apt.planned_paths(31, 40, 3);
+  ASSERT_EQ(paths.size(), 40U);
+  int planned = 0, added = 0;
+  for (const auto& path : paths) {
+    ++planned;
+    PullStats plain, within, beyond;
+    (void)pull_taut(apt.world, path, &plain);
+    const auto cut0 = pull_taut(apt.world, path, &within, {}, {.cut_corners = true});
+    const auto cut1 = pull_taut(apt.world, path, &beyond, {}, {.cut_corners = true, .cut_added_turns = 1});
+    const auto report = check_path(apt.world, cut1);
+    EXPECT_TRUE(report.valid) << "query " << planned << ": " << report.problem;
+    EXPECT_EQ(cut1.front(), path.front());
+    EXPECT_EQ(cut1.back(), path.back());
+    EXPECT_LE(turns(cut0), turns(path)) << "query " << planned;
+    EXPECT_LE(turns(cut1), turns(path) + 1) << "query " << planned;
+    if (beyond.turns_after > beyond.turns_before) {
+      ++added;
+      EXPECT_LT(beyond.length_after_m, plain.length_after_m - 0.1 + 1e-9) << "query " << planned;
+    }
+  }
+  EXPECT_GE(added, 1);
+}
+
+// The motivating case of the added turns: tight_02 (doors leaving the wheelchair 6-10 cm each
+// side), query 1 of harness/suites/tight_doors.json, the path of turn-points+mvn+refine with the
+// field guide (tests/validation/data/tight_02_query_1.json, 6.30 m). Pulled without cuts it keeps
+// its 5 turns and crosses the door lined up with the room; one turn more, made before the door,
+// lets the turn after it move into the doorway: at least 0.3 m shorter, exactly free.
+TEST(PullTaut, AnAddedTurnLinesTheRobotUpForATightDoor) {
+  const std::string data = std::string(MVNPLAN_SOURCE_DIR) + "/data";
+  const auto map = geometry::Map::load(data + "/tight_doors/tight_02.json");
+  const auto robot = geometry::Robot::load(data + "/wheelchair.json");
+  const ExactWorld world(map, robot);
+  std::ifstream in(std::string(MVNPLAN_SOURCE_DIR) + "/tests/validation/data/tight_02_query_1.json");
+  ASSERT_TRUE(in) << "the fixture path";
+  std::vector<Pose> path;
+  const auto file = nlohmann::json::parse(in);
+  for (const auto& p : file.at("poses")) path.push_back({p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>()});
+  ASSERT_TRUE(check_path(world, path).valid) << check_path(world, path).problem;
+  PullStats plain, added;
+  const auto pulled = pull_taut(world, path, &plain);
+  const auto cut = pull_taut(world, path, &added, {}, {.cut_corners = true, .cut_added_turns = 1});
+  EXPECT_TRUE(check_path(world, pulled).valid);
+  const auto report = check_path(world, cut);
+  EXPECT_TRUE(report.valid) << report.problem;
+  EXPECT_EQ(turns(pulled), turns(path));
+  EXPECT_EQ(turns(cut), turns(path) + 1);
+  EXPECT_GE(added.cuts, 1U);
+  EXPECT_LT(added.length_after_m, plain.length_after_m - 0.3);
 }
 
 // The stop condition ends the pulling at once; what it returns is still a valid path.

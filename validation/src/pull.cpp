@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <utility>
@@ -176,23 +177,17 @@ class Puller {
 
 }  // namespace
 
-std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& poses, PullStats* stats_out,
-                            const std::function<bool()>& stop, const PullOptions& options) {
-  PullStats stats;
-  auto finish = [&](std::vector<Pose> out) {
-    if (stats_out) *stats_out = stats;
-    return out;
-  };
-  if (poses.size() < 3) return finish(poses);
-  auto parsed = stations_of(poses);
-  if (!parsed) return finish(poses);
-  Taut t = std::move(*parsed);
-  stats.length_before_m = stats.length_after_m = t.length();
-  stats.turns_before = stats.turns_after = t.turns();
+// Rounds of drops, merges, shifts, pivots (and cuts, while the path has fewer than `turn_cap`
+// turns) until a round shortens the path by no more than 1e-4 of `scale`, `stop` says so, or 64
+// rounds. The first round tries the stations `first` .. `last` (then those near a change).
+void pull_rounds(const ExactWorld& world, Taut& t, PullStats& stats, const std::function<bool()>& stop,
+                 const PullOptions& options, std::size_t turn_cap, double scale, std::size_t first = 0,
+                 std::size_t last = static_cast<std::size_t>(-1)) {
   Puller puller(world, t, stats);
-  const double total0 = t.length();
+  const double total0 = scale;
   // Rounds over the stations; a station is tried again only when it or a neighbour changed.
-  std::vector<uint8_t> dirty(t.at.size(), 1);
+  std::vector<uint8_t> dirty(t.at.size(), 0);
+  for (std::size_t i = first; i <= std::min(last, t.at.size() - 1); ++i) dirty[i] = 1;
   // Per station: the largest fraction a shift tries first (1/2; after a shift by f, 4 f; after
   // no shift at all, a quarter of it): a station pressed against an obstacle is not tried at
   // the large steps that failed again each time a neighbour moves.
@@ -244,10 +239,10 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
       const double s = uu > 0 ? std::clamp(((c.x - a.x) * ux + (c.y - a.y) * uy) / uu, 0.0, 1.0) : 0.0;
       const Point targets[3] = {{a.x + s * ux, a.y + s * uy}, a, b};
       bool shifted = false;
-      const double first = first_step[k];
+      const double first_f = first_step[k];
       for (const Point& target : targets) {
         double moved = 0;
-        for (double f = first; f >= 1.0 / 128; f *= 0.5) {
+        for (double f = first_f; f >= 1.0 / 128; f *= 0.5) {
           if (puller.try_replace(k - 1, k + 1, {{c.x + f * (target.x - c.x), c.y + f * (target.y - c.y)}})) {
             moved = f;
             break;
@@ -261,11 +256,34 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
         }
       }
       if (shifted) continue;
-      first_step[k] = std::max(1.0 / 128, first / 4);
+      first_step[k] = std::max(1.0 / 128, first_f / 4);
+      // Its drive to k + 1 (an interior station too) turned about the drive's middle by
+      // +-1/8, 1/16, ... 1/512 rad (options.pivots): the two stations move together, as through
+      // a door that neither could move through alone.
+      if (options.pivots && k + 2 < t.at.size()) {
+        const Point d = t.at[k + 1];
+        const Point m{0.5 * (c.x + d.x), 0.5 * (c.y + d.y)};
+        bool pivoted = false;
+        for (double angle = 0.125; angle >= 1.0 / 512 && !pivoted; angle *= 0.5) {
+          for (const double sign : {1.0, -1.0}) {
+            const double cs = std::cos(sign * angle), sn = std::sin(sign * angle);
+            const auto turned = [&](Point p) {
+              return Point{m.x + cs * (p.x - m.x) - sn * (p.y - m.y), m.y + sn * (p.x - m.x) + cs * (p.y - m.y)};
+            };
+            if (puller.try_replace(k - 1, k + 2, {turned(c), turned(d)})) {
+              ++stats.pivots;
+              changed(k - 1, k + 2, 2);
+              pivoted = true;
+              break;
+            }
+          }
+        }
+        if (pivoted) continue;
+      }
       // Its corner cut (options.cut_corners): the station replaced by two on its drives, at the
       // same fraction f of each (1/2, 1/4, ... 1/64 of the drive), one turn split in two, while
       // the path has fewer turns than it came with, for at least cut_gain of length.
-      if (options.cut_corners && t.turns() < stats.turns_before && t.turn[k] != 0.0) {
+      if (options.cut_corners && t.turns() < turn_cap && t.turn[k] != 0.0) {
         for (double f = 0.5; f >= 1.0 / 64; f *= 0.5) {
           const Point p1{c.x + f * (a.x - c.x), c.y + f * (a.y - c.y)}, p2{c.x + f * (b.x - c.x), c.y + f * (b.y - c.y)};
           if (puller.try_replace(k - 1, k + 1, {p1, p2}, 1, options.cut_gain)) {
@@ -278,6 +296,66 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
     }
     if (stats.stopped || !tried || before - t.length() <= 1e-4 * total0) break;
   }
+}
+
+// PullOptions::cut_added_turns: one pass over the stations with a turn, while the path has
+// fewer turns than it came with plus cut_added_turns: the widest cut that is free (two points at
+// the same distance along both drives: 1/2, 1/4, ... 1/64 of the shorter) made on a copy,
+// pulled again from the stations near it, and kept when the copy is then shorter by cut_gain
+// (a cut that does not pay alone may let its neighbours move: a turn made early lines the
+// robot up for a door).
+void try_cuts(const ExactWorld& world, Taut& t, PullStats& stats, const std::function<bool()>& stop,
+              const PullOptions& options) {
+  const std::size_t cap = stats.turns_before + options.cut_added_turns;
+  for (std::size_t k = 1; k + 1 < t.at.size() && t.turns() < cap; ++k) {
+    if (t.turn[k] == 0.0) continue;
+    if (stop && stop()) {
+      stats.stopped = true;
+      break;
+    }
+    const Point a = t.at[k - 1], c = t.at[k], b = t.at[k + 1];
+    const double la = std::hypot(a.x - c.x, a.y - c.y), lb = std::hypot(b.x - c.x, b.y - c.y);
+    const double shorter = std::min(la, lb);
+    Taut trial = t;
+    PullStats trial_stats = stats;
+    Puller puller(world, trial, trial_stats);
+    bool cut = false;
+    for (double f = 0.5; f >= 1.0 / 64 && !cut; f *= 0.5) {
+      const double d = f * shorter;
+      const Point p1{c.x + d / la * (a.x - c.x), c.y + d / la * (a.y - c.y)};
+      const Point p2{c.x + d / lb * (b.x - c.x), c.y + d / lb * (b.y - c.y)};
+      cut = puller.try_replace(k - 1, k + 1, {p1, p2}, 1, 0.0);
+    }
+    if (cut) pull_rounds(world, trial, trial_stats, stop, options, cap, stats.length_before_m, k > 2 ? k - 2 : 0, k + 3);
+    if (cut && trial.length() < t.length() - options.cut_gain) {
+      t = std::move(trial);
+      stats = trial_stats;
+      ++stats.cuts;
+      ++k;  // (the cut's second point)
+    } else {
+      stats.checks = trial_stats.checks;  // the checks were made; the moves are not kept
+      stats.stopped = trial_stats.stopped;
+    }
+  }
+}
+
+std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& poses, PullStats* stats_out,
+                            const std::function<bool()>& stop, const PullOptions& options) {
+  PullStats stats;
+  auto finish = [&](std::vector<Pose> out) {
+    if (stats_out) *stats_out = stats;
+    return out;
+  };
+  if (poses.size() < 3) return finish(poses);
+  auto parsed = stations_of(poses);
+  if (!parsed) return finish(poses);
+  Taut t = std::move(*parsed);
+  stats.length_before_m = stats.length_after_m = t.length();
+  stats.turns_before = stats.turns_after = t.turns();
+  pull_rounds(world, t, stats, stop, options, stats.turns_before, t.length());
+  // PullOptions::cut_added_turns: a turn cut although the cut alone does not pay, the path
+  // pulled again from there, and kept when the whole is shorter by cut_gain.
+  if (options.cut_corners && options.cut_added_turns > 0) try_cuts(world, t, stats, stop, options);
   if (stats.moves == 0) return finish(poses);
   std::vector<Pose> out = poses_of(t, poses.back());
   // The whole path checked again (every motion was checked when it was made).

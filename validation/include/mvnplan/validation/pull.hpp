@@ -10,11 +10,20 @@
 // it last moved by, or a quarter of the first step it last tried in vain (a station pressed
 // against an obstacle is not tried again at the steps that failed). A move is kept only when it
 // shortens the path and adds no turn; the result passes validation::check_path as a whole.
+// With PullOptions::pivots (on by default), a station that no shift moves also tries its drive
+// to the next station (both interior) turned about the drive's middle by +-1/8, 1/16, ... 1/512
+// rad: the two stations move together, as a drive through a door does, where neither can move
+// alone.
 // With PullOptions::cut_corners (an extension of the pulling, off by default), a station that no
 // move shortens may also be cut: replaced by two points on its drives (at 1/2, 1/4, ... 1/64 of
 // each), its turn split in two, when that shortens the path by at least `cut_gain` and the path
 // then has no more turns than it came with (a rotation too wide for a corner fits as two
-// smaller ones further out).
+// smaller ones further out). PullOptions::cut_added_turns allows that many turns more than the
+// path came with: then, after the rounds, each station with a turn is also cut on a copy (the
+// widest free cut at the same distance along both drives: 1/2, 1/4, ... 1/64 of the shorter),
+// the copy pulled again from the stations near the cut, and kept when it is then shorter by
+// cut_gain: a cut that does not pay alone may let its neighbours move (a turn made before a door
+// lines the robot up for it).
 //
 // The result may leave the model (it may pass where the conservative cells say blocked, and
 // touch obstacles: CONTRACT.md allows touching); it is exactly free.
@@ -34,13 +43,17 @@ struct PullStats {
   std::size_t checks = 0;       ///< exact motion checks made
   double length_before_m = 0, length_after_m = 0;
   std::size_t turns_before = 0, turns_after = 0;  ///< stations where the heading changes
+  std::size_t pivots = 0;       ///< accepted pivots of a drive (of the moves; PullOptions::pivots)
   std::size_t cuts = 0;         ///< accepted corner cuts (of the moves; PullOptions::cut_corners)
   bool stopped = false;         ///< `stop` ended the pulling (the moves made so far are kept)
 };
 
 struct PullOptions {
+  bool pivots = true;        ///< also turn a drive between two interior stations about its middle (above)
   bool cut_corners = false;  ///< also cut corners within the turns the path came with (above)
   double cut_gain = 0.1;     ///< m: the least shortening a cut (one more turn) must bring
+  /// cut_corners: how many turns the cuts may add beyond those the path came with (0: none; above)
+  std::size_t cut_added_turns = 0;
 };
 
 /// The path pulled taut (the same start and goal poses); `poses` itself when nothing shortens it
