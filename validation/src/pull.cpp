@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <utility>
@@ -86,6 +87,9 @@ std::vector<Pose> poses_of(const Taut& t, const Pose& goal) {
 class Puller {
  public:
   Puller(const ExactWorld& world, Taut& t, PullStats& stats) : world_(world), t_(t), stats_(stats) {}
+
+  // The drive from a to b (at its own heading) exactly free.
+  bool drive_free(Point a, Point b) { return drive(a, b, std::atan2(b.y - a.y, b.x - a.x)); }
 
   // Stations a + 1 .. b - 1 replaced by `mid`: kept when shorter by more than `min_gain`, with at
   // most `extra_turns` more turns at the stations it touches, every changed motion exactly free. The rotations at a and b (and at the new points) take the
@@ -177,22 +181,28 @@ class Puller {
 
 }  // namespace
 
-// Rounds of drops, merges, shifts, pivots (and cuts, while the path has fewer than `turn_cap`
-// turns) until a round shortens the path by no more than 1e-4 of `scale`, `stop` says so, or 64
-// rounds. The first round tries the stations `first` .. `last` (then those near a change).
-void pull_rounds(const ExactWorld& world, Taut& t, PullStats& stats, const std::function<bool()>& stop,
-                 const PullOptions& options, std::size_t turn_cap, double scale, std::size_t first = 0,
-                 std::size_t last = static_cast<std::size_t>(-1)) {
+// Which stations a round tries (a station is tried again only when it or a neighbour changed)
+// and, per station, the largest fraction a shift tries first (1/2; after a shift by f, 4 f;
+// after no shift at all, a quarter of it): a station pressed against an obstacle is not tried
+// at the large steps that failed again each time a neighbour moves.
+struct Rounds {
+  std::vector<uint8_t> dirty;
+  std::vector<double> first_step;
+  Rounds(std::size_t stations, std::size_t first, std::size_t last) : dirty(stations, 0), first_step(stations, 0.5) {
+    for (std::size_t i = first; i <= std::min(last, stations - 1); ++i) dirty[i] = 1;
+  }
+};
+
+// Up to `max_rounds` rounds of drops, merges, shifts, pivots (and cuts, while the path has fewer
+// than `turn_cap` turns); true when they ended because a round shortened the path by no more
+// than 1e-4 of `scale` (or tried nothing), false when `stop` said so or the rounds ran out.
+bool pull_rounds(const ExactWorld& world, Taut& t, PullStats& stats, const std::function<bool()>& stop,
+                 const PullOptions& options, std::size_t turn_cap, double scale, Rounds& state, int max_rounds = 64) {
   Puller puller(world, t, stats);
   const double total0 = scale;
-  // Rounds over the stations; a station is tried again only when it or a neighbour changed.
-  std::vector<uint8_t> dirty(t.at.size(), 0);
-  for (std::size_t i = first; i <= std::min(last, t.at.size() - 1); ++i) dirty[i] = 1;
-  // Per station: the largest fraction a shift tries first (1/2; after a shift by f, 4 f; after
-  // no shift at all, a quarter of it): a station pressed against an obstacle is not tried at
-  // the large steps that failed again each time a neighbour moves.
-  std::vector<double> first_step(t.at.size(), 0.5);
-  for (int round = 0; round < 64; ++round) {
+  std::vector<uint8_t>& dirty = state.dirty;
+  std::vector<double>& first_step = state.first_step;
+  for (int round = 0; round < max_rounds; ++round) {
     const double before = t.length();
     bool tried = false;
     for (std::size_t k = 1; k + 1 < t.at.size(); ++k) {
@@ -294,16 +304,17 @@ void pull_rounds(const ExactWorld& world, Taut& t, PullStats& stats, const std::
         }
       }
     }
-    if (stats.stopped || !tried || before - t.length() <= 1e-4 * total0) break;
+    if (stats.stopped) return false;
+    if (!tried || before - t.length() <= 1e-4 * total0) return true;
   }
+  return false;
 }
 
 // PullOptions::cut_added_turns: one pass over the stations with a turn, while the path has
-// fewer turns than it came with plus cut_added_turns: the widest cut that is free (two points at
-// the same distance along both drives: 1/2, 1/4, ... 1/64 of the shorter) made on a copy,
-// pulled again from the stations near it, and kept when the copy is then shorter by cut_gain
-// (a cut that does not pay alone may let its neighbours move: a turn made early lines the
-// robot up for a door).
+// fewer turns than it came with plus cut_added_turns: a cut (below) made on a copy, the copy
+// pulled again from the stations near it, and kept when it is then shorter by cut_gain (a cut
+// that does not pay alone may let its neighbours move: a turn made early lines the robot up
+// for a door).
 void try_cuts(const ExactWorld& world, Taut& t, PullStats& stats, const std::function<bool()>& stop,
               const PullOptions& options) {
   const std::size_t cap = stats.turns_before + options.cut_added_turns;
@@ -315,18 +326,32 @@ void try_cuts(const ExactWorld& world, Taut& t, PullStats& stats, const std::fun
     }
     const Point a = t.at[k - 1], c = t.at[k], b = t.at[k + 1];
     const double la = std::hypot(a.x - c.x, a.y - c.y), lb = std::hypot(b.x - c.x, b.y - c.y);
-    const double shorter = std::min(la, lb);
     Taut trial = t;
     PullStats trial_stats = stats;
     Puller puller(world, trial, trial_stats);
+    // The cut: the first free of the points at 1/2, 1/4, ... 1/64 of the drive in (f1) and of the
+    // drive out (f2), the widest first; only those that shorten the path by a quarter of
+    // cut_gain alone (no check made for the others), the new drive checked first.
     bool cut = false;
-    for (double f = 0.5; f >= 1.0 / 64 && !cut; f *= 0.5) {
-      const double d = f * shorter;
-      const Point p1{c.x + d / la * (a.x - c.x), c.y + d / la * (a.y - c.y)};
-      const Point p2{c.x + d / lb * (b.x - c.x), c.y + d / lb * (b.y - c.y)};
-      cut = puller.try_replace(k - 1, k + 1, {p1, p2}, 1, 0.0);
+    for (double f1 = 0.5; f1 >= 1.0 / 64 && !cut; f1 *= 0.5) {
+      for (double f2 = 0.5; f2 >= 1.0 / 64 && !cut; f2 *= 0.5) {
+        const Point p1{c.x + f1 * (a.x - c.x), c.y + f1 * (a.y - c.y)};
+        const Point p2{c.x + f2 * (b.x - c.x), c.y + f2 * (b.y - c.y)};
+        if (f1 * la + f2 * lb - std::hypot(p2.x - p1.x, p2.y - p1.y) < 0.25 * options.cut_gain) continue;
+        cut = puller.drive_free(p1, p2) && puller.try_replace(k - 1, k + 1, {p1, p2}, 1, 0.0);
+      }
     }
-    if (cut) pull_rounds(world, trial, trial_stats, stop, options, cap, stats.length_before_m, k > 2 ? k - 2 : 0, k + 3);
+    // The copy pulled again: one round from the stations near the cut, the rest only when that
+    // round has brought half of cut_gain. (A cut that leads somewhere shows it at once: on the
+    // apartment suite's paths the cuts kept brought 0.05 to 0.49 m alone and 0.10 to 0.53 m
+    // after one round, three quarters of the others under 0.025 m alone.)
+    if (cut) {
+      Rounds rounds(trial.at.size(), k > 2 ? k - 2 : 0, k + 3);
+      const bool done = pull_rounds(world, trial, trial_stats, stop, options, cap, stats.length_before_m, rounds, 1);
+      if (!done && t.length() - trial.length() >= 0.5 * options.cut_gain) {
+        (void)pull_rounds(world, trial, trial_stats, stop, options, cap, stats.length_before_m, rounds, 63);
+      }
+    }
     if (cut && trial.length() < t.length() - options.cut_gain) {
       t = std::move(trial);
       stats = trial_stats;
@@ -352,7 +377,8 @@ std::vector<Pose> pull_taut(const ExactWorld& world, const std::vector<Pose>& po
   Taut t = std::move(*parsed);
   stats.length_before_m = stats.length_after_m = t.length();
   stats.turns_before = stats.turns_after = t.turns();
-  pull_rounds(world, t, stats, stop, options, stats.turns_before, t.length());
+  Rounds rounds(t.at.size(), 0, t.at.size() - 1);
+  (void)pull_rounds(world, t, stats, stop, options, stats.turns_before, t.length(), rounds);
   // PullOptions::cut_added_turns: a turn cut although the cut alone does not pay, the path
   // pulled again from there, and kept when the whole is shorter by cut_gain.
   if (options.cut_corners && options.cut_added_turns > 0) try_cuts(world, t, stats, stop, options);

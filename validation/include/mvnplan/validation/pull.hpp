@@ -20,10 +20,11 @@
 // then has no more turns than it came with (a rotation too wide for a corner fits as two
 // smaller ones further out). PullOptions::cut_added_turns allows that many turns more than the
 // path came with: then, after the rounds, each station with a turn is also cut on a copy (the
-// widest free cut at the same distance along both drives: 1/2, 1/4, ... 1/64 of the shorter),
-// the copy pulled again from the stations near the cut, and kept when it is then shorter by
-// cut_gain: a cut that does not pay alone may let its neighbours move (a turn made before a door
-// lines the robot up for it).
+// first free of the points at 1/2, 1/4, ... 1/64 of its drive in and of its drive out, the
+// widest first, of those that alone shorten the path by a quarter of cut_gain), the copy pulled
+// again from the stations near the cut (one round; the rest when that round brought half of
+// cut_gain), and kept when it is then shorter by cut_gain: a cut that does not pay alone may let
+// its neighbours move (a turn made before a door lines the robot up for it).
 //
 // The result may leave the model (it may pass where the conservative cells say blocked, and
 // touch obstacles: CONTRACT.md allows touching); it is exactly free.
