@@ -129,9 +129,9 @@ struct MvnOptions {
   bool field_guide = false;
   /// The guide's half-width, cells (rounded up to the field's blocks), and at least
   /// `field_guide_diameters` times the robot's diameter (`robot_diameter_m`, on a fine grid: the
-  /// robot turns and lines up for a door within it). 0.75 from the sweep of docs/comparison.md
-  /// ("The field guide"): 0.5 to 1 diameters give the same apartment lengths but one, 1 is a
-  /// little longer there, 0.5 turns once more on one query, a narrower one is slower at doors.
+  /// robot turns and lines up for a door within it). 0.75: the sweep of docs/comparison.md ("The
+  /// field guide", harness/suites/field_guide_widths.json): 0.75 and 1 give the same apartment
+  /// paths (0.5 turns once more on one query, 8 cells is slower at doors).
   double field_guide_radius = 8.0;
   double field_guide_diameters = 0.75;
   /// The robot's diameter (geometry::Robot::diameter), m; set by planners::run_planner from the
