@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <utility>
@@ -249,10 +247,10 @@ bool pull_rounds(const ExactWorld& world, Taut& t, PullStats& stats, const std::
       const double s = uu > 0 ? std::clamp(((c.x - a.x) * ux + (c.y - a.y) * uy) / uu, 0.0, 1.0) : 0.0;
       const Point targets[3] = {{a.x + s * ux, a.y + s * uy}, a, b};
       bool shifted = false;
-      const double first_f = first_step[k];
+      const double first = first_step[k];
       for (const Point& target : targets) {
         double moved = 0;
-        for (double f = first_f; f >= 1.0 / 128; f *= 0.5) {
+        for (double f = first; f >= 1.0 / 128; f *= 0.5) {
           if (puller.try_replace(k - 1, k + 1, {{c.x + f * (target.x - c.x), c.y + f * (target.y - c.y)}})) {
             moved = f;
             break;
@@ -266,7 +264,7 @@ bool pull_rounds(const ExactWorld& world, Taut& t, PullStats& stats, const std::
         }
       }
       if (shifted) continue;
-      first_step[k] = std::max(1.0 / 128, first_f / 4);
+      first_step[k] = std::max(1.0 / 128, first / 4);
       // Its drive to k + 1 (an interior station too) turned about the drive's middle by
       // +-1/8, 1/16, ... 1/512 rad (options.pivots): the two stations move together, as through
       // a door that neither could move through alone.
